@@ -1,0 +1,8 @@
+add_executable(fracmap
+  main.cpp
+  cmd_version.cpp
+)
+target_link_libraries(fracmap PRIVATE fracmap::study fracmap::db fracmap::report fracmap::engine
+  CLI11::CLI11 fmt::fmt TBB::tbb)
+target_include_directories(fracmap PRIVATE ${PROJECT_SOURCE_DIR})
+fracmap_set_warnings(fracmap)

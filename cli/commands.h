@@ -1,0 +1,29 @@
+#pragma once
+// Subcommand registration. Each cmd_*.cpp adds one subcommand; main.cpp calls
+// every add_* function and maps exceptions to exit codes.
+#include <stdexcept>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace fracmap::cli {
+
+// Exit codes of the `fracmap` command.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitRuntime = 1;  // the work could not be done
+inline constexpr int kExitUsage = 2;    // bad command line or bad input file
+
+// Thrown for bad input (command line or file); main prints it and exits 2.
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Set by a subcommand's callback: the exit code of the run.
+struct Outcome {
+  int exit_code = kExitOk;
+};
+
+// Prints the version block of `fracmap --version`.
+void print_version();
+
+}  // namespace fracmap::cli

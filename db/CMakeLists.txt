@@ -1,0 +1,7 @@
+add_library(fracmap_db
+  sqlite_info.cpp
+)
+add_library(fracmap::db ALIAS fracmap_db)
+target_include_directories(fracmap_db PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(fracmap_db PUBLIC fracmap::study fracmap::engine SQLite::SQLite3 fmt::fmt)
+fracmap_set_warnings(fracmap_db)

@@ -1,0 +1,11 @@
+# The simulator core: pure computation (no files, TOML, SQLite or printing).
+add_library(fracmap_engine
+  bonds.cpp
+  neighbors.cpp
+  particles.cpp
+  world.cpp
+)
+add_library(fracmap::engine ALIAS fracmap_engine)
+target_include_directories(fracmap_engine PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(fracmap_engine PUBLIC Eigen3::Eigen TBB::tbb)
+fracmap_set_warnings(fracmap_engine)

@@ -1,0 +1,64 @@
+#pragma once
+// Contacts: the Verlet pair list (pairs closer than r_a + r_b + skin),
+// sorted by (a, b) with a < b. A pair is an active contact while the disks
+// overlap; its shear force is the history carried across steps and across
+// list rebuilds. Forces are written per slot (force on b; a gets minus it)
+// and gathered per particle in a fixed order.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace fracmap::engine {
+
+struct Contacts {
+  std::vector<std::uint32_t> a, b;   // particle indices, a < b
+  std::vector<double> fs;            // N, shear force along t = (-n_y, n_x), history
+  std::vector<double> fn;            // N, normal force this step (compression > 0; 0 apart)
+  std::vector<double> force_x, force_y;  // N, force on b this step (on a: minus)
+  std::vector<double> moment_a, moment_b;  // N*m, moments on a and b this step
+  std::vector<double> slip_work;     // J, friction dissipated this step
+  std::vector<std::uint8_t> touching;// 1 while overlapping
+
+  // Per-particle incidence (CSR, rebuilt with the list): contacts where the
+  // particle is `a` are the contiguous range [first_a[i], first_a[i+1]);
+  // those where it is `b` are as_b[first_b[i] .. first_b[i+1]).
+  std::vector<std::uint32_t> first_a, first_b, as_b;
+
+  std::size_t size() const { return a.size(); }
+};
+
+// Linear contact law with Coulomb friction (PHYSICS.md 1) for one pair.
+// Inputs are the pair's geometry and relative motion; outputs the normal
+// force (compression > 0), the updated shear force and the slip work.
+struct ContactLaw {
+  double kn;        // N/m, K_n = A*E_c/L
+  double ks;        // N/m, K_s = K_n/kappa
+  double friction;  // -, mu
+};
+
+struct ContactResult {
+  double fn;         // N
+  double fs;         // N
+  double slip_work;  // J
+};
+
+// overlap: r_a + r_b - distance (> 0 in contact); vt: tangential relative
+// velocity of b against a at the contact point; fs_old: shear history.
+inline ContactResult contact_law(const ContactLaw& law, double overlap, double vt, double fs_old,
+                                 double dt) {
+  ContactResult r{0.0, 0.0, 0.0};
+  if (overlap <= 0.0) return r;
+  r.fn = law.kn * overlap;
+  double trial = fs_old - law.ks * vt * dt;
+  double cap = law.friction * r.fn;
+  double mag = trial < 0.0 ? -trial : trial;
+  if (mag > cap) {
+    r.fs = trial < 0.0 ? -cap : cap;
+    r.slip_work = cap * (mag - cap) / law.ks;
+  } else {
+    r.fs = trial;
+  }
+  return r;
+}
+
+}  // namespace fracmap::engine

@@ -1,0 +1,100 @@
+#pragma once
+// Scene: the constant model of one simulation (material, specimen,
+// confinement, borehole, pre-fractures, fluid, injection, numerics, outputs).
+// SI units throughout (m, kg, s, N, Pa, rad); 2D with out-of-plane thickness
+// `thickness` (1 m unless stated). Compression is positive for in-situ
+// stresses. Studies and scene files convert their units to these once.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace fracmap::engine {
+
+// Micro-parameters of the bonded-particle model (PHYSICS.md section 1).
+struct Material {
+  double density = 2650.0;              // kg/m^3, grain density rho
+  double contact_modulus = 4.0e9;       // Pa, E_c: K_n = A*E_c/L
+  double stiffness_ratio = 2.5;         // -, kappa = K_n/K_s of contacts
+  double friction = 0.5;                // -, Coulomb coefficient mu
+  double bond_modulus = 4.0e9;          // Pa, E_b: kn_b = E_b/(rA+rB)
+  double bond_stiffness_ratio = 2.5;    // -, kappa_b = kn_b/ks_b
+  double bond_radius_ratio = 1.0;       // -, lambda: R = lambda*min(rA, rB)
+  double bond_tensile_mean = 10.0e6;    // Pa, sigma_c mean
+  double bond_tensile_std = 2.0e6;      // Pa, sigma_c standard deviation
+  double bond_shear_mean = 10.0e6;      // Pa, tau_c mean
+  double bond_shear_std = 2.0e6;        // Pa, tau_c standard deviation
+};
+
+// What genesis needs to build a consolidated specimen. A specimen depends
+// only on (material, this struct), so it can be cached by their hash.
+struct SpecimenSpec {
+  double width = 0.3;                   // m, box size along x
+  double height = 0.3;                  // m, box size along y
+  double radius_min = 2.0e-3;           // m, r_min
+  double radius_ratio = 2.0;            // -, r_g = r_max/r_min
+  double porosity = 0.16;               // -, target 2D porosity after expansion
+  double consolidation_stress = 0.5e6;  // Pa, isotropic stress installed before bonding
+  double bond_gap = 1.0e-3;             // -, bonds join pairs with gap < bond_gap*r_min
+  std::uint64_t seed = 1;               // genesis seed (counter-based generator)
+};
+
+// A natural fracture, modelled as a weak, permeable band (PHYSICS.md 2).
+struct PreFracture {
+  double theta = 1.0471975511965976;    // rad, angle to the x axis (sigma_H direction)
+  double distance = 0.04;               // m, L_d: centre along +x from the borehole
+  double half_length = 0.04;            // m, L_h
+  double thickness = 0.005;             // m, L_t
+  double strength_ratio = 0.5;          // -, alpha: bond strengths times alpha
+  double aperture_ratio = 2.0;          // -, beta: residual aperture times beta
+};
+
+struct Fluid {
+  double viscosity = 0.135;             // Pa*s, mu
+  double bulk_modulus = 10.0e9;         // Pa, K_f
+  double permeability = 0.021 * 9.869233e-16;  // m^2, target intact permeability k
+  double aperture_force = 0.0;          // N, F0 of w = w0*F0/(F+F0); 0: mean contact force at start
+  bool drained_boundary = false;        // outer boundary P = 0 instead of sealed
+};
+
+enum class InjectionMode { rate, pressure };
+
+struct Injection {
+  InjectionMode mode = InjectionMode::rate;
+  double rate = 1.0e-6;                 // m^3/s per metre of thickness, q_i
+  double pressure = 0.0;                // Pa, borehole pressure in pressure mode
+  double duration = 3.0;                // s, injected time (run length)
+};
+
+struct Numerics {
+  double timestep_safety = 0.8;         // -, dt = safety*critical
+  double fixed_timestep = 0.0;          // s, >0 forces dt (health checks still apply)
+  double mass_scaling = 1.0;            // -, factor s >= 1 on m and I
+  double damping_preparation = 0.7;     // -, local damping while equilibrating
+  double damping_injection = 0.05;      // -, local damping during injection
+  int threads = 1;                      // intra-run threads (results do not depend on it)
+};
+
+struct Outputs {
+  std::vector<double> snapshot_times;   // s of injected time
+  double timeseries_interval = 0.01;    // s, cadence of the time series
+  bool seismicity = true;               // cluster cracks into events
+  bool energy = true;                   // full energy bookkeeping
+};
+
+struct Scene {
+  std::string name;                     // preset or file it came from
+  Material material;
+  SpecimenSpec specimen;
+  double thickness = 1.0;               // m, out-of-plane t
+  double sigma_H = 10.0e6;              // Pa, on the walls normal to x
+  double sigma_h = 5.0e6;               // Pa, on the walls normal to y
+  double borehole_radius = 0.0;         // m, r_bh; 0 = no borehole
+  std::vector<PreFracture> prefractures;
+  bool inject = true;                   // false: no fluid network is built
+  Fluid fluid;
+  Injection injection;
+  Numerics numerics;
+  Outputs outputs;
+};
+
+}  // namespace fracmap::engine

@@ -1,0 +1,716 @@
+#include "engine/world.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+
+#include "engine/neighbors.h"
+#include "engine/parallel.h"
+
+namespace fracmap::engine {
+
+namespace {
+
+constexpr double kPi = 3.141592653589793;
+
+inline double sign_of(double v) { return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0); }
+
+// Relative velocity of b against a at the contact point, split into the
+// normal (separating > 0) and tangential components.
+struct RelativeMotion {
+  double vn, vt;
+};
+
+inline RelativeMotion relative_motion(const Particles& p, std::uint32_t i, std::uint32_t j,
+                                      double nx, double ny, double la, double lb) {
+  double vax = p.vx[i] - p.omega[i] * la * ny;
+  double vay = p.vy[i] + p.omega[i] * la * nx;
+  double vbx = p.vx[j] + p.omega[j] * lb * ny;
+  double vby = p.vy[j] - p.omega[j] * lb * nx;
+  double rx = vbx - vax, ry = vby - vay;
+  return {rx * nx + ry * ny, -rx * ny + ry * nx};
+}
+
+inline void hash_bytes(std::uint64_t& h, const void* data, std::size_t n) {
+  const auto* b = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < n; ++i) {
+    h ^= b[i];
+    h *= 0x100000001B3ull;
+  }
+}
+
+template <class T>
+void hash_vector(std::uint64_t& h, const std::vector<T>& v) {
+  std::uint64_t n = v.size();
+  hash_bytes(h, &n, sizeof n);
+  if (!v.empty()) hash_bytes(h, v.data(), v.size() * sizeof(T));
+}
+
+}  // namespace
+
+World::World(const Material& m, const WorldSettings& s) : material(m), settings(s) {
+  if (settings.threads > 1) arena_ = std::make_unique<tbb::task_arena>(settings.threads);
+}
+
+World::~World() = default;
+
+void World::update_masses() {
+  particles.set_mass(material.density, settings.thickness, settings.mass_scaling);
+  needs_rebuild_ = true;
+}
+
+void World::configure_walls() {
+  walls.stiffness = material.contact_modulus * settings.thickness;
+  walls.max_step = 0.02 * min_radius();
+}
+
+double World::min_radius() const {
+  double r = std::numeric_limits<double>::infinity();
+  for (double v : particles.radius) r = std::min(r, v);
+  return particles.size() ? r : 0.0;
+}
+
+double World::max_radius() const {
+  double r = 0.0;
+  for (double v : particles.radius) r = std::max(r, v);
+  return r;
+}
+
+void World::add_bond(std::uint32_t a, std::uint32_t b, double tensile_strength,
+                     double shear_strength) {
+  if (a > b) std::swap(a, b);
+  std::size_t k = bonds.size();
+  bonds.resize(k + 1);
+  double ra = particles.radius[a], rb = particles.radius[b];
+  bonds.a[k] = a;
+  bonds.b[k] = b;
+  bonds.radius[k] = material.bond_radius_ratio * std::min(ra, rb);
+  bonds.kn[k] = material.bond_modulus / (ra + rb);
+  bonds.ks[k] = bonds.kn[k] / material.bond_stiffness_ratio;
+  bonds.tensile_strength[k] = tensile_strength;
+  bonds.shear_strength[k] = shear_strength;
+  bonds.intact[k] = 1;
+  needs_rebuild_ = true;
+}
+
+void World::remove_particles(const std::vector<std::uint8_t>& keep) {
+  std::vector<std::int64_t> map = particles.compact(keep);
+  Bonds kept;
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < bonds.size(); ++k) {
+    if (map[bonds.a[k]] < 0 || map[bonds.b[k]] < 0) continue;
+    kept.resize(n + 1);
+    kept.a[n] = static_cast<std::uint32_t>(map[bonds.a[k]]);
+    kept.b[n] = static_cast<std::uint32_t>(map[bonds.b[k]]);
+    kept.radius[n] = bonds.radius[k];
+    kept.kn[n] = bonds.kn[k];
+    kept.ks[n] = bonds.ks[k];
+    kept.tensile_strength[n] = bonds.tensile_strength[k];
+    kept.shear_strength[n] = bonds.shear_strength[k];
+    kept.fn[n] = bonds.fn[k];
+    kept.fs[n] = bonds.fs[k];
+    kept.m[n] = bonds.m[k];
+    kept.intact[n] = bonds.intact[k];
+    kept.in_band[n] = bonds.in_band[k];
+    ++n;
+  }
+  bonds = std::move(kept);
+  // Contact history: keep surviving pairs (the order stays sorted).
+  Contacts old = std::move(contacts);
+  contacts = Contacts{};
+  for (std::size_t k = 0; k < old.size(); ++k) {
+    if (map[old.a[k]] < 0 || map[old.b[k]] < 0) continue;
+    contacts.a.push_back(static_cast<std::uint32_t>(map[old.a[k]]));
+    contacts.b.push_back(static_cast<std::uint32_t>(map[old.b[k]]));
+    contacts.fs.push_back(old.fs[k]);
+  }
+  needs_rebuild_ = true;
+}
+
+void World::freeze() {
+  std::fill(particles.vx.begin(), particles.vx.end(), 0.0);
+  std::fill(particles.vy.begin(), particles.vy.end(), 0.0);
+  std::fill(particles.omega.begin(), particles.omega.end(), 0.0);
+}
+
+std::uint64_t World::run(std::uint64_t n) {
+  std::uint64_t done = 0;
+  auto body = [&] {
+    for (; done < n && health.ok(); ++done) step();
+  };
+  if (arena_) {
+    arena_->execute(body);
+  } else {
+    body();
+  }
+  return done;
+}
+
+void World::step() {
+  if (!health.ok()) return;
+  refresh_neighbors();
+  if (!health.ok()) return;
+  contact_forces();
+  bond_forces();
+  break_bonds();
+  wall_forces();
+  gather_forces();
+  integrate();
+  time += dt;
+  steps += 1;
+}
+
+// ---- refresh_neighbors / update_contacts --------------------------------
+
+void World::refresh_neighbors() {
+  StageTimer timer(profile, Stage::refresh_neighbors);
+  if (!needs_rebuild_) return;
+  needs_rebuild_ = false;
+  rebuilds += 1;
+  std::size_t n = particles.size();
+  skin_ = settings.skin_ratio * min_radius();
+  walls.near_particle.clear();
+  walls.near_wall.clear();
+  walls.particle_fx.assign(n, 0.0);
+  walls.particle_fy.assign(n, 0.0);
+
+  std::vector<std::uint32_t> old_a = std::move(contacts.a), old_b = std::move(contacts.b);
+  std::vector<double> old_fs = std::move(contacts.fs);
+  find_pairs(particles, skin_, settings.threads, contacts.a, contacts.b);
+  update_contacts(old_a, old_b, old_fs);
+  bonds.build_incidence(n);
+
+  for (std::size_t i = 0; i < n; ++i) {
+    particles.x_ref[i] = particles.x[i];
+    particles.y_ref[i] = particles.y[i];
+    double reach = particles.radius[i] + skin_;
+    double px = particles.x[i], py = particles.y[i];
+    const double dist[4] = {px - walls.pos[kLeft], walls.pos[kRight] - px,
+                            py - walls.pos[kBottom], walls.pos[kTop] - py};
+    for (std::size_t w = 0; w < 4; ++w) {
+      if (walls.active[w] && dist[w] < reach) {
+        walls.near_particle.push_back(static_cast<std::uint32_t>(i));
+        walls.near_wall.push_back(static_cast<std::uint8_t>(w));
+      }
+    }
+  }
+  walls.pos_ref = walls.pos;
+  compute_timestep();
+}
+
+void World::update_contacts(std::vector<std::uint32_t>& old_a, std::vector<std::uint32_t>& old_b,
+                            std::vector<double>& old_fs) {
+  StageTimer timer(profile, Stage::update_contacts);
+  std::size_t m = contacts.a.size();
+  contacts.fs.assign(m, 0.0);
+  // Both lists are sorted by (a, b): carry shear history by a linear merge.
+  std::size_t o = 0;
+  for (std::size_t k = 0; k < m && o < old_a.size(); ++k) {
+    while (o < old_a.size() &&
+           (old_a[o] < contacts.a[k] || (old_a[o] == contacts.a[k] && old_b[o] < contacts.b[k]))) {
+      ++o;
+    }
+    if (o < old_a.size() && old_a[o] == contacts.a[k] && old_b[o] == contacts.b[k]) {
+      contacts.fs[k] = old_fs[o];
+    }
+  }
+  contacts.fn.assign(m, 0.0);
+  contacts.force_x.assign(m, 0.0);
+  contacts.force_y.assign(m, 0.0);
+  contacts.moment_a.assign(m, 0.0);
+  contacts.moment_b.assign(m, 0.0);
+  contacts.slip_work.assign(m, 0.0);
+  contacts.touching.assign(m, 0);
+  build_incidence(particles.size(), contacts.a, contacts.b, contacts.first_a, contacts.first_b,
+                  contacts.as_b);
+}
+
+void World::compute_timestep() {
+  const Particles& p = particles;
+  std::size_t n = p.size();
+  const double t = settings.thickness;
+  const double ec = material.contact_modulus;
+  const double kap = material.stiffness_ratio;
+  const double kap_b = material.bond_stiffness_ratio;
+  const double shear_factor = std::max(1.0, 1.0 / kap);
+  std::vector<double> kt(n, 0.0), kr(n, 0.0);
+  // Contacts that touch or could touch before the next rebuild.
+  for (std::size_t k = 0; k < contacts.size(); ++k) {
+    std::uint32_t i = contacts.a[k], j = contacts.b[k];
+    double ri = p.radius[i], rj = p.radius[j];
+    double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
+    double gap = std::sqrt(dx * dx + dy * dy) - ri - rj;
+    if (gap > 0.5 * skin_) continue;
+    double kn = 2.0 * std::min(ri, rj) * t * ec / (ri + rj);
+    double ks = kn / kap;
+    kt[i] += kn * shear_factor;
+    kt[j] += kn * shear_factor;
+    kr[i] += ks * ri * ri;
+    kr[j] += ks * rj * rj;
+  }
+  for (std::size_t k = 0; k < bonds.size(); ++k) {
+    if (!bonds.intact[k]) continue;
+    std::uint32_t i = bonds.a[k], j = bonds.b[k];
+    double area = 2.0 * bonds.radius[k] * t;
+    double inert = (2.0 / 3.0) * t * bonds.radius[k] * bonds.radius[k] * bonds.radius[k];
+    double kn = bonds.kn[k] * area;
+    double ks = bonds.ks[k] * area;
+    kt[i] += kn * std::max(1.0, 1.0 / kap_b);
+    kt[j] += kn * std::max(1.0, 1.0 / kap_b);
+    kr[i] += ks * p.radius[i] * p.radius[i] + bonds.kn[k] * inert;
+    kr[j] += ks * p.radius[j] * p.radius[j] + bonds.kn[k] * inert;
+  }
+  for (std::size_t e = 0; e < walls.near_particle.size(); ++e) {
+    kt[walls.near_particle[e]] += walls.stiffness;
+  }
+  double crit = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < n; ++i) {
+    // Margin: one more contact may form before the next rebuild.
+    double ktot = kt[i] + ec * t * shear_factor;
+    double krot = kr[i] + ec * t / kap * p.radius[i] * p.radius[i];
+    crit = std::min(crit, std::sqrt(p.mass[i] / ktot));
+    crit = std::min(crit, std::sqrt(p.inertia[i] / krot));
+  }
+  critical_dt = crit;
+  if (settings.fixed_timestep > 0.0) {
+    dt = settings.fixed_timestep;
+    if (dt > critical_dt) {
+      health.timestep_violations += 1;
+      health.fail(RunStatus::timestep_above_critical, steps, dt / critical_dt);
+    }
+  } else {
+    dt = settings.timestep_safety * critical_dt;
+  }
+}
+
+// ---- contact_forces -------------------------------------------------------
+
+void World::contact_forces() {
+  StageTimer timer(profile, Stage::contact_forces);
+  const Particles& p = particles;
+  Contacts& c = contacts;
+  const double t = settings.thickness;
+  const double ec = material.contact_modulus;
+  const double inv_kappa = 1.0 / material.stiffness_ratio;
+  const double mu = material.friction;
+  const double h = dt;
+  const double limit = settings.overlap_limit;
+  std::atomic<std::uint64_t> over{0};
+  std::atomic<bool> over_any{false};
+  parallel_for_each(c.size(), settings.threads, [&](std::size_t k) {
+    std::uint32_t i = c.a[k], j = c.b[k];
+    double ri = p.radius[i], rj = p.radius[j];
+    double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
+    double d2 = dx * dx + dy * dy;
+    double reach = ri + rj;
+    if (d2 >= reach * reach) {
+      c.touching[k] = 0;
+      c.fn[k] = 0.0;
+      c.fs[k] = 0.0;
+      c.force_x[k] = c.force_y[k] = 0.0;
+      c.moment_a[k] = c.moment_b[k] = 0.0;
+      c.slip_work[k] = 0.0;
+      return;
+    }
+    double d = std::sqrt(d2);
+    double overlap = reach - d;
+    double rmin = std::min(ri, rj);
+    if (overlap > limit * rmin || !(d > 0.0)) {
+      over.fetch_add(1, std::memory_order_relaxed);
+      over_any.store(true, std::memory_order_relaxed);
+      if (!(d > 0.0)) d = 1e-300;
+    }
+    double nx = dx / d, ny = dy / d;
+    double la = ri - 0.5 * overlap, lb = rj - 0.5 * overlap;
+    RelativeMotion rm = relative_motion(p, i, j, nx, ny, la, lb);
+    ContactLaw law{2.0 * rmin * t * ec / reach, 0.0, mu};
+    law.ks = law.kn * inv_kappa;
+    ContactResult r = contact_law(law, overlap, rm.vt, c.fs[k], h);
+    c.touching[k] = 1;
+    c.fn[k] = r.fn;
+    c.fs[k] = r.fs;
+    c.slip_work[k] = r.slip_work;
+    c.force_x[k] = r.fn * nx - r.fs * ny;
+    c.force_y[k] = r.fn * ny + r.fs * nx;
+    c.moment_a[k] = -la * r.fs;
+    c.moment_b[k] = -lb * r.fs;
+  });
+  if (over_any.load()) {
+    health.excessive_overlap += over.load();
+    health.fail(RunStatus::excessive_overlap, steps, limit);
+  }
+  if (settings.track_energy) {
+    energy.friction += deterministic_sum(c.size(), settings.threads,
+                                         [&](std::size_t k) { return c.slip_work[k]; });
+  }
+}
+
+// ---- bond_forces / break_bonds --------------------------------------------
+
+void World::bond_forces() {
+  StageTimer timer(profile, Stage::bond_forces);
+  const Particles& p = particles;
+  Bonds& bd = bonds;
+  const double t = settings.thickness;
+  const double h = dt;
+  parallel_for_each(bd.size(), settings.threads, [&](std::size_t k) {
+    if (!bd.intact[k]) return;
+    std::uint32_t i = bd.a[k], j = bd.b[k];
+    double ri = p.radius[i], rj = p.radius[j];
+    double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
+    double d = std::sqrt(dx * dx + dy * dy);
+    if (!(d > 0.0)) d = 1e-300;
+    double nx = dx / d, ny = dy / d;
+    double gap = d - ri - rj;
+    double la = ri + 0.5 * gap, lb = rj + 0.5 * gap;
+    RelativeMotion rm = relative_motion(p, i, j, nx, ny, la, lb);
+    double r = bd.radius[k];
+    double area = 2.0 * r * t;
+    double inert = (2.0 / 3.0) * t * r * r * r;
+    bd.fn[k] -= bd.kn[k] * area * rm.vn * h;
+    bd.fs[k] -= bd.ks[k] * area * rm.vt * h;
+    bd.m[k] -= bd.kn[k] * inert * (p.omega[j] - p.omega[i]) * h;
+    double fn = bd.fn[k], fs = bd.fs[k];
+    bd.force_x[k] = fn * nx - fs * ny;
+    bd.force_y[k] = fn * ny + fs * nx;
+    bd.moment_a[k] = -bd.m[k] - la * fs;
+    bd.moment_b[k] = bd.m[k] - lb * fs;
+    BondStress s = bond_stress(fn, fs, bd.m[k], r, t);
+    bd.failure_ratio[k] = std::max(s.sigma / bd.tensile_strength[k], s.tau / bd.shear_strength[k]);
+  });
+}
+
+void World::break_bonds() {
+  StageTimer timer(profile, Stage::break_bonds);
+  Bonds& bd = bonds;
+  const Particles& p = particles;
+  const double t = settings.thickness;
+  for (std::size_t k = 0; k < bd.size(); ++k) {
+    if (!bd.intact[k] || !(bd.failure_ratio[k] >= 1.0)) continue;
+    std::uint32_t i = bd.a[k], j = bd.b[k];
+    double r = bd.radius[k];
+    double area = 2.0 * r * t;
+    double inert = (2.0 / 3.0) * t * r * r * r;
+    BondStress s = bond_stress(bd.fn[k], bd.fs[k], bd.m[k], r, t);
+    CrackType type = s.sigma / bd.tensile_strength[k] >= s.tau / bd.shear_strength[k]
+                         ? CrackType::tensile
+                         : CrackType::shear;
+    double strain = 0.5 * bd.fn[k] * bd.fn[k] / (bd.kn[k] * area) +
+                    0.5 * bd.fs[k] * bd.fs[k] / (bd.ks[k] * area) +
+                    0.5 * bd.m[k] * bd.m[k] / (bd.kn[k] * inert);
+    double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
+    double d = std::sqrt(dx * dx + dy * dy);
+    double gap = d - p.radius[i] - p.radius[j];
+    double frac = d > 0.0 ? (p.radius[i] + 0.5 * gap) / d : 0.5;
+    Crack cr{};
+    cr.time = time;
+    cr.x = p.x[i] + frac * dx;
+    cr.y = p.y[i] + frac * dy;
+    cr.angle = std::atan2(dy, dx) + 0.5 * kPi;
+    if (cr.angle > 0.5 * kPi) cr.angle -= kPi;
+    cr.size = 2.0 * r;
+    cr.energy = strain;
+    cr.a = i;
+    cr.b = j;
+    cr.bond = static_cast<std::uint32_t>(k);
+    cr.type = type;
+    cr.in_band = bd.in_band[k];
+    cracks.push_back(cr);
+    energy.released += strain;
+    bd.intact[k] = 0;
+    bd.fn[k] = bd.fs[k] = bd.m[k] = 0.0;
+    bd.force_x[k] = bd.force_y[k] = 0.0;
+    bd.moment_a[k] = bd.moment_b[k] = 0.0;
+    bd.failure_ratio[k] = 0.0;
+  }
+}
+
+// ---- wall_forces ----------------------------------------------------------
+
+void World::wall_forces() {
+  StageTimer timer(profile, Stage::wall_forces);
+  walls.force = {0.0, 0.0, 0.0, 0.0};
+  walls.contacts = {0, 0, 0, 0};
+  const Particles& p = particles;
+  const double kw = walls.stiffness;
+  for (std::size_t e = 0; e < walls.near_particle.size(); ++e) {
+    std::uint32_t i = walls.near_particle[e];
+    walls.particle_fx[i] = 0.0;
+    walls.particle_fy[i] = 0.0;
+  }
+  for (std::size_t e = 0; e < walls.near_particle.size(); ++e) {
+    std::uint32_t i = walls.near_particle[e];
+    std::size_t w = walls.near_wall[e];
+    double r = p.radius[i];
+    double dist = 0.0;
+    switch (w) {
+      case kLeft: dist = p.x[i] - walls.pos[kLeft]; break;
+      case kRight: dist = walls.pos[kRight] - p.x[i]; break;
+      case kBottom: dist = p.y[i] - walls.pos[kBottom]; break;
+      default: dist = walls.pos[kTop] - p.y[i]; break;
+    }
+    double overlap = r - dist;
+    if (overlap <= 0.0) continue;
+    double f = kw * overlap;
+    walls.force[w] += f;
+    walls.contacts[w] += 1;
+    switch (w) {
+      case kLeft: walls.particle_fx[i] += f; break;
+      case kRight: walls.particle_fx[i] -= f; break;
+      case kBottom: walls.particle_fy[i] += f; break;
+      default: walls.particle_fy[i] -= f; break;
+    }
+  }
+}
+
+// ---- gather_forces --------------------------------------------------------
+
+void World::gather_forces() {
+  StageTimer timer(profile, Stage::gather_forces);
+  Particles& p = particles;
+  const Contacts& c = contacts;
+  const Bonds& bd = bonds;
+  const bool has_walls = !walls.particle_fx.empty();
+  parallel_for_each(p.size(), settings.threads, [&](std::size_t i) {
+    double fx = p.ext_fx[i], fy = p.ext_fy[i], m = 0.0;
+    if (has_walls) {
+      fx += walls.particle_fx[i];
+      fy += walls.particle_fy[i];
+    }
+    for (std::uint32_t k = c.first_a[i]; k < c.first_a[i + 1]; ++k) {
+      fx -= c.force_x[k];
+      fy -= c.force_y[k];
+      m += c.moment_a[k];
+    }
+    for (std::uint32_t s = c.first_b[i]; s < c.first_b[i + 1]; ++s) {
+      std::uint32_t k = c.as_b[s];
+      fx += c.force_x[k];
+      fy += c.force_y[k];
+      m += c.moment_b[k];
+    }
+    for (std::uint32_t k = bd.first_a[i]; k < bd.first_a[i + 1]; ++k) {
+      fx -= bd.force_x[k];
+      fy -= bd.force_y[k];
+      m += bd.moment_a[k];
+    }
+    for (std::uint32_t s = bd.first_b[i]; s < bd.first_b[i + 1]; ++s) {
+      std::uint32_t k = bd.as_b[s];
+      fx += bd.force_x[k];
+      fy += bd.force_y[k];
+      m += bd.moment_b[k];
+    }
+    p.fx[i] = fx;
+    p.fy[i] = fy;
+    p.moment[i] = m;
+  });
+}
+
+// ---- integrate ------------------------------------------------------------
+
+void World::integrate() {
+  StageTimer timer(profile, Stage::integrate);
+  Particles& p = particles;
+  const double h = dt;
+  const double a = settings.damping;
+  const double limit2 = 0.25 * skin_ * skin_;
+  const bool track = settings.track_energy;
+  std::atomic<bool> moved{false};
+  std::atomic<bool> bad{false};
+  std::size_t n = p.size();
+  // Per-particle damping power and kinetic energy go through block sums so
+  // that the totals are identical at any thread count.
+  auto advance = [&](std::size_t i, double& damp, double& kin) {
+    double m = p.mass[i], inertia = p.inertia[i];
+    double vx0 = p.vx[i], vy0 = p.vy[i], w0 = p.omega[i];
+    double fx = p.fx[i], fy = p.fy[i], mz = p.moment[i];
+    double dfx = -a * std::fabs(fx) * sign_of(vx0);
+    double dfy = -a * std::fabs(fy) * sign_of(vy0);
+    double dmz = -a * std::fabs(mz) * sign_of(w0);
+    double vx1 = vx0, vy1 = vy0, w1 = w0;
+    if (!p.fixed[i]) {
+      vx1 = vx0 + (fx + dfx) / m * h;
+      vy1 = vy0 + (fy + dfy) / m * h;
+      w1 = w0 + (mz + dmz) / inertia * h;
+    }
+    p.vx[i] = vx1;
+    p.vy[i] = vy1;
+    p.omega[i] = w1;
+    p.x[i] += vx1 * h;
+    p.y[i] += vy1 * h;
+    p.rot[i] += w1 * h;
+    if (!std::isfinite(p.x[i]) || !std::isfinite(p.y[i]) || !std::isfinite(w1)) {
+      bad.store(true, std::memory_order_relaxed);
+    }
+    double ddx = p.x[i] - p.x_ref[i], ddy = p.y[i] - p.y_ref[i];
+    if (ddx * ddx + ddy * ddy > limit2) moved.store(true, std::memory_order_relaxed);
+    if (track && !p.fixed[i]) {
+      damp = -(dfx * (vx0 + vx1) + dfy * (vy0 + vy1) + dmz * (w0 + w1)) * 0.5 * h;
+      kin = 0.5 * (m * (vx0 * vx1 + vy0 * vy1) + inertia * w0 * w1);
+    }
+  };
+  if (track) {
+    std::size_t blocks = (n + kReduceBlock - 1) / kReduceBlock;
+    std::vector<double> damp_sum(blocks, 0.0), kin_sum(blocks, 0.0);
+    parallel_for_each(blocks, settings.threads, [&](std::size_t b) {
+      double ds = 0.0, ks = 0.0;
+      std::size_t end = std::min(n, (b + 1) * kReduceBlock);
+      for (std::size_t i = b * kReduceBlock; i < end; ++i) {
+        double d = 0.0, k = 0.0;
+        advance(i, d, k);
+        ds += d;
+        ks += k;
+      }
+      damp_sum[b] = ds;
+      kin_sum[b] = ks;
+    }, 1);
+    double ds = 0.0, ks = 0.0;
+    for (std::size_t b = 0; b < blocks; ++b) {
+      ds += damp_sum[b];
+      ks += kin_sum[b];
+    }
+    energy.damping += ds;
+    kinetic_now_ = ks;
+  } else {
+    parallel_for_each(n, settings.threads, [&](std::size_t i) {
+      double d = 0.0, k = 0.0;
+      advance(i, d, k);
+    });
+  }
+  if (bad.load()) {
+    health.non_finite += 1;
+    health.fail(RunStatus::non_finite, steps, 0.0);
+  }
+
+  // Walls: servo or prescribed motion, then boundary work.
+  const double t = settings.thickness;
+  for (std::size_t w = 0; w < 4; ++w) {
+    std::size_t ws = w;
+    if (!walls.active[ws]) continue;
+    if (walls.mode[ws] == WallMode::servo) {
+      double len = walls.length(w);
+      double error = walls.stress(w, t) - walls.target[ws];  // > 0: too much stress
+      double k_total = std::max(1, walls.contacts[ws]) * walls.stiffness;
+      double step_in = -walls.servo_gain * error * len * t / k_total;
+      step_in = std::clamp(step_in, -walls.max_step, walls.max_step);
+      walls.set_inward_velocity(w, step_in / h);
+    } else if (walls.mode[ws] == WallMode::fixed) {
+      walls.vel[ws] = 0.0;
+    }
+    if (track) energy.boundary_work += walls.force[ws] * walls.inward_velocity(w) * h;
+    walls.pos[ws] += walls.vel[ws] * h;
+    if (std::fabs(walls.pos[ws] - walls.pos_ref[ws]) > 0.5 * skin_) moved.store(true);
+  }
+  if (moved.load()) needs_rebuild_ = true;
+}
+
+// ---- queries --------------------------------------------------------------
+
+double World::unbalanced_force_ratio() {
+  const Particles& p = particles;
+  double unbalanced = deterministic_sum(p.size(), settings.threads, [&](std::size_t i) {
+    return std::sqrt(p.fx[i] * p.fx[i] + p.fy[i] * p.fy[i]);
+  });
+  const Contacts& c = contacts;
+  double contact = deterministic_sum(c.size(), settings.threads, [&](std::size_t k) {
+    return std::sqrt(c.force_x[k] * c.force_x[k] + c.force_y[k] * c.force_y[k]);
+  });
+  std::size_t touching = 0;
+  for (std::uint8_t v : c.touching) touching += v;
+  if (touching == 0 || contact <= 0.0) return 0.0;
+  return (unbalanced / static_cast<double>(p.size())) / (contact / static_cast<double>(touching));
+}
+
+void World::evaluate_energy() {
+  const Contacts& c = contacts;
+  const double t = settings.thickness;
+  const Particles& p = particles;
+  const double ec = material.contact_modulus;
+  const double kap = material.stiffness_ratio;
+  energy.strain_contacts = deterministic_sum(c.size(), settings.threads, [&](std::size_t k) {
+    if (!c.touching[k]) return 0.0;
+    double ri = p.radius[c.a[k]], rj = p.radius[c.b[k]];
+    double kn = 2.0 * std::min(ri, rj) * t * ec / (ri + rj);
+    return 0.5 * c.fn[k] * c.fn[k] / kn + 0.5 * c.fs[k] * c.fs[k] / (kn / kap);
+  });
+  // Walls are rigid with contact springs: their strain counts as contact strain.
+  double wall_strain = 0.0;
+  for (std::size_t e = 0; e < walls.near_particle.size(); ++e) {
+    std::uint32_t i = walls.near_particle[e];
+    std::size_t w = walls.near_wall[e];
+    double dist = w == kLeft     ? p.x[i] - walls.pos[kLeft]
+                  : w == kRight  ? walls.pos[kRight] - p.x[i]
+                  : w == kBottom ? p.y[i] - walls.pos[kBottom]
+                                 : walls.pos[kTop] - p.y[i];
+    double overlap = p.radius[i] - dist;
+    if (overlap > 0.0) wall_strain += 0.5 * walls.stiffness * overlap * overlap;
+  }
+  energy.strain_contacts += wall_strain;
+  const Bonds& bd = bonds;
+  energy.strain_bonds = deterministic_sum(bd.size(), settings.threads, [&](std::size_t k) {
+    if (!bd.intact[k]) return 0.0;
+    double r = bd.radius[k];
+    double area = 2.0 * r * t;
+    double inert = (2.0 / 3.0) * t * r * r * r;
+    return 0.5 * bd.fn[k] * bd.fn[k] / (bd.kn[k] * area) +
+           0.5 * bd.fs[k] * bd.fs[k] / (bd.ks[k] * area) +
+           0.5 * bd.m[k] * bd.m[k] / (bd.kn[k] * inert);
+  });
+  energy.kinetic = kinetic_now_;
+  if (steps == 0) {
+    energy.kinetic = deterministic_sum(p.size(), settings.threads, [&](std::size_t i) {
+      return 0.5 * (p.mass[i] * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]) +
+                    p.inertia[i] * p.omega[i] * p.omega[i]);
+    });
+  }
+}
+
+void World::reset_energy() {
+  evaluate_energy();
+  Energy e;
+  e.strain_contacts = energy.strain_contacts;
+  e.strain_bonds = energy.strain_bonds;
+  e.kinetic = energy.kinetic;
+  e.initial = e.strain_contacts + e.strain_bonds + e.kinetic;
+  energy = e;
+}
+
+std::vector<int> World::coordination() {
+  if (needs_rebuild_) refresh_neighbors();
+  std::vector<int> n(particles.size(), 0);
+  const Particles& p = particles;
+  for (std::size_t k = 0; k < contacts.size(); ++k) {
+    std::uint32_t i = contacts.a[k], j = contacts.b[k];
+    double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
+    double reach = p.radius[i] + p.radius[j];
+    if (dx * dx + dy * dy < reach * reach) {
+      n[i] += 1;
+      n[j] += 1;
+    }
+  }
+  return n;
+}
+
+std::uint64_t World::state_hash() const {
+  std::uint64_t h = 0xCBF29CE484222325ull;
+  const Particles& p = particles;
+  for (const auto* v : {&p.x, &p.y, &p.vx, &p.vy, &p.rot, &p.omega, &p.fx, &p.fy, &p.moment}) {
+    hash_vector(h, *v);
+  }
+  hash_vector(h, bonds.fn);
+  hash_vector(h, bonds.fs);
+  hash_vector(h, bonds.m);
+  hash_vector(h, bonds.intact);
+  hash_vector(h, contacts.fs);
+  hash_bytes(h, walls.pos.data(), sizeof(double) * 4);
+  hash_bytes(h, &time, sizeof time);
+  std::uint64_t nc = cracks.size();
+  hash_bytes(h, &nc, sizeof nc);
+  for (const Crack& c : cracks) {
+    hash_bytes(h, &c.time, sizeof c.time);
+    hash_bytes(h, &c.bond, sizeof c.bond);
+  }
+  return h;
+}
+
+}  // namespace fracmap::engine

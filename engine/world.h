@@ -1,0 +1,109 @@
+#pragma once
+// World: the mutable state of one simulation (particles, contacts, bonds,
+// walls, cracks, energy, health) and the step that advances it. The step
+// reads as its stages; each is a member function that times itself.
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include <oneapi/tbb/task_arena.h>
+
+#include "engine/bonds.h"
+#include "engine/contacts.h"
+#include "engine/energy.h"
+#include "engine/health.h"
+#include "engine/particles.h"
+#include "engine/profile.h"
+#include "engine/scene.h"
+#include "engine/walls.h"
+
+
+namespace fracmap::engine {
+
+struct WorldSettings {
+  double thickness = 1.0;        // m, out-of-plane t
+  double damping = 0.7;          // -, local damping coefficient a
+  double timestep_safety = 0.8;  // -, dt = safety*critical
+  double fixed_timestep = 0.0;   // s, > 0 forces dt; the run stops if above critical
+  double mass_scaling = 1.0;     // -, factor on m and I (recorded by callers)
+  double skin_ratio = 0.3;       // -, Verlet skin = ratio*r_min
+  double overlap_limit = 0.5;    // -, overlap/min radius that stops the run
+  int threads = 1;               // intra-run threads; results do not depend on it
+  bool track_energy = true;      // accumulate damping/friction/boundary work
+};
+
+class World {
+ public:
+  World(const Material& material, const WorldSettings& settings);
+  ~World();
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  Material material;
+  WorldSettings settings;
+  Particles particles;
+  Contacts contacts;
+  Bonds bonds;
+  Walls walls;
+  std::vector<Crack> cracks;
+  Energy energy;
+  Health health;
+  Profile profile;
+
+  double time = 0.0;            // s, simulated time
+  std::uint64_t steps = 0;      // steps taken
+  double dt = 0.0;              // s, current step
+  double critical_dt = 0.0;     // s, min sqrt(m/k) over particles (no safety factor)
+  std::uint64_t rebuilds = 0;   // neighbour list rebuilds
+
+  // Advances one step; does nothing once health has failed.
+  void step();
+  // Up to n steps; stops early on failure. Returns the steps taken.
+  std::uint64_t run(std::uint64_t n);
+
+  // After radii, masses or positions were changed from outside.
+  void invalidate() { needs_rebuild_ = true; }
+  // Sets masses and inertias from the radii and the material density.
+  void update_masses();
+  // Wall contact stiffness and servo bound from the material and radii.
+  void configure_walls();
+  // Adds an intact bond between a < b with the given strengths (zero force).
+  void add_bond(std::uint32_t a, std::uint32_t b, double tensile_strength, double shear_strength);
+  // Removes particles with keep[i] == 0 together with their bonds and contacts.
+  void remove_particles(const std::vector<std::uint8_t>& keep);
+
+  // Mean |resultant force| over mean |contact force| (0 when nothing touches).
+  double unbalanced_force_ratio();
+  // Evaluates the state terms of the energy (strain, kinetic).
+  void evaluate_energy();
+  // Zeroes the path terms and takes the current stored energy as initial.
+  void reset_energy();
+  // Number of touching contacts of each particle (rebuilds the list if stale).
+  std::vector<int> coordination();
+  // Sets every velocity to zero.
+  void freeze();
+  // Smallest radius in the world, m.
+  double min_radius() const;
+  double max_radius() const;
+  // FNV-1a hash of the full state, for determinism tests.
+  std::uint64_t state_hash() const;
+
+ private:
+  void refresh_neighbors();
+  void update_contacts(std::vector<std::uint32_t>& old_a, std::vector<std::uint32_t>& old_b,
+                       std::vector<double>& old_fs);
+  void contact_forces();
+  void bond_forces();
+  void break_bonds();
+  void wall_forces();
+  void gather_forces();
+  void integrate();
+  void compute_timestep();
+
+  bool needs_rebuild_ = true;
+  double skin_ = 0.0;
+  double kinetic_now_ = 0.0;
+  std::unique_ptr<tbb::task_arena> arena_;
+};
+
+}  // namespace fracmap::engine

@@ -1,0 +1,20 @@
+set(GIT_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/fracmap_git_commit.h)
+add_custom_target(fracmap_git_commit
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${GIT_HEADER}
+          -P ${PROJECT_SOURCE_DIR}/cmake/git_commit.cmake
+  BYPRODUCTS ${GIT_HEADER}
+  COMMENT "" VERBATIM)
+
+add_library(fracmap_study
+  build_info.cpp
+)
+add_library(fracmap::study ALIAS fracmap_study)
+add_dependencies(fracmap_study fracmap_git_commit)
+target_include_directories(fracmap_study PUBLIC ${PROJECT_SOURCE_DIR}
+  PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_compile_definitions(fracmap_study PRIVATE
+  FRACMAP_VERSION="${PROJECT_VERSION}"
+  FRACMAP_MODEL_VERSION="${FRACMAP_MODEL_VERSION}"
+  FRACMAP_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+target_link_libraries(fracmap_study PUBLIC fracmap::engine tomlplusplus::tomlplusplus fmt::fmt TBB::tbb)
+fracmap_set_warnings(fracmap_study)

@@ -1,0 +1,25 @@
+include(GoogleTest)
+
+# One-line test registration: fracmap_test(name source... LIBS lib...)
+function(fracmap_test name)
+  cmake_parse_arguments(T "" "TIMEOUT" "LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  fracmap_set_warnings(${name})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 600)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES TIMEOUT ${T_TIMEOUT} LABELS "${T_LABELS}")
+endfunction()
+
+add_test(NAME engine_purity COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/engine_purity.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME cli_version COMMAND $<TARGET_FILE:fracmap> --version)
+set_tests_properties(cli_version PROPERTIES PASS_REGULAR_EXPRESSION "fracmap [0-9]+\\.[0-9]+\\.[0-9]+.*SQLite")
+add_test(NAME cli_help COMMAND $<TARGET_FILE:fracmap> --help)
+add_test(NAME cli_bad_option COMMAND $<TARGET_FILE:fracmap> --no-such-option)
+set_tests_properties(cli_bad_option PROPERTIES WILL_FAIL ON)
+add_test(NAME cli_exit_codes COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_exit_codes.sh $<TARGET_FILE:fracmap>)
+
+add_subdirectory(engine)

@@ -1,0 +1,1 @@
+fracmap_test(test_contact_law test_contact_law.cpp LIBS fracmap::engine)
