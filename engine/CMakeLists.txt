@@ -1,6 +1,8 @@
 # The simulator core: pure computation (no files, TOML, SQLite or printing).
 add_library(fracmap_engine
   bonds.cpp
+  genesis.cpp
+  labtest.cpp
   neighbors.cpp
   particles.cpp
   world.cpp

@@ -33,8 +33,8 @@ struct SpecimenSpec {
   double radius_min = 2.0e-3;           // m, r_min
   double radius_ratio = 2.0;            // -, r_g = r_max/r_min
   double porosity = 0.16;               // -, target 2D porosity after expansion
-  double consolidation_stress = 0.5e6;  // Pa, isotropic stress installed before bonding
-  double bond_gap = 1.0e-3;             // -, bonds join pairs with gap < bond_gap*r_min
+  double consolidation_stress = 1.0e6;  // Pa, isotropic stress installed before bonding
+  double bond_gap = 0.05;               // -, bonds join pairs with gap < bond_gap*r_min
   std::uint64_t seed = 1;               // genesis seed (counter-based generator)
 };
 

@@ -335,7 +335,7 @@ void World::contact_forces() {
     c.force_y[k] = r.fn * ny + r.fs * nx;
     c.moment_a[k] = -la * r.fs;
     c.moment_b[k] = -lb * r.fs;
-  });
+  }, settings.grain);
   if (over_any.load()) {
     health.excessive_overlap += over.load();
     health.fail(RunStatus::excessive_overlap, steps, limit);
@@ -378,7 +378,7 @@ void World::bond_forces() {
     bd.moment_b[k] = bd.m[k] - lb * fs;
     BondStress s = bond_stress(fn, fs, bd.m[k], r, t);
     bd.failure_ratio[k] = std::max(s.sigma / bd.tensile_strength[k], s.tau / bd.shear_strength[k]);
-  });
+  }, settings.grain);
 }
 
 void World::break_bonds() {
@@ -503,7 +503,7 @@ void World::gather_forces() {
     p.fx[i] = fx;
     p.fy[i] = fy;
     p.moment[i] = m;
-  });
+  }, settings.grain);
 }
 
 // ---- integrate ------------------------------------------------------------
@@ -575,7 +575,7 @@ void World::integrate() {
     parallel_for_each(n, settings.threads, [&](std::size_t i) {
       double d = 0.0, k = 0.0;
       advance(i, d, k);
-    });
+    }, settings.grain);
   }
   if (bad.load()) {
     health.non_finite += 1;
@@ -608,8 +608,11 @@ void World::integrate() {
 
 double World::unbalanced_force_ratio() {
   const Particles& p = particles;
+  // Particles with prescribed motion carry reactions, not imbalance.
+  std::size_t free_count = 0;
+  for (std::uint8_t f : p.fixed) free_count += f ? 0 : 1;
   double unbalanced = deterministic_sum(p.size(), settings.threads, [&](std::size_t i) {
-    return std::sqrt(p.fx[i] * p.fx[i] + p.fy[i] * p.fy[i]);
+    return p.fixed[i] ? 0.0 : std::sqrt(p.fx[i] * p.fx[i] + p.fy[i] * p.fy[i]);
   });
   const Contacts& c = contacts;
   double contact = deterministic_sum(c.size(), settings.threads, [&](std::size_t k) {
@@ -618,7 +621,8 @@ double World::unbalanced_force_ratio() {
   std::size_t touching = 0;
   for (std::uint8_t v : c.touching) touching += v;
   if (touching == 0 || contact <= 0.0) return 0.0;
-  return (unbalanced / static_cast<double>(p.size())) / (contact / static_cast<double>(touching));
+  if (free_count == 0) return 0.0;
+  return (unbalanced / static_cast<double>(free_count)) / (contact / static_cast<double>(touching));
 }
 
 void World::evaluate_energy() {

@@ -23,3 +23,4 @@ set_tests_properties(cli_bad_option PROPERTIES WILL_FAIL ON)
 add_test(NAME cli_exit_codes COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_exit_codes.sh $<TARGET_FILE:fracmap>)
 
 add_subdirectory(engine)
+add_subdirectory(db)

@@ -1,0 +1,414 @@
+#include "engine/genesis.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstring>
+
+#include "engine/random.h"
+
+namespace fracmap::engine {
+
+namespace {
+
+constexpr double kPi = 3.141592653589793;
+// Bumped when genesis changes what it produces for the same inputs.
+constexpr std::uint32_t kGenesisVersion = 1;
+
+// Random streams of genesis (independent by construction).
+enum Stream : std::uint64_t { kRadius = 1, kPlacement = 2, kTensile = 3, kShear = 4 };
+
+double mean_square_radius(double rmin, double rmax) {
+  if (rmax - rmin < 1e-15 * rmax) return rmin * rmin;
+  return (rmax * rmax * rmax - rmin * rmin * rmin) / (3.0 * (rmax - rmin));
+}
+
+// Normal sample (mean, std) truncated below at 10% of the mean by
+// resampling, so no bond is born without strength.
+double strength_sample(const CounterRng& rng, std::uint64_t k, double mean, double std) {
+  for (std::uint64_t j = 0; j < 64; ++j) {
+    double v = mean + std * rng.normal(k * 64 + j);
+    if (v >= 0.1 * mean) return v;
+  }
+  return 0.1 * mean;
+}
+
+// Random sequential addition of disks without overlap on a cell grid.
+void place_without_overlap(World& w, const std::vector<double>& radius, double width,
+                           double height, const CounterRng& rng) {
+  double rmax = 0.0;
+  for (double r : radius) rmax = std::max(rmax, r);
+  double cell = 2.0 * rmax;
+  auto nx = static_cast<std::int64_t>(width / cell) + 1;
+  auto ny = static_cast<std::int64_t>(height / cell) + 1;
+  std::vector<std::vector<std::uint32_t>> grid(static_cast<std::size_t>(nx * ny));
+  Particles& p = w.particles;
+  for (std::size_t i = 0; i < radius.size(); ++i) {
+    double r = radius[i];
+    double px = 0.0, py = 0.0;
+    for (std::uint64_t k = 0; k < 512; ++k) {
+      std::uint64_t c = (static_cast<std::uint64_t>(i) << 10) + 2 * k;
+      px = r + (width - 2.0 * r) * rng.uniform(c);
+      py = r + (height - 2.0 * r) * rng.uniform(c + 1);
+      auto cx = std::min(static_cast<std::int64_t>(px / cell), nx - 1);
+      auto cy = std::min(static_cast<std::int64_t>(py / cell), ny - 1);
+      bool free = true;
+      for (std::int64_t gy = std::max<std::int64_t>(0, cy - 1); free && gy <= std::min(ny - 1, cy + 1); ++gy) {
+        for (std::int64_t gx = std::max<std::int64_t>(0, cx - 1); free && gx <= std::min(nx - 1, cx + 1); ++gx) {
+          for (std::uint32_t j : grid[static_cast<std::size_t>(gy * nx + gx)]) {
+            double dx = p.x[j] - px, dy = p.y[j] - py, reach = p.radius[j] + r;
+            if (dx * dx + dy * dy < reach * reach) {
+              free = false;
+              break;
+            }
+          }
+        }
+      }
+      if (free) break;
+    }
+    std::size_t id = p.add(px, py, r);
+    auto cx = std::min(static_cast<std::int64_t>(px / cell), nx - 1);
+    auto cy = std::min(static_cast<std::int64_t>(py / cell), ny - 1);
+    grid[static_cast<std::size_t>(cy * nx + cx)].push_back(static_cast<std::uint32_t>(id));
+  }
+}
+
+void set_radii(World& w, const std::vector<double>& base, double scale) {
+  for (std::size_t i = 0; i < base.size(); ++i) w.particles.radius[i] = base[i] * scale;
+  w.update_masses();
+}
+
+// Little-endian byte writer/reader for the specimen format.
+struct Writer {
+  std::vector<std::uint8_t> out;
+  void u64(std::uint64_t v) {
+    for (int i = 0; i < 8; ++i) out.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+  }
+  void f64(double v) { u64(std::bit_cast<std::uint64_t>(v)); }
+  void bytes(const char* s, std::size_t n) { out.insert(out.end(), s, s + n); }
+};
+
+struct Reader {
+  const std::vector<std::uint8_t>& in;
+  std::size_t pos = 0;
+  bool ok = true;
+  std::uint64_t u64() {
+    if (pos + 8 > in.size()) {
+      ok = false;
+      return 0;
+    }
+    std::uint64_t v = 0;
+    for (int i = 0; i < 8; ++i) v |= static_cast<std::uint64_t>(in[pos + static_cast<std::size_t>(i)]) << (8 * i);
+    pos += 8;
+    return v;
+  }
+  double f64() { return std::bit_cast<double>(u64()); }
+};
+
+void write_inputs(Writer& w, const Material& m, const SpecimenSpec& s) {
+  for (double v : {m.density, m.contact_modulus, m.stiffness_ratio, m.friction, m.bond_modulus,
+                   m.bond_stiffness_ratio, m.bond_radius_ratio, m.bond_tensile_mean,
+                   m.bond_tensile_std, m.bond_shear_mean, m.bond_shear_std}) {
+    w.f64(v);
+  }
+  for (double v : {s.width, s.height, s.radius_min, s.radius_ratio, s.porosity,
+                   s.consolidation_stress, s.bond_gap}) {
+    w.f64(v);
+  }
+  w.u64(s.seed);
+}
+
+void read_inputs(Reader& r, Material& m, SpecimenSpec& s) {
+  for (double* v : {&m.density, &m.contact_modulus, &m.stiffness_ratio, &m.friction,
+                    &m.bond_modulus, &m.bond_stiffness_ratio, &m.bond_radius_ratio,
+                    &m.bond_tensile_mean, &m.bond_tensile_std, &m.bond_shear_mean,
+                    &m.bond_shear_std}) {
+    *v = r.f64();
+  }
+  for (double* v : {&s.width, &s.height, &s.radius_min, &s.radius_ratio, &s.porosity,
+                    &s.consolidation_stress, &s.bond_gap}) {
+    *v = r.f64();
+  }
+  s.seed = r.u64();
+}
+
+constexpr char kMagic[8] = {'F', 'M', 'S', 'P', 'E', 'C', '0', '1'};
+
+}  // namespace
+
+std::size_t expected_particle_count(const SpecimenSpec& spec) {
+  double rmin = spec.radius_min, rmax = spec.radius_min * spec.radius_ratio;
+  double n = (1.0 - spec.porosity) * spec.width * spec.height /
+             (kPi * mean_square_radius(rmin, rmax));
+  return static_cast<std::size_t>(std::llround(n));
+}
+
+std::uint64_t run_to_equilibrium(World& w, double ratio, double stress_tol,
+                                 std::uint64_t max_steps, std::uint64_t every) {
+  std::uint64_t done = 0;
+  while (done < max_steps && w.health.ok()) {
+    done += w.run(std::min(every, max_steps - done));
+    bool walls_ok = true;
+    for (std::size_t k = 0; k < 4; ++k) {
+      if (!w.walls.active[k] || w.walls.mode[k] != WallMode::servo) continue;
+      double target = w.walls.target[k];
+      double err = std::fabs(w.walls.stress(k, w.settings.thickness) - target);
+      if (err > stress_tol * std::max(target, 1.0)) walls_ok = false;
+    }
+    if (walls_ok && w.unbalanced_force_ratio() < ratio) break;
+  }
+  return done;
+}
+
+Specimen make_specimen(const Material& material, const SpecimenSpec& spec,
+                       const GenesisOptions& options) {
+  Material frictionless = material;
+  frictionless.friction = 0.0;
+  WorldSettings ws;
+  ws.damping = 0.7;
+  ws.threads = options.threads;
+  ws.track_energy = false;
+  ws.overlap_limit = 0.95;
+  World w(frictionless, ws);
+
+  const double rmin = spec.radius_min, rmax = spec.radius_min * spec.radius_ratio;
+  const std::size_t n = expected_particle_count(spec);
+  CounterRng radius_rng(spec.seed, kRadius), place_rng(spec.seed, kPlacement);
+  std::vector<double> base(n);
+  for (std::size_t i = 0; i < n; ++i) base[i] = rmin + (rmax - rmin) * radius_rng.uniform(i);
+
+  // Placement at half radius: area fraction (1-n)/4, far below jamming.
+  const double s0 = 0.5;
+  std::vector<double> small(n);
+  for (std::size_t i = 0; i < n; ++i) small[i] = base[i] * s0;
+  place_without_overlap(w, small, spec.width, spec.height, place_rng);
+  w.walls.pos = {0.0, spec.width, 0.0, spec.height};
+  w.update_masses();
+  w.configure_walls();
+  w.walls.max_step = 0.02 * rmin;
+
+  std::uint64_t used = 0;
+  const std::uint64_t budget = options.max_steps;
+  // Expansion in stages, relaxing after each.
+  const int stages = 8;
+  for (int k = 1; k <= stages; ++k) {
+    double s = s0 + (1.0 - s0) * k / stages;
+    set_radii(w, base, s);
+    used += run_to_equilibrium(w, 1e-2, 1.0, std::min<std::uint64_t>(3000, budget - used), 100);
+  }
+  used += run_to_equilibrium(w, options.equilibrium_ratio, 1.0, (budget - used) / 4, 100);
+
+  // Consolidate to the isotropic stress with all four walls on servo.
+  auto servo_all = [&](double stress) {
+    for (std::size_t k = 0; k < 4; ++k) {
+      w.walls.mode[k] = WallMode::servo;
+      w.walls.target[k] = stress;
+    }
+  };
+  servo_all(spec.consolidation_stress);
+  used += run_to_equilibrium(w, options.equilibrium_ratio, options.stress_tolerance,
+                             (budget - used) / 3, 100);
+
+  // Floater elimination: with the walls held, a floater (fewer than three
+  // contacts) grows towards its third-nearest neighbour, at most 5% a round
+  // and never beyond r_max; the servo then brings the stress back to the
+  // consolidation stress and what still floats is removed.
+  const double skin_ratio = w.settings.skin_ratio;
+  w.settings.skin_ratio = 1.0;  // see the whole cage of each floater
+  w.invalidate();
+  for (std::size_t k = 0; k < 4; ++k) w.walls.mode[k] = WallMode::fixed;
+  for (int round = 0; round < 10; ++round) {
+    std::vector<int> coord = w.coordination();
+    const Particles& p = w.particles;
+    std::vector<std::vector<double>> gaps(n);
+    for (std::size_t k = 0; k < w.contacts.size(); ++k) {
+      std::uint32_t i = w.contacts.a[k], j = w.contacts.b[k];
+      if (coord[i] >= 3 && coord[j] >= 3) continue;
+      double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
+      double gap = std::sqrt(dx * dx + dy * dy) - p.radius[i] - p.radius[j];
+      if (coord[i] < 3) gaps[i].push_back(gap);
+      if (coord[j] < 3) gaps[j].push_back(gap);
+    }
+    bool any = false;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (coord[i] >= 3 || gaps[i].size() < 3) continue;
+      std::sort(gaps[i].begin(), gaps[i].end());
+      double need = w.particles.radius[i] + std::max(0.0, gaps[i][2]) + 1e-4 * rmin;
+      double grown = std::min({need, rmax, 1.05 * w.particles.radius[i]});
+      if (grown > w.particles.radius[i]) {
+        w.particles.radius[i] = grown;
+        any = true;
+      }
+    }
+    if (!any) break;
+    w.update_masses();
+    used += run_to_equilibrium(w, options.equilibrium_ratio, options.stress_tolerance,
+                               std::min<std::uint64_t>(3000, budget - used), 100);
+  }
+  w.settings.skin_ratio = skin_ratio;
+  w.invalidate();
+  servo_all(spec.consolidation_stress);
+  used += run_to_equilibrium(w, options.equilibrium_ratio, options.stress_tolerance,
+                             (budget - used) / 2, 100);
+  std::vector<int> coord = w.coordination();
+  std::vector<std::uint8_t> keep(w.particles.size(), 1);
+  std::uint32_t removed = 0;
+  for (std::size_t i = 0; i < keep.size(); ++i) {
+    if (coord[i] < 3) {
+      keep[i] = 0;
+      ++removed;
+    }
+  }
+  if (removed) w.remove_particles(keep);
+  used += run_to_equilibrium(w, options.equilibrium_ratio, options.stress_tolerance,
+                             std::min<std::uint64_t>(5000, budget - used), 100);
+
+  // Bonds between touching and near-touching pairs, in pair order.
+  coord = w.coordination();
+  Specimen s;
+  s.material = material;
+  s.spec = spec;
+  const Particles& p = w.particles;
+  CounterRng ten_rng(spec.seed, kTensile), shear_rng(spec.seed, kShear);
+  const double gap_limit = spec.bond_gap * rmin;
+  for (std::size_t k = 0; k < w.contacts.size(); ++k) {
+    std::uint32_t i = w.contacts.a[k], j = w.contacts.b[k];
+    double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
+    double gap = std::sqrt(dx * dx + dy * dy) - p.radius[i] - p.radius[j];
+    if (gap >= gap_limit) continue;
+    std::uint64_t id = s.bond_a.size();
+    s.bond_a.push_back(i);
+    s.bond_b.push_back(j);
+    s.bond_tensile.push_back(
+        strength_sample(ten_rng, id, material.bond_tensile_mean, material.bond_tensile_std));
+    s.bond_shear.push_back(
+        strength_sample(shear_rng, id, material.bond_shear_mean, material.bond_shear_std));
+  }
+  s.x = p.x;
+  s.y = p.y;
+  s.radius = p.radius;
+  s.walls = w.walls.pos;
+  double solid = 0.0;
+  for (double r : p.radius) solid += kPi * r * r;
+  double box = (s.walls[kRight] - s.walls[kLeft]) * (s.walls[kTop] - s.walls[kBottom]);
+  s.porosity = 1.0 - solid / box;
+  double sum = 0.0;
+  for (int c : coord) sum += c;
+  s.mean_coordination = p.size() ? sum / static_cast<double>(p.size()) : 0.0;
+  s.genesis_steps = used;
+  s.floaters_removed = removed;
+  return s;
+}
+
+std::unique_ptr<World> make_world(const Specimen& specimen, const WorldSettings& settings) {
+  auto w = std::make_unique<World>(specimen.material, settings);
+  for (std::size_t i = 0; i < specimen.particle_count(); ++i) {
+    w->particles.add(specimen.x[i], specimen.y[i], specimen.radius[i]);
+  }
+  for (std::size_t k = 0; k < specimen.bond_a.size(); ++k) {
+    w->add_bond(specimen.bond_a[k], specimen.bond_b[k], specimen.bond_tensile[k],
+                specimen.bond_shear[k]);
+  }
+  w->walls.pos = specimen.walls;
+  w->update_masses();
+  w->configure_walls();
+  return w;
+}
+
+std::vector<std::uint8_t> to_bytes(const Specimen& s) {
+  Writer w;
+  w.bytes(kMagic, sizeof kMagic);
+  w.u64(kGenesisVersion);
+  write_inputs(w, s.material, s.spec);
+  w.u64(s.x.size());
+  for (std::size_t i = 0; i < s.x.size(); ++i) {
+    w.f64(s.x[i]);
+    w.f64(s.y[i]);
+    w.f64(s.radius[i]);
+  }
+  w.u64(s.bond_a.size());
+  for (std::size_t k = 0; k < s.bond_a.size(); ++k) {
+    w.u64(s.bond_a[k]);
+    w.u64(s.bond_b[k]);
+    w.f64(s.bond_tensile[k]);
+    w.f64(s.bond_shear[k]);
+  }
+  for (double v : s.walls) w.f64(v);
+  w.f64(s.porosity);
+  w.f64(s.mean_coordination);
+  w.u64(s.genesis_steps);
+  w.u64(s.floaters_removed);
+  return std::move(w.out);
+}
+
+bool from_bytes(const std::vector<std::uint8_t>& bytes, Specimen& out, std::string& error) {
+  if (bytes.size() < sizeof kMagic + 8 ||
+      std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) {
+    error = "not a fracmap specimen (bad magic)";
+    return false;
+  }
+  Reader r{bytes, sizeof kMagic};
+  if (r.u64() != kGenesisVersion) {
+    error = "specimen written by another genesis version";
+    return false;
+  }
+  Specimen s;
+  read_inputs(r, s.material, s.spec);
+  std::uint64_t n = r.u64();
+  if (!r.ok || n > bytes.size() / 24) {
+    error = "truncated specimen (particles)";
+    return false;
+  }
+  s.x.resize(n);
+  s.y.resize(n);
+  s.radius.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    s.x[i] = r.f64();
+    s.y[i] = r.f64();
+    s.radius[i] = r.f64();
+  }
+  std::uint64_t m = r.u64();
+  if (!r.ok || m > bytes.size() / 32) {
+    error = "truncated specimen (bonds)";
+    return false;
+  }
+  for (std::size_t k = 0; k < m; ++k) {
+    std::uint64_t a = r.u64(), b = r.u64();
+    if (a >= n || b >= n || a >= b) {
+      error = "corrupt specimen (bond index)";
+      return false;
+    }
+    s.bond_a.push_back(static_cast<std::uint32_t>(a));
+    s.bond_b.push_back(static_cast<std::uint32_t>(b));
+    s.bond_tensile.push_back(r.f64());
+    s.bond_shear.push_back(r.f64());
+  }
+  for (double& v : s.walls) v = r.f64();
+  s.porosity = r.f64();
+  s.mean_coordination = r.f64();
+  s.genesis_steps = r.u64();
+  s.floaters_removed = static_cast<std::uint32_t>(r.u64());
+  if (!r.ok || r.pos != bytes.size()) {
+    error = "truncated or oversized specimen";
+    return false;
+  }
+  out = std::move(s);
+  return true;
+}
+
+std::string specimen_key(const Material& material, const SpecimenSpec& spec) {
+  Writer w;
+  w.u64(kGenesisVersion);
+  write_inputs(w, material, spec);
+  std::uint64_t h = 0xCBF29CE484222325ull;
+  for (std::uint8_t b : w.out) {
+    h ^= b;
+    h *= 0x100000001B3ull;
+  }
+  static const char* hex = "0123456789abcdef";
+  std::string s(16, '0');
+  for (int i = 15; i >= 0; --i, h >>= 4) s[static_cast<std::size_t>(i)] = hex[h & 15];
+  return s;
+}
+
+}  // namespace fracmap::engine

@@ -1,0 +1,191 @@
+#include "engine/labtest.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace fracmap::engine {
+
+namespace {
+
+WorldSettings lab_settings(const LabOptions& o) {
+  WorldSettings s;
+  s.damping = o.damping;
+  s.threads = o.threads;
+  s.track_energy = false;
+  return s;
+}
+
+void make_unbreakable(World& w) {
+  for (std::size_t k = 0; k < w.bonds.size(); ++k) {
+    w.bonds.tensile_strength[k] = std::numeric_limits<double>::infinity();
+    w.bonds.shear_strength[k] = std::numeric_limits<double>::infinity();
+  }
+}
+
+void count_cracks(const World& w, std::size_t& tensile, std::size_t& shear) {
+  tensile = shear = 0;
+  for (const Crack& c : w.cracks) (c.type == CrackType::tensile ? tensile : shear) += 1;
+}
+
+}  // namespace
+
+double fit_slope(const std::vector<double>& x, const std::vector<double>& y) {
+  std::size_t n = std::min(x.size(), y.size());
+  if (n < 2) return 0.0;
+  double mx = 0.0, my = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    mx += x[i];
+    my += y[i];
+  }
+  mx /= static_cast<double>(n);
+  my /= static_cast<double>(n);
+  double sxy = 0.0, sxx = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    sxy += (x[i] - mx) * (y[i] - my);
+    sxx += (x[i] - mx) * (x[i] - mx);
+  }
+  return sxx > 0.0 ? sxy / sxx : 0.0;
+}
+
+UniaxialResult uniaxial_test(const Specimen& specimen, const LabOptions& o) {
+  UniaxialResult r;
+  auto w = make_world(specimen, lab_settings(o));
+  if (o.elastic_strain > 0.0) make_unbreakable(*w);
+  const double t = w->settings.thickness;
+  const double seat_stress = 0.02 * std::max(specimen.spec.consolidation_stress, 1e5);
+  // Release the lateral walls; seat the platens at a small stress.
+  w->walls.active[kLeft] = w->walls.active[kRight] = 0;
+  for (std::size_t k : {std::size_t{kBottom}, std::size_t{kTop}}) {
+    w->walls.mode[k] = WallMode::servo;
+    w->walls.target[k] = seat_stress;
+  }
+  w->invalidate();
+  r.steps += run_to_equilibrium(*w, 1e-3, 0.05, 100000, 100);
+
+  // Lateral extent from the particles on either side.
+  const Particles& p = w->particles;
+  double xmin = std::numeric_limits<double>::infinity(), xmax = -xmin;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    xmin = std::min(xmin, p.x[i] - p.radius[i]);
+    xmax = std::max(xmax, p.x[i] + p.radius[i]);
+  }
+  const double band = 2.0 * w->max_radius();
+  std::vector<std::uint32_t> left, right;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.x[i] - p.radius[i] < xmin + band) left.push_back(static_cast<std::uint32_t>(i));
+    if (p.x[i] + p.radius[i] > xmax - band) right.push_back(static_cast<std::uint32_t>(i));
+  }
+  auto width_now = [&] {
+    double l = 0.0, rr = 0.0;
+    for (std::uint32_t i : left) l += p.x[i];
+    for (std::uint32_t i : right) rr += p.x[i];
+    return rr / static_cast<double>(right.size()) - l / static_cast<double>(left.size());
+  };
+  const double w0 = width_now();
+  const double span0 = xmax - xmin;
+  const double h0 = w->walls.pos[kTop] - w->walls.pos[kBottom];
+  const double stress0 = 0.5 * (w->walls.force[kTop] + w->walls.force[kBottom]) / (span0 * t);
+
+  // Load: both platens move inward at half the strain rate each.
+  const double v = 0.5 * o.strain_rate * h0;
+  for (std::size_t k : {std::size_t{kBottom}, std::size_t{kTop}}) {
+    w->walls.mode[k] = WallMode::velocity;
+    w->walls.set_inward_velocity(k, v);
+  }
+  double peak = 0.0;
+  while (w->health.ok()) {
+    r.steps += w->run(o.record_every);
+    double h = w->walls.pos[kTop] - w->walls.pos[kBottom];
+    double ea = (h0 - h) / h0;
+    double el = (width_now() - w0) / w0;
+    double span = span0 * (1.0 + el);
+    double sa = 0.5 * (w->walls.force[kTop] + w->walls.force[kBottom]) / (span * t) - stress0;
+    r.curve.push_back({ea, el, sa});
+    if (sa > peak) {
+      peak = sa;
+      r.peak_strain = ea;
+    }
+    if (o.elastic_strain > 0.0 && ea >= o.elastic_strain) break;
+    if (ea >= o.max_strain) break;
+    if (peak > 0.0 && sa < o.post_peak_drop * peak && ea > r.peak_strain) break;
+  }
+  r.status = w->health.status;
+  r.ucs = o.elastic_strain > 0.0 ? 0.0 : peak;
+  // Fit window: 10%-50% of peak (elastic test: 20%-100% of the final stress).
+  double lo = o.elastic_strain > 0.0 ? 0.2 * peak : 0.1 * peak;
+  double hi = o.elastic_strain > 0.0 ? peak : 0.5 * peak;
+  std::vector<double> ea, el, sa;
+  for (const CurvePoint& c : r.curve) {
+    if (c.axial_strain > r.peak_strain) break;
+    if (c.axial_stress < lo || c.axial_stress > hi) continue;
+    ea.push_back(c.axial_strain);
+    el.push_back(c.lateral_strain);
+    sa.push_back(c.axial_stress);
+  }
+  r.youngs_modulus = fit_slope(ea, sa);
+  r.poisson_ratio = fit_slope(ea, el);
+  r.particles = w->particles.size();
+  count_cracks(*w, r.cracks_tensile, r.cracks_shear);
+  return r;
+}
+
+TensileResult direct_tension_test(const Specimen& specimen, const LabOptions& o) {
+  TensileResult r;
+  auto w = make_world(specimen, lab_settings(o));
+  const double t = w->settings.thickness;
+  Particles& p = w->particles;
+  double ymin = std::numeric_limits<double>::infinity(), ymax = -ymin;
+  double xmin = ymin, xmax = -ymin;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    ymin = std::min(ymin, p.y[i] - p.radius[i]);
+    ymax = std::max(ymax, p.y[i] + p.radius[i]);
+    xmin = std::min(xmin, p.x[i] - p.radius[i]);
+    xmax = std::max(xmax, p.x[i] + p.radius[i]);
+  }
+  const double band = 2.0 * w->max_radius();
+  std::vector<std::uint32_t> top, bottom;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.y[i] + p.radius[i] > ymax - band) top.push_back(static_cast<std::uint32_t>(i));
+    else if (p.y[i] - p.radius[i] < ymin + band) bottom.push_back(static_cast<std::uint32_t>(i));
+  }
+  for (std::uint32_t i : top) p.fixed[i] = 1;
+  for (std::uint32_t i : bottom) p.fixed[i] = 1;
+  w->walls.active = {0, 0, 0, 0};
+  w->invalidate();
+  // Let the locked-in consolidation stress relax with the grips held.
+  r.steps += run_to_equilibrium(*w, 1e-3, 1.0, 100000, 100);
+  auto grip_force = [&] {
+    double ft = 0.0, fb = 0.0;
+    for (std::uint32_t i : top) ft -= p.fy[i];
+    for (std::uint32_t i : bottom) fb += p.fy[i];
+    return 0.5 * (ft + fb);  // > 0: tension carried by the specimen
+  };
+  const double f0 = grip_force();
+  const double gauge = ymax - ymin;
+  const double v = 0.5 * o.strain_rate * gauge;
+  for (std::uint32_t i : top) p.vy[i] = v;
+  for (std::uint32_t i : bottom) p.vy[i] = -v;
+  double peak = 0.0;
+  double strain = 0.0;
+  while (w->health.ok()) {
+    r.steps += w->run(o.record_every);
+    strain += 2.0 * v * w->dt * static_cast<double>(o.record_every) / gauge;
+    double f = grip_force() - f0;
+    if (f > peak) {
+      peak = f;
+      r.peak_strain = strain;
+    }
+    if (peak > 0.0 && f < o.post_peak_drop * peak && strain > r.peak_strain) break;
+    if (strain > o.max_strain) break;
+  }
+  r.status = w->health.status;
+  r.width = xmax - xmin;
+  r.peak_force = peak;
+  r.tensile_strength = peak / (r.width * t);
+  r.particles = p.size();
+  count_cracks(*w, r.cracks_tensile, r.cracks_shear);
+  return r;
+}
+
+}  // namespace fracmap::engine

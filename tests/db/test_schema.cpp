@@ -1,0 +1,153 @@
+// Schema identity and migrations: a new file gets the whole schema; files
+// stopped at an older version upgrade; newer or foreign files are refused
+// and left byte-for-byte as they were.
+#include <sqlite3.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "db/schema.h"
+#include "tests/db/db_fixtures.h"
+
+namespace fracmap::db {
+namespace {
+
+using test::file_hash;
+using test::TempDir;
+
+std::int64_t objects(Connection& c, const char* type, const char* name) {
+  Statement s(c, "SELECT count(*) FROM sqlite_schema WHERE type = ?1 AND name = ?2");
+  s.bind(1, type).bind(2, name);
+  EXPECT_TRUE(s.step());
+  return s.column_int(0);
+}
+
+TEST(DbSchema, MigratesFromEmpty) {
+  TempDir dir;
+  std::string path = dir.file("new.db");
+  ASSERT_FALSE(std::filesystem::exists(path));
+  Connection db = open_for_write(path);
+  EXPECT_EQ(db.query_int("PRAGMA user_version"), schema_version());
+  EXPECT_GE(schema_version(), 2);
+  EXPECT_EQ(db.query_int("PRAGMA application_id"), kApplicationId);
+  EXPECT_EQ(db.query_text("PRAGMA journal_mode"), "wal");
+  EXPECT_EQ(db.query_int("PRAGMA foreign_keys"), 1);
+  for (const char* t : {"study_texts", "studies", "points", "runs", "outcomes", "cracks", "events",
+                        "timeseries", "snapshots"}) {
+    EXPECT_EQ(objects(db, "table", t), 1) << t;
+  }
+  EXPECT_EQ(objects(db, "view", "interaction_map"), 1);
+  EXPECT_EQ(objects(db, "view", "study_status"), 1);
+  EXPECT_EQ(objects(db, "index", "points_run_id"), 1);
+  EXPECT_EQ(objects(db, "index", "runs_status"), 1);
+  EXPECT_EQ(db.query_text("PRAGMA integrity_check"), "ok");
+  // The view compiles against the tables (an empty result, not an error).
+  EXPECT_EQ(db.query_int("SELECT count(*) FROM interaction_map"), 0);
+}
+
+TEST(DbSchema, UpgradesOneMigrationAtATime) {
+  TempDir dir;
+  std::string path = dir.file("old.db");
+  {
+    Connection v1 = open_for_write(path, {1000, 1});
+    EXPECT_EQ(v1.query_int("PRAGMA user_version"), 1);
+    EXPECT_EQ(objects(v1, "view", "interaction_map"), 0);
+    v1.exec("INSERT INTO runs(run_id, scene_json, created_utc) VALUES ('r1', '{}', 'now')");
+  }
+  Connection latest = open_for_write(path);
+  EXPECT_EQ(latest.query_int("PRAGMA user_version"), schema_version());
+  EXPECT_EQ(objects(latest, "view", "interaction_map"), 1);
+  EXPECT_EQ(latest.query_int("SELECT count(*) FROM runs WHERE run_id = 'r1'"), 1);
+  EXPECT_EQ(latest.query_text("PRAGMA integrity_check"), "ok");
+}
+
+TEST(DbSchema, ReopeningChangesNothing) {
+  TempDir dir;
+  std::string path = dir.file("again.db");
+  { Connection a = open_for_write(path); }
+  std::string before = file_hash(path);
+  { Connection b = open_for_write(path); }
+  EXPECT_EQ(file_hash(path), before);
+  Connection r = open_read_only(path);
+  EXPECT_EQ(r.query_int("PRAGMA user_version"), schema_version());
+}
+
+TEST(DbSchema, RefusesNewerSchema) {
+  TempDir dir;
+  std::string path = dir.file("future.db");
+  {
+    Connection db = open_for_write(path);
+    db.exec(fmt::format("PRAGMA user_version = {}", schema_version() + 1));
+    db.exec("PRAGMA journal_mode = DELETE");  // a single file to hash
+  }
+  std::string before = file_hash(path);
+  try {
+    Connection db = open_for_write(path);
+    FAIL() << "a newer database was opened for writing";
+  } catch (const SchemaError& e) {
+    EXPECT_NE(std::string(e.what()).find("newer"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(open_read_only(path), SchemaError);
+  EXPECT_EQ(file_hash(path), before);
+}
+
+TEST(DbSchema, RefusesForeignApplicationId) {
+  TempDir dir;
+  std::string path = dir.file("foreign.db");
+  {
+    Connection db(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+    db.exec("PRAGMA application_id = 305419896; CREATE TABLE t(a); INSERT INTO t VALUES (1);");
+  }
+  std::string before = file_hash(path);
+  try {
+    Connection db = open_for_write(path);
+    FAIL() << "a foreign database was opened";
+  } catch (const SchemaError& e) {
+    EXPECT_NE(std::string(e.what()).find("not a fracmap database"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(open_read_only(path), SchemaError);
+  EXPECT_EQ(file_hash(path), before);
+}
+
+TEST(DbSchema, RefusesPlainSqliteAndNonSqliteFiles) {
+  TempDir dir;
+  std::string plain = dir.file("plain.db");
+  {
+    Connection db(plain, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+    db.exec("CREATE TABLE t(a)");  // application_id 0 but not empty: not ours
+  }
+  std::string plain_before = file_hash(plain);
+  EXPECT_THROW(open_for_write(plain), SchemaError);
+  EXPECT_EQ(file_hash(plain), plain_before);
+
+  std::string text = dir.file("notes.txt");
+  { std::ofstream(text) << "this is not a database, but it is long enough to have a header\n"; }
+  std::string text_before = file_hash(text);
+  EXPECT_THROW(open_for_write(text), SchemaError);
+  EXPECT_THROW(open_read_only(text), SchemaError);
+  EXPECT_EQ(file_hash(text), text_before);
+}
+
+TEST(DbSchema, ReadOnlyOpenNeverCreates) {
+  TempDir dir;
+  std::string path = dir.file("missing.db");
+  EXPECT_THROW(open_read_only(path), NotFound);
+  EXPECT_FALSE(std::filesystem::exists(path));
+  // An empty file is not a fracmap database either (and stays empty).
+  { std::ofstream touch(path); }
+  EXPECT_THROW(open_read_only(path), SchemaError);
+  EXPECT_EQ(std::filesystem::file_size(path), 0u);
+}
+
+TEST(DbSchema, MigrationsAreOrderedAndNonEmpty) {
+  ASSERT_EQ(static_cast<int>(migrations().size()), schema_version());
+  for (const std::string& m : migrations()) EXPECT_FALSE(m.empty());
+  // The view is built from the JSON path constants.
+  EXPECT_NE(migrations()[1].find("$.sigma_H"), std::string::npos);
+  EXPECT_NE(migrations()[1].find("$.prefractures["), std::string::npos);
+}
+
+}  // namespace
+}  // namespace fracmap::db
