@@ -1,6 +1,12 @@
 add_executable(fracmap
   main.cpp
   cmd_version.cpp
+  cmd_query.cpp
+  cmd_status.cpp
+  cmd_export.cpp
+  cmd_validate.cpp
+  cmd_expand.cpp
+  cmd_labtest.cpp
 )
 target_link_libraries(fracmap PRIVATE fracmap::study fracmap::db fracmap::report fracmap::engine
   CLI11::CLI11 fmt::fmt TBB::tbb)

@@ -26,4 +26,17 @@ struct Outcome {
 // Prints the version block of `fracmap --version`.
 void print_version();
 
+// Database subcommands: query (read-only SQL), status, export --csv.
+void add_query(CLI::App& app, Outcome& outcome);
+void add_status(CLI::App& app, Outcome& outcome);
+void add_export(CLI::App& app, Outcome& outcome);
+
+// Study subcommands: validate FILE, expand FILE (run list with run ids).
+void add_validate(CLI::App& app, Outcome& outcome);
+void add_expand(CLI::App& app, Outcome& outcome);
+
+// Engine subcommands: labtest, calibrate.
+void add_labtest(CLI::App& app, Outcome& outcome);
+void add_calibrate(CLI::App& app, Outcome& outcome);
+
 }  // namespace fracmap::cli

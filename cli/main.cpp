@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "cli/commands.h"
+#include "studies/diagnostics.h"
 
 int main(int argc, char** argv) {
   using namespace fracmap::cli;
@@ -19,12 +20,22 @@ int main(int argc, char** argv) {
 
   Outcome outcome;
   // Subcommands register here, one line each.
+  add_query(app, outcome);
+  add_status(app, outcome);
+  add_export(app, outcome);
+  add_validate(app, outcome);
+  add_expand(app, outcome);
+  add_labtest(app, outcome);
+  add_calibrate(app, outcome);
 
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     int rc = app.exit(e);
     return rc == 0 ? kExitOk : kExitUsage;
+  } catch (const fracmap::study::InputError& e) {
+    for (const auto& d : e.diagnostics()) fmt::print(stderr, "{}\n", d.str());
+    return kExitUsage;
   } catch (const UsageError& e) {
     fmt::print(stderr, "fracmap: error: {}\n", e.what());
     return kExitUsage;

@@ -1,5 +1,13 @@
 add_library(fracmap_db
+  export.cpp
+  json_text.cpp
+  query.cpp
+  reader.cpp
+  records.cpp
+  schema.cpp
+  sqlite.cpp
   sqlite_info.cpp
+  writer.cpp
 )
 add_library(fracmap::db ALIAS fracmap_db)
 target_include_directories(fracmap_db PUBLIC ${PROJECT_SOURCE_DIR})

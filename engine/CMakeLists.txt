@@ -1,8 +1,10 @@
 # The simulator core: pure computation (no files, TOML, SQLite or printing).
 add_library(fracmap_engine
   bonds.cpp
+  calibrate.cpp
   genesis.cpp
   labtest.cpp
+  materials.cpp
   neighbors.cpp
   particles.cpp
   world.cpp

@@ -13,7 +13,7 @@ namespace {
 
 constexpr double kPi = 3.141592653589793;
 // Bumped when genesis changes what it produces for the same inputs.
-constexpr std::uint32_t kGenesisVersion = 1;
+constexpr std::uint32_t kGenesisVersion = 2;
 
 // Random streams of genesis (independent by construction).
 enum Stream : std::uint64_t { kRadius = 1, kPlacement = 2, kTensile = 3, kShear = 4 };
@@ -112,7 +112,7 @@ void write_inputs(Writer& w, const Material& m, const SpecimenSpec& s) {
     w.f64(v);
   }
   for (double v : {s.width, s.height, s.radius_min, s.radius_ratio, s.porosity,
-                   s.consolidation_stress, s.bond_gap}) {
+                   s.consolidation_strain, s.bond_gap}) {
     w.f64(v);
   }
   w.u64(s.seed);
@@ -126,7 +126,7 @@ void read_inputs(Reader& r, Material& m, SpecimenSpec& s) {
     *v = r.f64();
   }
   for (double* v : {&s.width, &s.height, &s.radius_min, &s.radius_ratio, &s.porosity,
-                    &s.consolidation_stress, &s.bond_gap}) {
+                    &s.consolidation_strain, &s.bond_gap}) {
     *v = r.f64();
   }
   s.seed = r.u64();
@@ -162,11 +162,19 @@ std::uint64_t run_to_equilibrium(World& w, double ratio, double stress_tol,
 
 Specimen make_specimen(const Material& material, const SpecimenSpec& spec,
                        const GenesisOptions& options) {
-  Material frictionless = material;
+  // Genesis runs in a reference material (frictionless, fixed stiffness
+  // scale), so the packing is the same for every material. Forces scale with
+  // E_c, so the packing is in equilibrium under strain*E_c for any E_c.
+  Material frictionless;
+  frictionless.density = 2650.0;
+  frictionless.contact_modulus = frictionless.bond_modulus = 1.0e9;
+  frictionless.stiffness_ratio = frictionless.bond_stiffness_ratio = 2.0;
   frictionless.friction = 0.0;
+  const double consolidation_stress = spec.consolidation_strain * frictionless.contact_modulus;
   WorldSettings ws;
   ws.damping = 0.7;
   ws.threads = options.threads;
+  ws.grain = options.grain;
   ws.track_energy = false;
   ws.overlap_limit = 0.95;
   World w(frictionless, ws);
@@ -205,7 +213,7 @@ Specimen make_specimen(const Material& material, const SpecimenSpec& spec,
       w.walls.target[k] = stress;
     }
   };
-  servo_all(spec.consolidation_stress);
+  servo_all(consolidation_stress);
   used += run_to_equilibrium(w, options.equilibrium_ratio, options.stress_tolerance,
                              (budget - used) / 3, 100);
 
@@ -247,7 +255,7 @@ Specimen make_specimen(const Material& material, const SpecimenSpec& spec,
   }
   w.settings.skin_ratio = skin_ratio;
   w.invalidate();
-  servo_all(spec.consolidation_stress);
+  servo_all(consolidation_stress);
   used += run_to_equilibrium(w, options.equilibrium_ratio, options.stress_tolerance,
                              (budget - used) / 2, 100);
   std::vector<int> coord = w.coordination();
@@ -297,6 +305,23 @@ Specimen make_specimen(const Material& material, const SpecimenSpec& spec,
   s.mean_coordination = p.size() ? sum / static_cast<double>(p.size()) : 0.0;
   s.genesis_steps = used;
   s.floaters_removed = removed;
+  return s;
+}
+
+Specimen with_material(const Specimen& specimen, const Material& material) {
+  Specimen s = specimen;
+  const Material& old = specimen.material;
+  auto rescale = [](double v, double old_mean, double old_std, double mean, double std) {
+    double z = old_std > 0.0 ? (v - old_mean) / old_std : 0.0;
+    return std::max(mean + z * std, 0.1 * mean);
+  };
+  for (std::size_t k = 0; k < s.bond_a.size(); ++k) {
+    s.bond_tensile[k] = rescale(s.bond_tensile[k], old.bond_tensile_mean, old.bond_tensile_std,
+                                material.bond_tensile_mean, material.bond_tensile_std);
+    s.bond_shear[k] = rescale(s.bond_shear[k], old.bond_shear_mean, old.bond_shear_std,
+                              material.bond_shear_mean, material.bond_shear_std);
+  }
+  s.material = material;
   return s;
 }
 

@@ -34,6 +34,7 @@ struct Specimen {
 
 struct GenesisOptions {
   int threads = 1;
+  std::size_t grain = 2048;            // items per parallel task
   double equilibrium_ratio = 1e-3;     // -, unbalanced force ratio counted as equilibrium
   double stress_tolerance = 0.02;      // -, relative servo tolerance
   std::uint64_t max_steps = 400000;    // cycles budget for the whole genesis
@@ -45,6 +46,11 @@ std::size_t expected_particle_count(const SpecimenSpec& spec);
 // Builds a consolidated specimen. Deterministic in (material, spec).
 Specimen make_specimen(const Material& material, const SpecimenSpec& spec,
                        const GenesisOptions& options = {});
+
+// The same geometry and bond network with another material: stiffnesses
+// follow the new moduli, each bond keeps its standard score in the new
+// strength distributions. Used by calibration to search on one packing.
+Specimen with_material(const Specimen& specimen, const Material& material);
 
 // A world holding the specimen at rest, walls fixed at the specimen's box.
 std::unique_ptr<World> make_world(const Specimen& specimen, const WorldSettings& settings);

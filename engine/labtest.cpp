@@ -16,6 +16,12 @@ WorldSettings lab_settings(const LabOptions& o) {
   return s;
 }
 
+// Platen strain rate (1/s) for a specimen of length `length`.
+double strain_rate(const World& w, const LabOptions& o, double length) {
+  double c = std::sqrt(w.material.contact_modulus / w.material.density);
+  return o.loading_rate * c / length;
+}
+
 void make_unbreakable(World& w) {
   for (std::size_t k = 0; k < w.bonds.size(); ++k) {
     w.bonds.tensile_strength[k] = std::numeric_limits<double>::infinity();
@@ -53,7 +59,8 @@ UniaxialResult uniaxial_test(const Specimen& specimen, const LabOptions& o) {
   auto w = make_world(specimen, lab_settings(o));
   if (o.elastic_strain > 0.0) make_unbreakable(*w);
   const double t = w->settings.thickness;
-  const double seat_stress = 0.02 * std::max(specimen.spec.consolidation_stress, 1e5);
+  const double seat_stress =
+      0.02 * std::max(specimen.spec.consolidation_strain * specimen.material.contact_modulus, 1e5);
   // Release the lateral walls; seat the platens at a small stress.
   w->walls.active[kLeft] = w->walls.active[kRight] = 0;
   for (std::size_t k : {std::size_t{kBottom}, std::size_t{kTop}}) {
@@ -88,7 +95,7 @@ UniaxialResult uniaxial_test(const Specimen& specimen, const LabOptions& o) {
   const double stress0 = 0.5 * (w->walls.force[kTop] + w->walls.force[kBottom]) / (span0 * t);
 
   // Load: both platens move inward at half the strain rate each.
-  const double v = 0.5 * o.strain_rate * h0;
+  const double v = 0.5 * strain_rate(*w, o, h0) * h0;
   for (std::size_t k : {std::size_t{kBottom}, std::size_t{kTop}}) {
     w->walls.mode[k] = WallMode::velocity;
     w->walls.set_inward_velocity(k, v);
@@ -163,7 +170,7 @@ TensileResult direct_tension_test(const Specimen& specimen, const LabOptions& o)
   };
   const double f0 = grip_force();
   const double gauge = ymax - ymin;
-  const double v = 0.5 * o.strain_rate * gauge;
+  const double v = 0.5 * strain_rate(*w, o, gauge) * gauge;
   for (std::uint32_t i : top) p.vy[i] = v;
   for (std::uint32_t i : bottom) p.vy[i] = -v;
   double peak = 0.0;

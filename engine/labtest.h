@@ -14,7 +14,10 @@ namespace fracmap::engine {
 
 struct LabOptions {
   int threads = 1;
-  double strain_rate = 0.2;       // 1/s, axial strain rate of the platens
+  // -, platen strain rate times the transit time L/c (c = sqrt(E_c/rho)):
+  // quasi-static well below 1e-4 at any specimen size; 0.2 /s on 0.3 m of
+  // the laboratory material.
+  double loading_rate = 3.5e-5;
   double damping = 0.7;           // -, local damping (quasi-static)
   double max_strain = 0.02;       // -, stop beyond this axial strain
   double post_peak_drop = 0.6;    // -, stop once stress falls below this fraction of peak

@@ -25,15 +25,18 @@ struct Material {
   double bond_shear_std = 2.0e6;        // Pa, tau_c standard deviation
 };
 
-// What genesis needs to build a consolidated specimen. A specimen depends
-// only on (material, this struct), so it can be cached by their hash.
+// What genesis needs to build a consolidated specimen. The geometry depends
+// only on this struct (genesis runs in a reference material and the
+// consolidation stress is given relative to E_c, so every material sees the
+// same packing); bond strengths come from the material. A specimen is
+// cached by the hash of (material, spec).
 struct SpecimenSpec {
   double width = 0.3;                   // m, box size along x
   double height = 0.3;                  // m, box size along y
   double radius_min = 2.0e-3;           // m, r_min
   double radius_ratio = 2.0;            // -, r_g = r_max/r_min
   double porosity = 0.16;               // -, target 2D porosity after expansion
-  double consolidation_stress = 1.0e6;  // Pa, isotropic stress installed before bonding
+  double consolidation_strain = 1.2e-4; // -, isotropic stress installed before bonding, over E_c
   double bond_gap = 0.05;               // -, bonds join pairs with gap < bond_gap*r_min
   std::uint64_t seed = 1;               // genesis seed (counter-based generator)
 };

@@ -7,6 +7,12 @@ add_custom_target(fracmap_git_commit
 
 add_library(fracmap_study
   build_info.cpp
+  canonical.cpp
+  input_detail.cpp
+  presets.cpp
+  scene_file.cpp
+  scene_schema.cpp
+  study.cpp
 )
 add_library(fracmap::study ALIAS fracmap_study)
 add_dependencies(fracmap_study fracmap_git_commit)

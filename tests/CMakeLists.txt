@@ -24,3 +24,4 @@ add_test(NAME cli_exit_codes COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_exit_c
 
 add_subdirectory(engine)
 add_subdirectory(db)
+add_subdirectory(studies)

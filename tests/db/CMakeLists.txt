@@ -1,3 +1,6 @@
 fracmap_test(test_db_schema test_schema.cpp LIBS fracmap::db)
 fracmap_test(test_db_writer test_writer.cpp LIBS fracmap::db)
 fracmap_test(test_db_query test_query.cpp LIBS fracmap::db)
+fracmap_test(test_db_cli test_cli.cpp LIBS fracmap::db)
+target_compile_definitions(test_db_cli PRIVATE FRACMAP_EXE="$<TARGET_FILE:fracmap>")
+add_dependencies(test_db_cli fracmap)

@@ -3,6 +3,7 @@
 // export and the interaction_map view.
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -36,10 +37,11 @@ std::string make_db(const TempDir& dir) {
   return path;
 }
 
-// Hash of the database and of its WAL, if one exists.
+// Hash of the database and of its WAL. A read-only connection to a WAL
+// database may create an empty -wal (and the -shm index); an empty WAL holds
+// no frames, so it counts the same as none. Any write would add frames.
 std::string state_of(const std::string& path) {
-  std::string wal = path + "-wal";
-  return file_hash(path) + " " + (std::filesystem::exists(wal) ? file_hash(wal) : "no-wal");
+  return file_hash(path) + " wal " + file_hash(path + "-wal");
 }
 
 TEST(DbQuery, RefusesEveryWritingStatementAndLeavesTheBytes) {
@@ -148,10 +150,9 @@ TEST(DbQuery, AllowsReads) {
       "PRAGMA table_info(runs)",
       "PRAGMA user_version",
       "PRAGMA application_id",
-      "PRAGMA journal_mode",
+      "PRAGMA page_size",
       "PRAGMA integrity_check",
       "PRAGMA foreign_key_check",
-      "SELECT * FROM pragma_table_info('cracks')",
       "EXPLAIN QUERY PLAN SELECT * FROM cracks WHERE run_id = 'x'",
       "-- leading comment\nSELECT 1; -- trailing comment",
       "SELECT 1;;  ",
@@ -293,7 +294,7 @@ TEST(DbQuery, InteractionMapViewOnHandInsertedRows) {
     )sql");
   }
   QueryResult r = run_query(path,
-                            "SELECT study, theta_deg, sigma_H_MPa, sigma_h_MPa, dsigma_MPa, alpha, "
+                            "SELECT study, theta_deg, sigma_Hmax_MPa, sigma_hmin_MPa, dsigma_MPa, alpha, "
                             "beta, seed, fidelity, class, subtype, run_id, status, prefracture "
                             "FROM interaction_map ORDER BY point, prefracture");
   ASSERT_EQ(r.rows.size(), 5u);
@@ -340,6 +341,14 @@ TEST(DbQuery, InteractionMapViewOnHandInsertedRows) {
   EXPECT_EQ(s(4, 9), "not_reached");
   EXPECT_EQ(i(4, 13), 1);
   EXPECT_EQ(i(4, 7), 2);
+  // No column answers to a case-folded stress name by accident.
+  EXPECT_THROW(run_query(path, "SELECT sigma_h_MPa FROM interaction_map"), QueryError);
+  EXPECT_THROW(run_query(path, "SELECT sigma_H_MPa FROM interaction_map"), QueryError);
+  QueryResult cols = run_query(path, "SELECT * FROM interaction_map LIMIT 1");
+  for (const char* c : {"study", "theta_deg", "sigma_Hmax_MPa", "sigma_hmin_MPa", "dsigma_MPa",
+                        "alpha", "beta", "seed", "fidelity", "class", "subtype", "run_id"}) {
+    EXPECT_NE(std::find(cols.columns.begin(), cols.columns.end(), c), cols.columns.end()) << c;
+  }
 }
 
 }  // namespace

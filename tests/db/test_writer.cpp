@@ -123,7 +123,7 @@ TEST(DbWriter, RunIsAllOrNothingOnConstraintViolation) {
   // Same pre-fracture twice: the outcomes primary key fails after the run
   // row was updated; everything of the run must roll back.
   bad.outcomes.push_back(bad.outcomes.front());
-  std::future<void> f = w.write_run(std::move(bad));
+  WriteResult f = w.write_run(std::move(bad));
   EXPECT_THROW(f.get(), Error);
   w.write_run(make_run(run_id_for("aon", 1), 1)).get();
   ASSERT_EQ(w.failures().size(), 1u);

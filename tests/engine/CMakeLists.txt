@@ -1,1 +1,5 @@
 fracmap_test(test_contact_law test_contact_law.cpp LIBS fracmap::engine)
+fracmap_test(test_dynamics test_dynamics.cpp LIBS fracmap::engine)
+fracmap_test(test_genesis test_genesis.cpp LIBS fracmap::engine)
+fracmap_test(test_wave test_wave.cpp LIBS fracmap::engine)
+fracmap_test(test_labtest test_labtest.cpp LIBS fracmap::engine)

@@ -1,0 +1,209 @@
+// `fracmap labtest` and `fracmap calibrate`: virtual lab tests on a fresh
+// specimen of a shipped calibrated material, and the calibration search.
+#include <chrono>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "cli/commands.h"
+#include "engine/calibrate.h"
+#include "engine/materials.h"
+
+namespace fracmap::cli {
+
+namespace {
+
+struct LabArgs {
+  std::string material = "lab";
+  std::string fidelity = "fast";
+  std::string test = "all";
+  double width = 0.0;   // m, 0: the calibration specimen
+  double height = 0.0;  // m
+  std::uint64_t seed = 1;
+  int threads = 1;
+  bool json = false;
+};
+
+const engine::CalibratedMaterial& lookup(const LabArgs& a) {
+  const engine::CalibratedMaterial* c = engine::find_calibrated(a.material, a.fidelity);
+  if (!c) {
+    std::string known;
+    for (const auto& s : engine::calibrated_materials()) {
+      known += fmt::format("{}{}/{}", known.empty() ? "" : ", ", s.material, s.fidelity);
+    }
+    throw UsageError(fmt::format("no calibrated set for material '{}' at fidelity '{}' (known: {})",
+                                 a.material, a.fidelity, known));
+  }
+  return *c;
+}
+
+engine::SpecimenSpec lab_spec(const engine::CalibratedMaterial& c, const LabArgs& a) {
+  engine::SpecimenSpec s;
+  s.width = a.width > 0.0 ? a.width : c.lab_width;
+  s.height = a.height > 0.0 ? a.height : c.lab_height;
+  s.radius_min = c.radius_min;
+  s.radius_ratio = c.radius_ratio;
+  s.seed = a.seed;
+  return s;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void add_common(CLI::App* sub, LabArgs& a) {
+  sub->add_option("--material", a.material, "Material: lab (Zhou 2008 cement-sand) or field")
+      ->capture_default_str();
+  sub->add_option("--fidelity", a.fidelity, "Fidelity level: fast, standard or paper")
+      ->capture_default_str();
+  sub->add_option("--width", a.width, "Specimen width in m (default: the calibration specimen)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--height", a.height, "Specimen height in m")->check(CLI::PositiveNumber);
+  sub->add_option("--seed", a.seed, "Genesis seed")->capture_default_str();
+  sub->add_option("-t,--threads", a.threads, "Threads per run")->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  sub->add_flag("--json", a.json, "Print one JSON object instead of a table");
+}
+
+int run_labtest(const LabArgs& a) {
+  const engine::CalibratedMaterial& c = lookup(a);
+  auto t0 = std::chrono::steady_clock::now();
+  engine::GenesisOptions g;
+  g.threads = a.threads;
+  engine::Specimen s = engine::make_specimen(c.micro, lab_spec(c, a), g);
+  double genesis_s = seconds_since(t0);
+  engine::LabOptions o;
+  o.threads = a.threads;
+  bool ucs = a.test == "all" || a.test == "ucs";
+  bool tension = a.test == "all" || a.test == "tension";
+  engine::UniaxialResult u;
+  engine::UniaxialResult e;
+  engine::TensileResult t;
+  auto t1 = std::chrono::steady_clock::now();
+  if (ucs) {
+    engine::LabOptions elastic = o;
+    elastic.elastic_strain = 4e-4;
+    e = engine::uniaxial_test(s, elastic);
+    u = engine::uniaxial_test(s, o);
+  }
+  if (tension) t = engine::direct_tension_test(s, o);
+  double tests_s = seconds_since(t1);
+  bool ok = u.status == engine::RunStatus::ok && t.status == engine::RunStatus::ok &&
+            e.status == engine::RunStatus::ok;
+  if (a.json) {
+    fmt::print("{{\"material\":\"{}\",\"fidelity\":\"{}\",\"particles\":{},\"bonds\":{},"
+               "\"porosity\":{},\"width_m\":{},\"height_m\":{},\"seed\":{}",
+               a.material, a.fidelity, s.particle_count(), s.bond_a.size(), s.porosity,
+               lab_spec(c, a).width, lab_spec(c, a).height, a.seed);
+    if (ucs) {
+      fmt::print(",\"youngs_modulus_Pa\":{},\"poisson_ratio\":{},\"ucs_Pa\":{},"
+                 "\"ucs_peak_strain\":{},\"ucs_cracks_tensile\":{},\"ucs_cracks_shear\":{}",
+                 e.youngs_modulus, e.poisson_ratio, u.ucs, u.peak_strain, u.cracks_tensile,
+                 u.cracks_shear);
+    }
+    if (tension) {
+      fmt::print(",\"tensile_strength_Pa\":{},\"tension_cracks_tensile\":{},"
+                 "\"tension_cracks_shear\":{}",
+                 t.tensile_strength, t.cracks_tensile, t.cracks_shear);
+    }
+    fmt::print(",\"targets\":{{\"youngs_modulus_Pa\":{},\"poisson_ratio\":{},"
+               "\"tensile_strength_Pa\":{}}},\"genesis_s\":{:.3f},\"tests_s\":{:.3f},"
+               "\"status\":\"{}\"}}\n",
+               c.target_E, c.target_nu, c.target_T, genesis_s, tests_s,
+               ok ? "ok" : "failed");
+  } else {
+    fmt::print("material {} at fidelity {}: {} particles, {} bonds, porosity {:.3f}\n",
+               a.material, a.fidelity, s.particle_count(), s.bond_a.size(), s.porosity);
+    fmt::print("{:<22} {:>12} {:>12}\n", "property", "measured", "target");
+    if (ucs) {
+      fmt::print("{:<22} {:>12.3f} {:>12.3f}\n", "E (GPa)", e.youngs_modulus / 1e9, c.target_E / 1e9);
+      fmt::print("{:<22} {:>12.3f} {:>12.3f}\n", "nu", e.poisson_ratio, c.target_nu);
+      fmt::print("{:<22} {:>12.2f} {:>12}\n", "UCS (MPa)", u.ucs / 1e6, "-");
+      fmt::print("{:<22} {:>12} {:>12}\n", "UCS cracks (t/s)",
+                 fmt::format("{}/{}", u.cracks_tensile, u.cracks_shear), "-");
+    }
+    if (tension) {
+      fmt::print("{:<22} {:>12.3f} {:>12.3f}\n", "tensile (MPa)", t.tensile_strength / 1e6,
+                 c.target_T / 1e6);
+    }
+    fmt::print("genesis {:.1f} s, tests {:.1f} s, status {}\n", genesis_s, tests_s,
+               ok ? "ok" : "failed");
+  }
+  return ok ? kExitOk : kExitRuntime;
+}
+
+struct CalArgs : LabArgs {
+  double target_e = 0.0, target_nu = -1.0, target_t = 0.0;
+  int iterations = 8;
+};
+
+int run_calibrate(const CalArgs& a) {
+  const engine::CalibratedMaterial& c = lookup(a);
+  engine::CalibrationTargets targets{a.target_e > 0 ? a.target_e * 1e9 : c.target_E,
+                                     a.target_nu >= 0 ? a.target_nu : c.target_nu,
+                                     a.target_t > 0 ? a.target_t * 1e6 : c.target_T};
+  engine::CalibrationOptions o;
+  o.specimen = lab_spec(c, a);
+  o.lab.threads = a.threads;
+  o.max_iterations = a.iterations;
+  auto t0 = std::chrono::steady_clock::now();
+  auto progress = [&](const engine::CalibrationStep& s) {
+    if (a.json) return;
+    fmt::print("E_c {:.5g} Pa  kappa {:.4f}  sigma_c {:.5g} Pa  ->  E {:.4g} GPa  nu {:.4f}  T {:.4g} MPa\n",
+               s.material.contact_modulus, s.material.stiffness_ratio,
+               s.material.bond_tensile_mean, s.youngs_modulus / 1e9, s.poisson_ratio,
+               s.tensile_strength / 1e6);
+    std::fflush(stdout);
+  };
+  engine::CalibrationResult r = engine::calibrate(c.micro, targets, o, progress);
+  const engine::Material& m = r.material;
+  if (a.json) {
+    fmt::print("{{\"converged\":{},\"iterations\":{},\"contact_modulus_Pa\":{},"
+               "\"bond_modulus_Pa\":{},\"stiffness_ratio\":{},\"bond_stiffness_ratio\":{},"
+               "\"bond_tensile_mean_Pa\":{},\"bond_tensile_std_Pa\":{},\"bond_shear_mean_Pa\":{},"
+               "\"bond_shear_std_Pa\":{},\"youngs_modulus_Pa\":{},\"poisson_ratio\":{},"
+               "\"tensile_strength_Pa\":{},\"ucs_Pa\":{},\"wall_s\":{:.2f}}}\n",
+               r.converged, r.history.size(), m.contact_modulus, m.bond_modulus,
+               m.stiffness_ratio, m.bond_stiffness_ratio, m.bond_tensile_mean,
+               m.bond_tensile_std, m.bond_shear_mean, m.bond_shear_std, r.youngs_modulus,
+               r.poisson_ratio, r.tensile_strength, r.ucs, seconds_since(t0));
+  } else {
+    fmt::print("{} after {} iterations ({:.0f} s)\n", r.converged ? "converged" : "NOT converged",
+               r.history.size(), seconds_since(t0));
+    fmt::print("found: E_c = E_b = {:.17g} Pa, kappa = kappa_b = {:.17g}\n", m.contact_modulus,
+               m.stiffness_ratio);
+    fmt::print("       sigma_c = tau_c = {:.17g} Pa (sd {:.17g} Pa)\n", m.bond_tensile_mean,
+               m.bond_tensile_std);
+    fmt::print("achieved: E {:.4g} GPa, nu {:.4f}, T {:.4g} MPa, UCS {:.4g} MPa\n",
+               r.youngs_modulus / 1e9, r.poisson_ratio, r.tensile_strength / 1e6, r.ucs / 1e6);
+  }
+  return r.converged ? kExitOk : kExitRuntime;
+}
+
+}  // namespace
+
+void add_labtest(CLI::App& app, Outcome& outcome) {
+  static LabArgs a;
+  CLI::App* sub = app.add_subcommand(
+      "labtest", "Virtual lab tests (uniaxial compression, direct tension) on a fresh specimen");
+  add_common(sub, a);
+  sub->add_option("--test", a.test, "Which test: ucs, tension or all")
+      ->check(CLI::IsMember({"ucs", "tension", "all"}))
+      ->capture_default_str();
+  sub->callback([&outcome] { outcome.exit_code = run_labtest(a); });
+}
+
+void add_calibrate(CLI::App& app, Outcome& outcome) {
+  static CalArgs a;
+  CLI::App* sub = app.add_subcommand(
+      "calibrate", "Search micro-parameters so virtual lab tests meet macro targets");
+  add_common(sub, a);
+  sub->add_option("--E", a.target_e, "Target Young's modulus in GPa (default: the set's)");
+  sub->add_option("--nu", a.target_nu, "Target Poisson ratio");
+  sub->add_option("--T", a.target_t, "Target tensile strength in MPa");
+  sub->add_option("--iterations", a.iterations, "Most iterations")->check(CLI::Range(1, 50))
+      ->capture_default_str();
+  sub->callback([&outcome] { outcome.exit_code = run_calibrate(a); });
+}
+
+}  // namespace fracmap::cli

@@ -1,0 +1,93 @@
+#include "db/reader.h"
+
+#include <sqlite3.h>
+
+#include <fmt/format.h>
+
+#include "db/json_text.h"
+#include "db/schema.h"
+
+namespace fracmap::db {
+
+namespace {
+
+std::size_t status_index(const std::string& s) {
+  std::optional<RunStatus> r = parse_run_status(s);
+  if (!r) throw Error(fmt::format("unknown run status '{}' in database", s));
+  return static_cast<std::size_t>(*r);
+}
+
+// A read transaction, so several statements see the same snapshot.
+class ReadTransaction {
+ public:
+  explicit ReadTransaction(Connection& db) : db_(db) { db_.exec("BEGIN"); }
+  ~ReadTransaction() { sqlite3_exec(db_.handle(), "COMMIT", nullptr, nullptr, nullptr); }
+  ReadTransaction(const ReadTransaction&) = delete;
+  ReadTransaction& operator=(const ReadTransaction&) = delete;
+
+ private:
+  Connection& db_;
+};
+
+}  // namespace
+
+Reader::Reader(const std::string& path) : db_(open_read_only(path)) {}
+
+StatusReport Reader::status() {
+  StatusReport report;
+  ReadTransaction tx(db_);
+  Statement totals(db_, "SELECT status, count(*) FROM runs GROUP BY status");
+  while (totals.step()) {
+    report.runs[status_index(totals.column_text(0))] = totals.column_int(1);
+  }
+  Statement studies(db_,
+                    "SELECT s.name, (SELECT count(*) FROM points p WHERE p.study = s.name) "
+                    "FROM studies s ORDER BY s.name");
+  while (studies.step()) {
+    report.studies.push_back({studies.column_text(0), {}, studies.column_int(1)});
+  }
+  Statement per(db_,
+                "SELECT p.study, r.status, count(DISTINCT r.run_id) FROM points p "
+                "JOIN runs r ON r.run_id = p.run_id GROUP BY p.study, r.status");
+  while (per.step()) {
+    std::string name = per.column_text(0);
+    for (StudyProgress& s : report.studies) {
+      if (s.study == name) s.counts[status_index(per.column_text(1))] = per.column_int(2);
+    }
+  }
+  return report;
+}
+
+std::vector<std::string> Reader::runs_with_status(RunStatus s) {
+  Statement q(db_, "SELECT run_id FROM runs WHERE status = ?1 ORDER BY run_id");
+  q.bind(1, to_string(s));
+  std::vector<std::string> out;
+  while (q.step()) out.push_back(q.column_text(0));
+  return out;
+}
+
+std::vector<std::string> Reader::done_among(const std::vector<std::string>& run_ids) {
+  // The ids travel as one JSON array: a single statement, no temp table.
+  std::string array = "[";
+  for (std::size_t i = 0; i < run_ids.size(); ++i) {
+    if (i) array += ",";
+    array += json_quote(run_ids[i]);
+  }
+  array += "]";
+  Statement q(db_,
+              "SELECT j.value FROM json_each(?1) j JOIN runs r ON r.run_id = j.value "
+              "WHERE r.status = 'done' ORDER BY j.key");
+  q.bind(1, array);
+  std::vector<std::string> out;
+  while (q.step()) out.push_back(q.column_text(0));
+  return out;
+}
+
+std::optional<RunStatus> Reader::run_status(const std::string& run_id) {
+  Statement q(db_, "SELECT status FROM runs WHERE run_id = ?1");
+  q.bind(1, run_id);
+  if (!q.step()) return std::nullopt;
+  return parse_run_status(q.column_text(0));
+}
+
+}  // namespace fracmap::db

@@ -1,0 +1,123 @@
+#pragma once
+// What the orchestrator hands the database writer: plain values, SI units.
+// Energies, moments and magnitudes are per metre of out-of-plane thickness.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "engine/bonds.h"
+
+namespace fracmap::db {
+
+enum class RunStatus : std::uint8_t { pending, running, done, failed, interrupted };
+enum class OutcomeClass : std::uint8_t { cross, dilate, arrest, not_reached };
+enum class EventType : std::uint8_t { shear, explosive, implosive };
+
+// The spellings stored in the database.
+std::string_view to_string(RunStatus s);
+std::string_view to_string(OutcomeClass c);
+std::string_view to_string(EventType t);
+std::optional<RunStatus> parse_run_status(std::string_view s);
+
+// One point of an expanded study: its axis values and the run it needs.
+struct PointRecord {
+  std::int64_t index = 0;       // position in the run list
+  std::string axes_json;        // axis values as the study wrote them, e.g. {"theta_deg":30}
+  std::string run_id;
+  std::string scene_json;       // resolved scene, canonical JSON (see scene_json.h)
+};
+
+struct StudyRecord {
+  std::string name;
+  std::string text;             // the study file, verbatim
+  std::vector<PointRecord> points;
+};
+
+struct Provenance {
+  std::string model_version;
+  std::string git_commit;
+  std::string compiler;
+  std::vector<std::pair<std::string, std::string>> libraries;  // name, version
+  std::string host;
+  int threads = 1;              // intra-run threads
+  std::int64_t peak_memory_bytes = 0;
+};
+
+struct Timings {
+  double wall_s = 0.0;
+  double simulated_time_s = 0.0;
+  std::int64_t steps = 0;
+  std::int64_t particles = 0;
+};
+
+// Classification of one pre-fracture and every metric behind it.
+struct OutcomeRecord {
+  int prefracture = 0;
+  OutcomeClass cls = OutcomeClass::not_reached;
+  std::string subtype;          // empty: none
+  std::int64_t induced_cracks_beyond = 0;  // induced cracks on the far side, past the threshold
+  double reach_beyond_m = 0.0;  // furthest induced crack beyond the pre-fracture
+  std::int64_t strands = 0;     // distinct crossing strands
+  std::optional<double> offset_m;  // re-initiation offset along the pre-fracture
+  double pressurised_fraction = 0.0;  // of the pre-fracture length with P > sigma_n
+  double fluid_volume_m3 = 0.0; // fluid inside the band
+  std::int64_t band_tensile_cracks = 0;
+  std::int64_t band_shear_cracks = 0;
+  double slip_m = 0.0;          // shear slip along the pre-fracture
+  std::optional<double> reach_time_s;         // hydraulic fracture reaches it
+  std::optional<double> breakdown_pressure_Pa;
+  double max_pressure_Pa = 0.0;
+  double injected_volume_m3 = 0.0;
+  std::optional<double> mass_balance_error;    // -, relative
+  std::optional<double> energy_balance_error;  // -, relative
+  std::int64_t cracks_tensile = 0;  // whole specimen
+  std::int64_t cracks_shear = 0;
+  std::string metrics_json;     // anything else, a JSON object; empty: none
+};
+
+struct EventRecord {
+  double time_s = 0.0;
+  double x_m = 0.0, y_m = 0.0;  // centroid
+  double duration_s = 0.0;
+  std::int64_t n_cracks = 0, n_tensile = 0, n_shear = 0;
+  double m11 = 0.0, m12 = 0.0, m22 = 0.0;  // N*m per m, at the largest M0
+  double m0_Nm_per_m = 0.0;
+  double mw = 0.0;
+  EventType type = EventType::shear;
+};
+
+struct TimeSample {
+  double t_s = 0.0;
+  double injection_pressure_Pa = 0.0;
+  double injected_volume_m3 = 0.0;
+  std::int64_t cracks_tensile = 0, cracks_shear = 0, events = 0;
+  // Energies (J per m); absent when the scene does not track them.
+  std::optional<double> boundary_work_J, fluid_work_J, strain_J, kinetic_J, damping_J,
+      friction_J, released_J;
+};
+
+struct SnapshotRecord {
+  double time_s = 0.0;
+  std::string kind;             // e.g. "state"
+  bool binary = false;          // false: payload is JSON text
+  std::string payload;          // JSON text, or raw bytes when binary
+};
+
+// Everything a finished run writes, in one transaction.
+struct RunRecord {
+  std::string run_id;           // must be registered (register_study) first
+  RunStatus status = RunStatus::done;  // done or failed
+  std::string reason;           // for failed: the cause and step
+  Timings timings;
+  Provenance provenance;
+  std::vector<OutcomeRecord> outcomes;
+  std::vector<engine::Crack> cracks;
+  std::vector<EventRecord> events;
+  std::vector<TimeSample> timeseries;
+  std::vector<SnapshotRecord> snapshots;
+};
+
+}  // namespace fracmap::db

@@ -1,0 +1,314 @@
+#include "db/schema.h"
+
+#include <sqlite3.h>
+
+#include <filesystem>
+
+#include <fmt/format.h>
+
+#include "db/scene_json.h"
+
+namespace fracmap::db {
+
+namespace {
+
+// Version 1: the tables. STRICT so a wrong type is an error, not a silent
+// conversion; NaN binds as NULL, so NOT NULL also keeps non-finite values out.
+// Units: SI; energies and moments are per metre of out-of-plane thickness.
+constexpr const char* kMigration1 = R"sql(
+CREATE TABLE study_texts (
+  text_id INTEGER PRIMARY KEY,
+  text TEXT NOT NULL UNIQUE               -- a study file, verbatim
+) STRICT;
+
+CREATE TABLE studies (
+  name TEXT PRIMARY KEY,
+  text_id INTEGER NOT NULL REFERENCES study_texts(text_id),  -- current text
+  created_utc TEXT NOT NULL,
+  updated_utc TEXT NOT NULL
+) STRICT;
+
+CREATE TABLE runs (
+  run_id TEXT PRIMARY KEY,                -- hash of the resolved scene + model version
+  scene_json TEXT NOT NULL CHECK (json_valid(scene_json)),  -- resolved scene, SI
+  status TEXT NOT NULL DEFAULT 'pending'
+    CHECK (status IN ('pending', 'running', 'done', 'failed', 'interrupted')),
+  reason TEXT,                            -- why failed / interrupted
+  attempts INTEGER NOT NULL DEFAULT 0,    -- times marked running
+  study TEXT,                             -- study it last ran under
+  study_text_id INTEGER REFERENCES study_texts(text_id),  -- that study's text then
+  wall_s REAL,
+  simulated_time_s REAL,
+  steps INTEGER,
+  particles INTEGER,
+  model_version TEXT,
+  git_commit TEXT,
+  compiler TEXT,
+  libraries_json TEXT CHECK (libraries_json IS NULL OR json_valid(libraries_json)),
+  host TEXT,
+  threads INTEGER,
+  peak_memory_bytes INTEGER,
+  created_utc TEXT NOT NULL,
+  started_utc TEXT,
+  finished_utc TEXT
+) STRICT;
+CREATE INDEX runs_status ON runs(status);
+
+CREATE TABLE points (
+  study TEXT NOT NULL REFERENCES studies(name) ON DELETE CASCADE,
+  idx INTEGER NOT NULL,                   -- position in the expanded run list
+  axes_json TEXT NOT NULL CHECK (json_valid(axes_json)),  -- axis values, study units
+  run_id TEXT NOT NULL REFERENCES runs(run_id),
+  PRIMARY KEY (study, idx)
+) STRICT;
+CREATE INDEX points_run_id ON points(run_id);
+
+CREATE TABLE outcomes (
+  run_id TEXT NOT NULL REFERENCES runs(run_id) ON DELETE CASCADE,
+  prefracture INTEGER NOT NULL,           -- index into the scene's prefractures
+  class TEXT NOT NULL CHECK (class IN ('cross', 'dilate', 'arrest', 'not_reached')),
+  subtype TEXT,                           -- cross: single / multiple / offset
+  induced_cracks_beyond INTEGER NOT NULL,
+  reach_beyond_m REAL NOT NULL,
+  strands INTEGER NOT NULL,
+  offset_m REAL,
+  pressurised_fraction REAL NOT NULL,
+  fluid_volume_m3 REAL NOT NULL,
+  band_tensile_cracks INTEGER NOT NULL,
+  band_shear_cracks INTEGER NOT NULL,
+  slip_m REAL NOT NULL,
+  reach_time_s REAL,                      -- NULL: never reached
+  breakdown_pressure_Pa REAL,             -- NULL: no breakdown
+  max_pressure_Pa REAL NOT NULL,
+  injected_volume_m3 REAL NOT NULL,
+  mass_balance_error REAL,
+  energy_balance_error REAL,
+  cracks_tensile INTEGER NOT NULL,
+  cracks_shear INTEGER NOT NULL,
+  metrics_json TEXT CHECK (metrics_json IS NULL OR json_valid(metrics_json)),
+  PRIMARY KEY (run_id, prefracture)
+) STRICT;
+
+CREATE TABLE cracks (
+  run_id TEXT NOT NULL REFERENCES runs(run_id) ON DELETE CASCADE,
+  seq INTEGER NOT NULL,
+  time_s REAL NOT NULL,
+  x_m REAL NOT NULL,
+  y_m REAL NOT NULL,
+  angle_rad REAL NOT NULL,
+  size_m REAL NOT NULL,
+  energy_J REAL NOT NULL,
+  type TEXT NOT NULL CHECK (type IN ('tensile', 'shear')),
+  in_band INTEGER NOT NULL CHECK (in_band IN (0, 1)),
+  a INTEGER NOT NULL,
+  b INTEGER NOT NULL,
+  bond INTEGER NOT NULL,
+  PRIMARY KEY (run_id, seq)
+) STRICT, WITHOUT ROWID;
+
+CREATE TABLE events (
+  run_id TEXT NOT NULL REFERENCES runs(run_id) ON DELETE CASCADE,
+  seq INTEGER NOT NULL,
+  time_s REAL NOT NULL,
+  x_m REAL NOT NULL,
+  y_m REAL NOT NULL,
+  duration_s REAL NOT NULL,
+  n_cracks INTEGER NOT NULL,
+  n_tensile INTEGER NOT NULL,
+  n_shear INTEGER NOT NULL,
+  m11 REAL NOT NULL,                      -- N*m per m, moment tensor at max M0
+  m12 REAL NOT NULL,
+  m22 REAL NOT NULL,
+  m0_Nm_per_m REAL NOT NULL,
+  mw REAL NOT NULL,
+  type TEXT NOT NULL CHECK (type IN ('shear', 'explosive', 'implosive')),
+  PRIMARY KEY (run_id, seq)
+) STRICT, WITHOUT ROWID;
+
+CREATE TABLE timeseries (
+  run_id TEXT NOT NULL REFERENCES runs(run_id) ON DELETE CASCADE,
+  seq INTEGER NOT NULL,
+  t_s REAL NOT NULL,
+  injection_pressure_Pa REAL NOT NULL,
+  injected_volume_m3 REAL NOT NULL,
+  cracks_tensile INTEGER NOT NULL,
+  cracks_shear INTEGER NOT NULL,
+  events INTEGER NOT NULL,
+  boundary_work_J REAL,                   -- energies NULL when not tracked
+  fluid_work_J REAL,
+  strain_J REAL,
+  kinetic_J REAL,
+  damping_J REAL,
+  friction_J REAL,
+  released_J REAL,
+  PRIMARY KEY (run_id, seq)
+) STRICT, WITHOUT ROWID;
+
+CREATE TABLE snapshots (
+  run_id TEXT NOT NULL REFERENCES runs(run_id) ON DELETE CASCADE,
+  seq INTEGER NOT NULL,
+  time_s REAL NOT NULL,
+  kind TEXT NOT NULL,                     -- what the payload shows, e.g. 'state'
+  encoding TEXT NOT NULL CHECK (encoding IN ('json', 'binary')),
+  payload ANY NOT NULL CHECK (
+    (encoding = 'json' AND typeof(payload) = 'text' AND json_valid(payload)) OR
+    (encoding = 'binary' AND typeof(payload) = 'blob')),
+  PRIMARY KEY (run_id, seq)
+) STRICT;
+)sql";
+
+// Version 2: views that match the report. Built from the scene JSON paths
+// in scene_json.h, so the C++ and the SQL agree on one spelling.
+// SQLite column names are case-insensitive: sigma_H_MPa and sigma_h_MPa
+// would be one name (the second silently renamed "sigma_h_MPa:1", and a
+// query for sigma_h_MPa would get sigma_H). Hence sigma_Hmax_MPa and
+// sigma_hmin_MPa; neither matches a lookup of the other.
+std::string migration2() {
+  using namespace scene_json;
+  // Scene value of the pre-fracture an outcome is about (0 for a run with
+  // no outcome yet, so pending and failed cells still have coordinates).
+  auto pf = [](const char* key) {
+    return fmt::format(
+        "json_extract(r.scene_json, '{}[' || COALESCE(o.prefracture, 0) || '].{}')",
+        kPrefractures, key);
+  };
+  auto sc = [](const char* path) { return fmt::format("json_extract(r.scene_json, '{}')", path); };
+  // Rounded so that 30 deg and 13 MPa read back as 30 and 13, not 29.999...;
+  // cast because canonical JSON may write 2.0 as 2.
+  return fmt::format(R"sql(
+CREATE VIEW interaction_map AS
+SELECT
+  p.study AS study,
+  p.idx AS point,
+  round({theta} * 57.29577951308232, 9) AS theta_deg,
+  round({sH} / 1e6, 9) AS sigma_Hmax_MPa,
+  round({sh} / 1e6, 9) AS sigma_hmin_MPa,
+  round(({sH} - {sh}) / 1e6, 9) AS dsigma_MPa,
+  CAST({alpha} AS REAL) AS alpha,
+  CAST({beta} AS REAL) AS beta,
+  CAST({seed} AS INTEGER) AS seed,
+  {fidelity} AS fidelity,
+  COALESCE(o.prefracture, 0) AS prefracture,
+  o.class AS class,
+  o.subtype AS subtype,
+  r.status AS status,
+  r.run_id AS run_id
+FROM points p
+JOIN runs r ON r.run_id = p.run_id
+LEFT JOIN outcomes o ON o.run_id = r.run_id;
+
+CREATE VIEW study_status AS
+SELECT p.study AS study, r.status AS status, count(DISTINCT r.run_id) AS runs
+FROM points p JOIN runs r ON r.run_id = p.run_id
+GROUP BY p.study, r.status;
+)sql",
+                     fmt::arg("theta", pf(kTheta)), fmt::arg("alpha", pf(kAlpha)),
+                     fmt::arg("beta", pf(kBeta)), fmt::arg("sH", sc(kSigmaH)),
+                     fmt::arg("sh", sc(kSigmaLowerH)), fmt::arg("seed", sc(kSeed)),
+                     fmt::arg("fidelity", sc(kFidelity)));
+}
+
+struct Identity {
+  std::int64_t application_id;
+  std::int64_t user_version;
+  std::int64_t objects;  // entries in sqlite_schema
+};
+
+Identity read_identity(Connection& db) {
+  return {db.query_int("PRAGMA application_id"), db.query_int("PRAGMA user_version"),
+          db.query_int("SELECT count(*) FROM sqlite_schema")};
+}
+
+bool is_fresh(const Identity& id) {
+  return id.application_id == 0 && id.user_version == 0 && id.objects == 0;
+}
+
+// Refuses files that are not ours or are newer than this binary.
+void check_identity(const std::string& path, const Identity& id, bool allow_fresh) {
+  if (is_fresh(id)) {
+    if (allow_fresh) return;
+    throw SchemaError(fmt::format("'{}' is an empty database, not yet initialised by fracmap", path));
+  }
+  if (id.application_id != kApplicationId) {
+    throw SchemaError(fmt::format(
+        "'{}' is not a fracmap database (application_id {:#010x}, expected {:#010x})", path,
+        static_cast<std::uint32_t>(id.application_id),
+        static_cast<std::uint32_t>(kApplicationId)));
+  }
+  if (id.user_version > schema_version()) {
+    throw SchemaError(fmt::format(
+        "'{}' has schema version {}, newer than this fracmap knows ({}); use a newer fracmap",
+        path, id.user_version, schema_version()));
+  }
+  if (id.user_version < 1) {
+    throw SchemaError(fmt::format("'{}' has no fracmap schema (user_version {})", path,
+                                  id.user_version));
+  }
+}
+
+void migrate(Connection& db, int target) {
+  for (;;) {
+    // Identity is re-read inside the write lock: another process may have
+    // migrated the file since we looked.
+    db.exec("BEGIN IMMEDIATE");
+    try {
+      Identity id = read_identity(db);
+      if (!is_fresh(id)) check_identity(db.path(), id, false);
+      if (id.user_version >= target) {
+        db.exec("COMMIT");
+        return;
+      }
+      if (is_fresh(id)) db.exec(fmt::format("PRAGMA application_id = {}", kApplicationId));
+      auto v = static_cast<std::size_t>(id.user_version);
+      db.exec(migrations()[v]);
+      db.exec(fmt::format("PRAGMA user_version = {}", v + 1));
+      db.exec("COMMIT");
+    } catch (...) {
+      sqlite3_exec(db.handle(), "ROLLBACK", nullptr, nullptr, nullptr);
+      throw;
+    }
+  }
+}
+
+}  // namespace
+
+const std::vector<std::string>& migrations() {
+  static const std::vector<std::string> list = {kMigration1, migration2()};
+  return list;
+}
+
+int schema_version() { return static_cast<int>(migrations().size()); }
+
+Connection open_for_write(const std::string& path, const WriteOptions& options) {
+  int target = options.target_version < 0 ? schema_version() : options.target_version;
+  if (target > schema_version()) {
+    throw Error(fmt::format("schema version {} is unknown to this binary", target));
+  }
+  Connection db(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+  sqlite3_busy_timeout(db.handle(), options.busy_timeout_ms);
+  // Check before touching anything, so a foreign file is left as it was.
+  check_identity(path, read_identity(db), true);
+  std::string mode = db.query_text("PRAGMA journal_mode = WAL");
+  if (mode != "wal") {
+    throw Error(fmt::format("'{}': cannot switch to WAL mode (journal_mode is {})", path, mode));
+  }
+  // NORMAL is safe against corruption in WAL; only the last commits can be
+  // lost on power failure (not on a process kill), and the runner redoes them.
+  db.exec("PRAGMA synchronous = NORMAL");
+  db.exec("PRAGMA foreign_keys = ON");
+  migrate(db, target);
+  return db;
+}
+
+Connection open_read_only(const std::string& path, int busy_timeout_ms) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw NotFound(fmt::format("database '{}' not found", path));
+  }
+  Connection db(path, SQLITE_OPEN_READONLY);
+  sqlite3_busy_timeout(db.handle(), busy_timeout_ms);
+  check_identity(path, read_identity(db), false);
+  return db;
+}
+
+}  // namespace fracmap::db

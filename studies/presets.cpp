@@ -1,0 +1,147 @@
+#include "studies/presets.h"
+
+#include <algorithm>
+#include <array>
+#include <numbers>
+
+#include "studies/scene_schema.h"
+
+namespace fracmap::study {
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kMilliDarcy = 9.869233e-16;  // m^2
+
+// Laboratory block test on cement-sand, 300 mm x 300 mm (PHYSICS.md 5).
+engine::Scene zhou2008_lab() {
+  engine::Scene s;
+  s.name = "zhou2008-lab";
+  // Material micro-parameters: the engine::Material defaults for now; the
+  // calibrated set (targets E 8.3 GPa, nu 0.23, UCS 28.5 MPa, T 6.4 MPa)
+  // lands with the engine calibration issue.
+  s.specimen.width = 0.3;
+  s.specimen.height = 0.3;
+  s.specimen.radius_ratio = 2.0;
+  s.specimen.porosity = 0.16;
+  // Paper resolution: 27,379 disks (mean radius ~0.92 mm); fidelities
+  // other than "paper" replace it.
+  s.specimen.radius_min = 0.614e-3;
+  s.thickness = 1.0;
+  s.sigma_H = 10.0e6;
+  s.sigma_h = 5.0e6;
+  // ~5 mm: a lab borehole a few grains across at paper resolution.
+  s.borehole_radius = 5.0e-3;
+  engine::PreFracture pf;
+  pf.theta = 60 * kDeg;  // the matrix moves it (30, 60, 90 deg)
+  pf.distance = 40.0e-3;
+  pf.half_length = 40.0e-3;
+  pf.thickness = 5.0e-3;
+  pf.strength_ratio = 0.5;
+  pf.aperture_ratio = 2.0;
+  s.prefractures = {pf};
+  s.inject = true;
+  s.fluid.viscosity = 0.135;
+  s.fluid.bulk_modulus = 10.0e9;
+  s.fluid.permeability = 0.021 * kMilliDarcy;
+  s.injection.mode = engine::InjectionMode::rate;
+  s.injection.rate = 1.0e-6;
+  s.injection.duration = 3.0;
+  s.outputs.snapshot_times = {1.0, 2.0, 3.0};
+  return s;
+}
+
+// Field slice of a tight-gas sand at ~3974 m, 500 m x 500 m (PHYSICS.md 5).
+engine::Scene bonner_field() {
+  engine::Scene s;
+  s.name = "bonner-field";
+  // Material: engine::Material defaults until the calibrated set (E 44.4
+  // GPa, nu 0.227, T 4.6 MPa) lands with the engine calibration issue.
+  s.specimen.width = 500.0;
+  s.specimen.height = 500.0;
+  s.specimen.radius_ratio = 1.66;
+  s.specimen.porosity = 0.16;
+  // Paper resolution: 13,880 disks (mean radius ~2.2 m).
+  s.specimen.radius_min = 1.633;
+  s.thickness = 1.0;
+  s.sigma_H = 9.6e6;
+  s.sigma_h = 6.3e6;
+  // 6 m: the wellbore is far below the grain size, so the model borehole is
+  // a few grains across (an assumption of the model, not the field value).
+  s.borehole_radius = 6.0;
+  engine::PreFracture fault;
+  fault.theta = 60 * kDeg;
+  fault.distance = 50.0;
+  fault.half_length = 43.0;
+  fault.thickness = 5.7;
+  fault.strength_ratio = 0.5;
+  fault.aperture_ratio = 4.0;
+  s.prefractures = {fault};
+  s.inject = true;
+  s.fluid.viscosity = 1.0e-3;
+  s.fluid.bulk_modulus = 2.0e9;
+  s.fluid.permeability = 0.043 * kMilliDarcy;
+  s.injection.mode = engine::InjectionMode::rate;
+  s.injection.rate = 1.0e-3;
+  s.injection.duration = 3.0 * 3600.0;
+  s.outputs.snapshot_times = {3600.0, 7200.0, 10800.0};
+  return s;
+}
+
+constexpr std::array<Preset, 2> kPresets{{
+    {"zhou2008-lab", "laboratory block test, 300 mm cement-sand, one pre-fracture (Zhou 2008)",
+     &zhou2008_lab},
+    {"bonner-field", "tight-gas sand slice at ~3974 m, 500 m, one fault", &bonner_field},
+}};
+
+// Mass scaling and damping are the DESIGN.md levers; what each costs in
+// accuracy is to be measured (docs/decisions) before results are quoted.
+constexpr std::array<Fidelity, 3> kFidelities{{
+    {"fast", "~3,000 disks, mass scaling 100: minutes per lab run", 3000, 100, 0.1, 60},
+    {"standard", "~10,000 disks, mass scaling 10", 10000, 10, 0.05, 300},
+    {"paper", "the preset's published resolution, no mass scaling", 0, 1, 0.05, 600},
+}};
+
+constexpr std::array<std::string_view, 4> kFidelityKeys{
+    "specimen.radius_min", "numerics.mass_scaling", "numerics.damping_injection",
+    "outputs.timeseries_interval"};
+
+}  // namespace
+
+std::span<const Preset> presets() { return kPresets; }
+
+const Preset* find_preset(std::string_view name) {
+  for (const auto& p : kPresets) {
+    if (p.name == name) return &p;
+  }
+  return nullptr;
+}
+
+std::span<const Fidelity> fidelities() { return kFidelities; }
+
+const Fidelity* find_fidelity(std::string_view name) {
+  for (const auto& f : kFidelities) {
+    if (f.name == name) return &f;
+  }
+  return nullptr;
+}
+
+std::span<const std::string_view> fidelity_keys() { return kFidelityKeys; }
+
+void apply_fidelity(const Fidelity& f, engine::Scene& s, std::span<const std::string_view> given) {
+  auto free = [&](std::string_view key) {
+    return std::find(given.begin(), given.end(), key) == given.end();
+  };
+  // Resolution last-computed from the final box, porosity and r_g, so a
+  // study that changes the box keeps the fidelity's particle count.
+  if (f.particles > 0 && free("specimen.radius_min")) {
+    s.specimen.radius_min = radius_min_for_count(s.specimen, f.particles);
+  }
+  if (free("numerics.mass_scaling")) s.numerics.mass_scaling = f.mass_scaling;
+  if (free("numerics.damping_injection")) s.numerics.damping_injection = f.damping_injection;
+  if (free("outputs.timeseries_interval")) {
+    s.outputs.timeseries_interval = s.injection.duration / f.samples;
+  }
+}
+
+}  // namespace fracmap::study

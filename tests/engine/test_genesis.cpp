@@ -1,0 +1,91 @@
+// Specimen genesis: determinism, serialisation, packing figures.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "engine/genesis.h"
+
+namespace fe = fracmap::engine;
+
+namespace {
+
+fe::SpecimenSpec small_spec(std::uint64_t seed) {
+  fe::SpecimenSpec s;
+  s.width = 0.03;
+  s.height = 0.03;
+  s.radius_min = 0.5e-3;
+  s.seed = seed;
+  return s;
+}
+
+const fe::Specimen& reference() {
+  static const fe::Specimen s = fe::make_specimen(fe::Material{}, small_spec(3));
+  return s;
+}
+
+}  // namespace
+
+TEST(Genesis, SameInputsGiveSameBytes) {
+  fe::Specimen again = fe::make_specimen(fe::Material{}, small_spec(3));
+  EXPECT_EQ(fe::to_bytes(reference()), fe::to_bytes(again));
+  EXPECT_EQ(fe::specimen_key(fe::Material{}, small_spec(3)),
+            fe::specimen_key(fe::Material{}, small_spec(3)));
+}
+
+TEST(Genesis, OtherSeedGivesOtherSpecimenAndKey) {
+  fe::Specimen other = fe::make_specimen(fe::Material{}, small_spec(4));
+  EXPECT_NE(fe::to_bytes(reference()), fe::to_bytes(other));
+  EXPECT_NE(fe::specimen_key(fe::Material{}, small_spec(3)),
+            fe::specimen_key(fe::Material{}, small_spec(4)));
+}
+
+TEST(Genesis, PackingIsDenseBondedAndInsideTheBox) {
+  const fe::Specimen& s = reference();
+  std::size_t expected = fe::expected_particle_count(small_spec(3));
+  EXPECT_GT(s.particle_count(), expected * 85 / 100);
+  EXPECT_LE(s.particle_count(), expected);
+  EXPECT_GT(s.porosity, 0.12);
+  EXPECT_LT(s.porosity, 0.24);
+  // Particle-particle contacts only: in a box 30 grains wide the wall
+  // contacts of the outer layer are missing from this mean.
+  EXPECT_GT(s.mean_coordination, 2.7);
+  EXPECT_GT(s.bond_a.size(), s.particle_count() * 3 / 2);  // at least 3 bonds per particle on average
+  for (std::size_t i = 0; i < s.particle_count(); ++i) {
+    EXPECT_GT(s.x[i], s.walls[fe::kLeft]);
+    EXPECT_LT(s.x[i], s.walls[fe::kRight]);
+    EXPECT_GE(s.radius[i], 0.5e-3);
+    EXPECT_LE(s.radius[i], 1.0e-3 + 1e-12);
+  }
+  for (std::size_t k = 0; k < s.bond_a.size(); ++k) {
+    EXPECT_LT(s.bond_a[k], s.bond_b[k]);
+    if (k) {
+      EXPECT_TRUE(s.bond_a[k - 1] < s.bond_a[k] ||
+                  (s.bond_a[k - 1] == s.bond_a[k] && s.bond_b[k - 1] < s.bond_b[k]));
+    }
+    EXPECT_GE(s.bond_tensile[k], 0.1 * fe::Material{}.bond_tensile_mean);
+  }
+}
+
+TEST(Genesis, BytesRoundTripAndCorruptionIsRejected) {
+  std::vector<std::uint8_t> bytes = fe::to_bytes(reference());
+  fe::Specimen back;
+  std::string error;
+  ASSERT_TRUE(fe::from_bytes(bytes, back, error)) << error;
+  EXPECT_EQ(fe::to_bytes(back), bytes);
+  std::vector<std::uint8_t> cut(bytes.begin(), bytes.begin() + static_cast<long>(bytes.size() / 2));
+  EXPECT_FALSE(fe::from_bytes(cut, back, error));
+  EXPECT_FALSE(error.empty());
+  std::vector<std::uint8_t> bad = bytes;
+  bad[0] = 'X';
+  EXPECT_FALSE(fe::from_bytes(bad, back, error));
+}
+
+TEST(Genesis, WorldFromSpecimenStartsInEquilibrium) {
+  fe::WorldSettings ws;
+  auto w = fe::make_world(reference(), ws);
+  w->run(200);
+  EXPECT_TRUE(w->health.ok());
+  EXPECT_LT(w->unbalanced_force_ratio(), 0.05);
+  EXPECT_TRUE(w->cracks.empty());
+  EXPECT_EQ(w->bonds.intact_count(), reference().bond_a.size());
+}
