@@ -308,6 +308,20 @@ Specimen make_specimen(const Material& material, const SpecimenSpec& spec,
   return s;
 }
 
+std::size_t cut_borehole(World& w, double cx, double cy, double radius) {
+  std::vector<std::uint8_t> keep(w.particles.size(), 1);
+  std::size_t removed = 0;
+  for (std::size_t i = 0; i < keep.size(); ++i) {
+    double dx = w.particles.x[i] - cx, dy = w.particles.y[i] - cy;
+    if (dx * dx + dy * dy < radius * radius) {
+      keep[i] = 0;
+      ++removed;
+    }
+  }
+  if (removed) w.remove_particles(keep);
+  return removed;
+}
+
 Specimen with_material(const Specimen& specimen, const Material& material) {
   Specimen s = specimen;
   const Material& old = specimen.material;

@@ -55,6 +55,11 @@ Specimen with_material(const Specimen& specimen, const Material& material);
 // A world holding the specimen at rest, walls fixed at the specimen's box.
 std::unique_ptr<World> make_world(const Specimen& specimen, const WorldSettings& settings);
 
+// Borehole cut-out: removes the particles whose centres lie within `radius`
+// of (cx, cy), with their bonds; the caller re-equilibrates. Returns the
+// number removed.
+std::size_t cut_borehole(World& w, double cx, double cy, double radius);
+
 // Cycles until the unbalanced force ratio is below `ratio` and every servo
 // wall is within `stress_tol` of its target (checked every `every` steps),
 // or `max_steps` pass. Returns the steps taken.

@@ -669,6 +669,15 @@ void World::evaluate_energy() {
   }
 }
 
+double World::check_energy_balance(double warn, double fail) {
+  evaluate_energy();
+  double e = energy.relative_error();
+  health.max_energy_error = std::max(health.max_energy_error, e);
+  if (e > warn) health.energy_warnings += 1;
+  if (e > fail) health.fail(RunStatus::energy_drift, steps, e);
+  return e;
+}
+
 void World::reset_energy() {
   evaluate_energy();
   Energy e;

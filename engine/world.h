@@ -77,6 +77,9 @@ class World {
   double unbalanced_force_ratio();
   // Evaluates the state terms of the energy (strain, kinetic).
   void evaluate_energy();
+  // Evaluates the energy balance; counts a warning above `warn` and stops
+  // the run (energy_drift) above `fail`. Returns the relative error.
+  double check_energy_balance(double warn, double fail);
   // Zeroes the path terms and takes the current stored energy as initial.
   void reset_energy();
   // Number of touching contacts of each particle (rebuilds the list if stale).

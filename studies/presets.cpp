@@ -4,6 +4,7 @@
 #include <array>
 #include <numbers>
 
+#include "engine/materials.h"
 #include "studies/scene_schema.h"
 
 namespace fracmap::study {
@@ -17,9 +18,10 @@ constexpr double kMilliDarcy = 9.869233e-16;  // m^2
 engine::Scene zhou2008_lab() {
   engine::Scene s;
   s.name = "zhou2008-lab";
-  // Material micro-parameters: the engine::Material defaults for now; the
-  // calibrated set (targets E 8.3 GPa, nu 0.23, UCS 28.5 MPa, T 6.4 MPa)
-  // lands with the engine calibration issue.
+  // Calibrated micro-parameters (targets E 8.3 GPa, nu 0.23, T 6.4 MPa;
+  // engine/materials.cpp). Calibrated at the fast resolution; sets for the
+  // other fidelities replace it as they land.
+  s.material = engine::find_calibrated("lab", "fast")->micro;
   s.specimen.width = 0.3;
   s.specimen.height = 0.3;
   s.specimen.radius_ratio = 2.0;
@@ -55,8 +57,8 @@ engine::Scene zhou2008_lab() {
 engine::Scene bonner_field() {
   engine::Scene s;
   s.name = "bonner-field";
-  // Material: engine::Material defaults until the calibrated set (E 44.4
-  // GPa, nu 0.227, T 4.6 MPa) lands with the engine calibration issue.
+  // Calibrated micro-parameters (targets E 44.4 GPa, nu 0.227, T 4.6 MPa).
+  s.material = engine::find_calibrated("field", "fast")->micro;
   s.specimen.width = 500.0;
   s.specimen.height = 500.0;
   s.specimen.radius_ratio = 1.66;
@@ -94,11 +96,12 @@ constexpr std::array<Preset, 2> kPresets{{
     {"bonner-field", "tight-gas sand slice at ~3974 m, 500 m, one fault", &bonner_field},
 }};
 
-// Mass scaling and damping are the DESIGN.md levers; what each costs in
-// accuracy is to be measured (docs/decisions) before results are quoted.
+// Mass scaling is one of the DESIGN.md levers; it stays off (1) until its
+// cost in accuracy is measured (issue 8), so fidelities differ in
+// resolution, injection damping and output cadence only.
 constexpr std::array<Fidelity, 3> kFidelities{{
-    {"fast", "~3,000 disks, mass scaling 100: minutes per lab run", 3000, 100, 0.1, 60},
-    {"standard", "~10,000 disks, mass scaling 10", 10000, 10, 0.05, 300},
+    {"fast", "~3,000 disks", 3000, 1, 0.1, 60},
+    {"standard", "~10,000 disks", 10000, 1, 0.05, 300},
     {"paper", "the preset's published resolution, no mass scaling", 0, 1, 0.05, 600},
 }};
 

@@ -61,6 +61,9 @@ TEST(Energy, TwoBondedDisksWithoutDampingConserveEnergy) {
   EXPECT_GT(w.energy.strain_bonds, 0.0);
   EXPECT_LT(worst, 1e-6) << "largest relative energy deviation";
   EXPECT_LT(w.energy.relative_error(), 1e-6);
+  EXPECT_LT(w.check_energy_balance(1e-6, 1e-3), 1e-6);
+  EXPECT_EQ(w.health.energy_warnings, 0u);
+  EXPECT_TRUE(w.health.ok());
 }
 
 TEST(Health, RunForcedAboveCriticalStepStopsWithStatus) {

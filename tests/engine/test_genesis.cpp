@@ -89,3 +89,25 @@ TEST(Genesis, WorldFromSpecimenStartsInEquilibrium) {
   EXPECT_TRUE(w->cracks.empty());
   EXPECT_EQ(w->bonds.intact_count(), reference().bond_a.size());
 }
+
+TEST(Genesis, BoreholeCutOutRemovesTheCoreAndReequilibrates) {
+  fe::WorldSettings ws;
+  auto w = fe::make_world(reference(), ws);
+  const double cx = 0.015, cy = 0.015, r = 3e-3;
+  std::size_t before = w->particles.size(), bonds_before = w->bonds.size();
+  std::size_t removed = fe::cut_borehole(*w, cx, cy, r);
+  EXPECT_GT(removed, 3u);
+  EXPECT_EQ(w->particles.size(), before - removed);
+  EXPECT_LT(w->bonds.size(), bonds_before);
+  for (std::size_t i = 0; i < w->particles.size(); ++i) {
+    double dx = w->particles.x[i] - cx, dy = w->particles.y[i] - cy;
+    EXPECT_GE(dx * dx + dy * dy, r * r);
+  }
+  for (std::size_t k = 0; k < w->bonds.size(); ++k) {
+    EXPECT_LT(w->bonds.a[k], w->particles.size());
+    EXPECT_LT(w->bonds.b[k], w->particles.size());
+  }
+  fe::run_to_equilibrium(*w, 1e-3, 1.0, 20000, 100);
+  EXPECT_TRUE(w->health.ok());
+  EXPECT_LT(w->unbalanced_force_ratio(), 1e-2);
+}

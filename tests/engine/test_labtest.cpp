@@ -44,3 +44,6 @@ void check_set(std::string_view material, std::string_view fidelity) {
 }  // namespace
 
 TEST(LabTest, LabMaterialFastReachesTargets) { check_set("lab", "fast"); }
+
+TEST(LabTest, FieldMaterialFastReachesTargets) { check_set("field", "fast"); }
+TEST(LabTest, LabMaterialPaperReachesTargets) { check_set("lab", "paper"); }
