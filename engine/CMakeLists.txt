@@ -7,6 +7,7 @@ add_library(fracmap_engine
   materials.cpp
   neighbors.cpp
   particles.cpp
+  simulation.cpp
   world.cpp
 )
 add_library(fracmap::engine ALIAS fracmap_engine)

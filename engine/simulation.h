@@ -1,0 +1,83 @@
+#pragma once
+// One simulation of a scene: specimen -> world, borehole cut-out,
+// pre-fracture bands, servo confinement to (sigma_H, sigma_h), then the
+// injection phase when the scene injects. Pure computation: the caller
+// supplies the specimen (cached by studies/) and receives every result.
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "engine/bonds.h"
+#include "engine/genesis.h"
+#include "engine/health.h"
+#include "engine/profile.h"
+#include "engine/scene.h"
+
+namespace fracmap::engine {
+
+struct SimulationControl {
+  // Polled every `poll_every` steps; returning true stops the run cleanly
+  // with status `interrupted`.
+  std::function<bool()> should_stop;
+  // Called with the fraction done (0..1) at the same cadence.
+  std::function<void(double)> progress;
+  std::uint64_t poll_every = 500;
+};
+
+// One row of the time series (SI units; energies in J per metre of thickness).
+struct TimeSample {
+  double time = 0.0;               // s since injection start (or since loading)
+  double injection_pressure = 0.0; // Pa, borehole pressure
+  double injected_volume = 0.0;    // m^3 per metre of thickness
+  std::uint32_t cracks_tensile = 0, cracks_shear = 0;
+  std::uint32_t events = 0;
+  double kinetic = 0.0, strain = 0.0, damping = 0.0, friction = 0.0;
+  double boundary_work = 0.0, fluid_work = 0.0, released = 0.0;
+};
+
+// Particle state at one time, for figures and VTK export.
+struct Snapshot {
+  double time = 0.0;                      // s
+  std::vector<double> x, y, radius;       // m
+  std::vector<double> vx, vy;             // m/s
+  std::vector<double> pressure;           // Pa, fluid pressure next to each particle (0 without fluid)
+  std::vector<std::uint8_t> in_band;      // 1 if the particle belongs to a pre-fracture band
+  std::size_t cracks = 0;                 // cracks recorded up to this time
+};
+
+struct SimulationResult {
+  RunStatus status = RunStatus::ok;
+  std::string reason;                     // one line when status != ok
+  std::uint64_t failed_step = 0;
+  std::size_t particles = 0;
+  std::size_t bonds = 0;
+  std::uint64_t steps = 0;                // all steps, confinement included
+  double simulated_time = 0.0;            // s, all phases
+  double confinement_time = 0.0;          // s, spent reaching (sigma_H, sigma_h)
+  double wall_s = 0.0;                    // s of wall clock
+  double dt = 0.0;                        // s, step at the end
+  // Fluid figures (zero without injection).
+  double breakdown_pressure = 0.0;        // Pa, peak borehole pressure before the first drop
+  double max_pressure = 0.0;              // Pa
+  double injected_volume = 0.0;           // m^3 per metre
+  double mass_balance_error = 0.0;        // -, relative
+  double energy_balance_error = 0.0;      // -, relative
+  std::vector<Crack> cracks;              // every break, time-ordered
+  std::vector<TimeSample> timeseries;
+  std::vector<Snapshot> snapshots;
+  std::array<double, static_cast<std::size_t>(Stage::count)> stage_seconds{};
+  std::vector<std::uint8_t> particle_in_band;  // final particles, 1 in a band
+};
+
+// Marks the bonds whose contact point lies inside a pre-fracture band and
+// scales their strengths by alpha. Returns the number marked.
+std::size_t mark_prefracture_bonds(World& w, const Scene& scene, double cx, double cy);
+
+// Runs the scene on the specimen. Never throws for numerical trouble: the
+// result's status names it.
+SimulationResult simulate(const Scene& scene, const Specimen& specimen,
+                          const SimulationControl& control = {});
+
+}  // namespace fracmap::engine
