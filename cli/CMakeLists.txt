@@ -4,11 +4,14 @@ add_executable(fracmap
   cmd_query.cpp
   cmd_status.cpp
   cmd_export.cpp
+  cmd_report.cpp
   cmd_validate.cpp
   cmd_expand.cpp
+  cmd_run.cpp
   cmd_labtest.cpp
+  cmd_scene.cpp
 )
-target_link_libraries(fracmap PRIVATE fracmap::study fracmap::db fracmap::report fracmap::engine
+target_link_libraries(fracmap PRIVATE fracmap::runner fracmap::study fracmap::db fracmap::report fracmap::engine
   CLI11::CLI11 fmt::fmt TBB::tbb)
 target_include_directories(fracmap PRIVATE ${PROJECT_SOURCE_DIR})
 fracmap_set_warnings(fracmap)

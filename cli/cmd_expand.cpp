@@ -1,6 +1,9 @@
-// `fracmap expand FILE [--format table|json]`: the run list of a study, one
-// point per line with its axis values, seed and run id. Runs nothing.
+// `fracmap expand FILE [--format table|json] [--db PATH]`: the run list of a
+// study, one point per line with its axis values, seed and run id; with --db,
+// each run's status in that database (pending when absent; a missing file
+// means all pending and is not created). Runs nothing.
 #include <algorithm>
+#include <filesystem>
 #include <memory>
 #include <span>
 #include <string>
@@ -9,6 +12,9 @@
 #include <fmt/format.h>
 
 #include "cli/commands.h"
+#include "cli/db_errors.h"
+#include "db/reader.h"
+#include "db/run_queries.h"
 #include "studies/canonical.h"
 #include "studies/study.h"
 
@@ -90,21 +96,41 @@ void print_json(const study::Study& s, std::span<const std::string> status) {
   fmt::print("]}}\n");
 }
 
+// One status per point from the database (read-only; never creates it).
+std::vector<std::string> statuses(const study::Study& s, const std::string& db_path) {
+  std::vector<std::string> out(s.points.size(), std::string(db::to_string(db::RunStatus::pending)));
+  std::error_code ec;
+  if (!std::filesystem::exists(db_path, ec)) return out;
+  std::vector<std::string> ids;
+  for (const auto& p : s.points) ids.push_back(p.run_id);
+  with_db_errors([&] {
+    db::Reader reader(db_path);
+    const auto st = db::statuses_of(reader, ids);
+    for (std::size_t i = 0; i < st.size(); ++i) {
+      if (st[i]) out[i] = std::string(db::to_string(*st[i]));
+    }
+  });
+  return out;
+}
+
 }  // namespace
 
 void add_expand(CLI::App& app, Outcome& outcome) {
   auto file = std::make_shared<std::string>();
   auto format = std::make_shared<std::string>("table");
+  auto db_path = std::make_shared<std::string>();
   CLI::App* cmd = app.add_subcommand("expand", "List the runs of a study: axis values, run ids");
   cmd->add_option("FILE", *file, "Study or scene file (TOML)")->required();
   cmd->add_option("--format", *format, "Output format")
       ->check(CLI::IsMember({"table", "json"}))
       ->capture_default_str();
-  cmd->callback([file, format, &outcome] {
+  cmd->add_option("--db", *db_path,
+                  "Database whose run status to show per point (pending when absent)");
+  cmd->callback([file, format, db_path, &outcome] {
     const study::Study s = study::load_study(*file);
-    // Hook for --db: fill one status per point (done, failed, missing, ...)
-    // from the database's runs by run_id; left empty, no column is printed.
-    const std::vector<std::string> status;
+    // One status per point with --db; left empty, no column is printed.
+    const std::vector<std::string> status =
+        db_path->empty() ? std::vector<std::string>{} : statuses(s, *db_path);
     if (*format == "json") {
       print_json(s, status);
     } else {

@@ -30,13 +30,18 @@ void print_version();
 void add_query(CLI::App& app, Outcome& outcome);
 void add_status(CLI::App& app, Outcome& outcome);
 void add_export(CLI::App& app, Outcome& outcome);
+// Report: fracmap report (HTML + SVG/PNG figures from the database).
+void add_report(CLI::App& app, Outcome& outcome);
 
 // Study subcommands: validate FILE, expand FILE (run list with run ids).
 void add_validate(CLI::App& app, Outcome& outcome);
 void add_expand(CLI::App& app, Outcome& outcome);
+// run FILE: the study runner (studies/runner.h).
+void add_run(CLI::App& app, Outcome& outcome);
 
 // Engine subcommands: labtest, calibrate.
 void add_labtest(CLI::App& app, Outcome& outcome);
 void add_calibrate(CLI::App& app, Outcome& outcome);
+void add_scene(CLI::App& app, Outcome& outcome);
 
 }  // namespace fracmap::cli

@@ -23,10 +23,13 @@ int main(int argc, char** argv) {
   add_query(app, outcome);
   add_status(app, outcome);
   add_export(app, outcome);
+  add_report(app, outcome);
   add_validate(app, outcome);
   add_expand(app, outcome);
+  add_run(app, outcome);
   add_labtest(app, outcome);
   add_calibrate(app, outcome);
+  add_scene(app, outcome);
 
   try {
     app.parse(argc, argv);

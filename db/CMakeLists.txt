@@ -4,7 +4,9 @@ add_library(fracmap_db
   query.cpp
   reader.cpp
   records.cpp
+  run_queries.cpp
   schema.cpp
+  snapshot_payload.cpp
   sqlite.cpp
   sqlite_info.cpp
   writer.cpp

@@ -2,11 +2,14 @@
 add_library(fracmap_engine
   bonds.cpp
   calibrate.cpp
+  classify.cpp
+  fluid.cpp
   genesis.cpp
   labtest.cpp
   materials.cpp
   neighbors.cpp
   particles.cpp
+  seismic.cpp
   simulation.cpp
   world.cpp
 )

@@ -17,7 +17,8 @@ struct Contacts {
   std::vector<double> force_x, force_y;  // N, force on b this step (on a: minus)
   std::vector<double> moment_a, moment_b;  // N*m, moments on a and b this step
   std::vector<double> slip_work;     // J, friction dissipated this step
-  std::vector<std::uint8_t> touching;// 1 while overlapping
+  std::vector<std::uint8_t> touching;// 1 while overlapping (carried across rebuilds)
+  std::vector<std::int32_t> bond;    // index of the pair's bond in Bonds, -1 if none
 
   // Per-particle incidence (CSR, rebuilt with the list): contacts where the
   // particle is `a` are the contiguous range [first_a[i], first_a[i+1]);

@@ -1,5 +1,7 @@
 #include "engine/simulation.h"
 
+#include "engine/fluid.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -48,6 +50,9 @@ TimeSample sample(World& w, double t0) {
   return s;
 }
 
+Snapshot make_snapshot(const World& w, const FluidNetwork& net, const Scene& scene, double cx,
+                       double cy);
+
 std::vector<std::uint8_t> particles_in_band(const World& w, const Scene& scene, double cx, double cy) {
   std::vector<std::uint8_t> in(w.particles.size(), 0);
   for (const PreFracture& pf : scene.prefractures) {
@@ -61,6 +66,29 @@ std::vector<std::uint8_t> particles_in_band(const World& w, const Scene& scene, 
     }
   }
   return in;
+}
+
+Snapshot make_snapshot(const World& w, const FluidNetwork& net, const Scene& scene, double cx,
+                       double cy) {
+  Snapshot s;
+  const Particles& p = w.particles;
+  s.time = w.time;
+  s.x = p.x;
+  s.y = p.y;
+  s.radius = p.radius;
+  s.vx = p.vx;
+  s.vy = p.vy;
+  // Pressure next to a particle: the highest of the domains it bounds.
+  s.pressure.assign(p.size(), 0.0);
+  for (std::size_t d = 0; d < net.domain_count(); ++d) {
+    for (std::uint32_t k = net.first[d]; k < net.first[d + 1]; ++k) {
+      std::uint32_t v = net.vertex[k];
+      s.pressure[v] = std::max(s.pressure[v], net.pressure[d]);
+    }
+  }
+  s.in_band = particles_in_band(w, scene, cx, cy);
+  s.cracks = w.cracks.size();
+  return s;
 }
 
 }  // namespace
@@ -90,8 +118,29 @@ std::size_t mark_prefracture_bonds(World& w, const Scene& scene, double cx, doub
   return marked;
 }
 
+std::vector<PrefractureOutcome> classify_run(const Scene& scene, const SimulationResult& r,
+                                             double borehole_x, double borehole_y,
+                                             const ClassifyThresholds& thresholds) {
+  std::vector<PrefractureOutcome> out;
+  for (const PreFracture& pf : scene.prefractures) {
+    ClassifyInput in;
+    in.cracks = r.cracks;
+    in.borehole_x = borehole_x;
+    in.borehole_y = borehole_y;
+    in.borehole_radius = scene.borehole_radius;
+    in.prefracture = pf;
+    in.sigma_H = scene.sigma_H;
+    in.sigma_h = scene.sigma_h;
+    in.particle_diameter = r.particle_diameter;
+    in.injection_start = r.injection_start;
+    in.pressure = r.final_pressure;
+    out.push_back(classify(in, thresholds));
+  }
+  return out;
+}
+
 SimulationResult simulate(const Scene& scene, const Specimen& specimen,
-                          const SimulationControl& control) {
+                          const SimulationControl& control, const AnalysisSettings& analysis) {
   auto wall0 = std::chrono::steady_clock::now();
   SimulationResult r;
   auto w = make_world(specimen, settings_for(scene));
@@ -124,7 +173,98 @@ SimulationResult simulate(const Scene& scene, const Specimen& specimen,
   }
   r.confinement_time = w->time;
   w->reset_energy();
-  r.timeseries.push_back(sample(*w, w->time));
+
+  // Injection: fluid network on the confined specimen, low damping.
+  FluidNetwork net;
+  if (scene.inject && w->health.ok() && !stopped) {
+    net.params.viscosity = scene.fluid.viscosity;
+    net.params.bulk_modulus = scene.fluid.bulk_modulus;
+    net.params.aperture_force = scene.fluid.aperture_force;
+    net.params.drained = scene.fluid.drained_boundary;
+    net.params.mode = scene.injection.mode;
+    net.params.rate = scene.injection.rate;
+    net.params.pressure = scene.injection.pressure;
+    net.params.borehole_x = cx;
+    net.params.borehole_y = cy;
+    net.params.bands = scene.prefractures;
+    net.params.band_origin_x = cx;
+    net.params.band_origin_y = cy;
+    net.interval = 1;
+    build_fluid_network(*w, scene.fluid.permeability, net);
+    w->fluid = &net;
+    w->clear_topology_changed();
+    w->compute_timestep();
+    w->settings.damping = scene.numerics.damping_injection;
+    w->reset_energy();
+  }
+  const double t0 = w->time;
+  r.injection_start = t0;
+  SeismicTracker tracker(analysis.seismic);
+  const bool seismic = scene.outputs.seismicity && w->fluid != nullptr;
+  if (seismic) tracker.begin(*w);
+  auto borehole_pressure = [&] {
+    return net.borehole >= 0 ? net.pressure[static_cast<std::size_t>(net.borehole)] : 0.0;
+  };
+  auto record = [&] {
+    TimeSample ts = sample(*w, t0);
+    ts.injection_pressure = borehole_pressure();
+    ts.injected_volume = net.injected;
+    ts.events = static_cast<std::uint32_t>(tracker.event_count());
+    r.timeseries.push_back(ts);
+  };
+  record();
+  if (w->fluid) {
+    const double duration = scene.injection.duration;
+    const double cadence = scene.outputs.timeseries_interval > 0.0 ? scene.outputs.timeseries_interval
+                                                                    : duration / 100.0;
+    double next_sample = cadence;
+    std::size_t next_snapshot = 0;
+    std::vector<double> snaps = scene.outputs.snapshot_times;
+    std::sort(snaps.begin(), snaps.end());
+    double running_max = 0.0;
+    bool broke_down = false;
+    while (w->time - t0 < duration && w->health.ok()) {
+      for (std::uint64_t k = 0; k < control.poll_every && w->time - t0 < duration && w->health.ok(); ++k) {
+        w->step();
+        if (seismic) tracker.observe(*w);
+        double pb = borehole_pressure();
+        r.max_pressure = std::max(r.max_pressure, pb);
+        if (!broke_down) {
+          running_max = std::max(running_max, pb);
+          // Breakdown: the first fall of the borehole pressure by 10% from its peak.
+          if (running_max > 0.0 && pb < 0.9 * running_max) {
+            broke_down = true;
+            r.breakdown_pressure = running_max;
+          }
+        }
+        double now = w->time - t0;
+        if (now >= next_sample) {
+          record();
+          next_sample += cadence;
+        }
+        while (next_snapshot < snaps.size() && now >= snaps[next_snapshot]) {
+          r.snapshots.push_back(make_snapshot(*w, net, scene, cx, cy));
+          ++next_snapshot;
+        }
+      }
+      if (control.should_stop && control.should_stop()) {
+        stopped = true;
+        break;
+      }
+      if (control.progress) control.progress(std::min(1.0, (w->time - t0) / duration));
+    }
+    if (!broke_down) r.breakdown_pressure = running_max;
+    record();
+    r.injected_volume = net.injected;
+    r.mass_balance_error = net.mass_balance_error();
+    r.fluid_rebuilds = net.rebuilds;
+    r.fluid_implicit_steps = net.implicit_steps;
+    r.fluid_explicit_steps = net.explicit_substeps;
+    for (std::size_t d = 0; d < net.domain_count(); ++d) {
+      r.final_pressure.push_back({net.cx[d], net.cy[d], net.pressure[d], net.volume[d]});
+    }
+    w->fluid = nullptr;
+  }
 
   if (stopped) w->health.fail(RunStatus::interrupted, w->steps, 0.0);
   r.status = w->health.status;
@@ -141,6 +281,11 @@ SimulationResult simulate(const Scene& scene, const Specimen& specimen,
   r.energy_balance_error = w->settings.track_energy ? w->energy.relative_error() : 0.0;
   r.stage_seconds = w->profile.seconds;
   r.particle_in_band = particles_in_band(*w, scene, cx, cy);
+  if (seismic) r.events = tracker.finish();
+  double mean_r = 0.0;
+  for (double rad : w->particles.radius) mean_r += rad;
+  r.particle_diameter = w->particles.size() ? 2.0 * mean_r / static_cast<double>(w->particles.size()) : 0.0;
+  r.outcomes = classify_run(scene, r, cx, cy, analysis.thresholds);
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return r;
 }

@@ -10,10 +10,12 @@
 #include <vector>
 
 #include "engine/bonds.h"
+#include "engine/classify.h"
 #include "engine/genesis.h"
 #include "engine/health.h"
 #include "engine/profile.h"
 #include "engine/scene.h"
+#include "engine/seismic.h"
 
 namespace fracmap::engine {
 
@@ -63,13 +65,33 @@ struct SimulationResult {
   double max_pressure = 0.0;              // Pa
   double injected_volume = 0.0;           // m^3 per metre
   double mass_balance_error = 0.0;        // -, relative
+  std::uint64_t fluid_rebuilds = 0;       // network rebuilds (topology changes)
+  std::uint64_t fluid_implicit_steps = 0; // fluid steps solved implicitly
+  std::uint64_t fluid_explicit_steps = 0; // explicit (sub)steps
   double energy_balance_error = 0.0;      // -, relative
   std::vector<Crack> cracks;              // every break, time-ordered
   std::vector<TimeSample> timeseries;
   std::vector<Snapshot> snapshots;
   std::array<double, static_cast<std::size_t>(Stage::count)> stage_seconds{};
   std::vector<std::uint8_t> particle_in_band;  // final particles, 1 in a band
+  std::vector<SeismicEvent> events;       // induced seismicity of the injection phase
+  std::vector<PrefractureOutcome> outcomes;  // one per pre-fracture
+  std::vector<PressureSample> final_pressure;  // fluid domains at the end (empty without fluid)
+  double particle_diameter = 0.0;         // m, mean, the length unit of the classification
+  double injection_start = 0.0;           // s, simulated time when injection began
 };
+
+// Classification settings of a run (study parameters; defaults documented
+// in engine/classify.h and engine/seismic.h).
+struct AnalysisSettings {
+  SeismicSettings seismic;
+  ClassifyThresholds thresholds;
+};
+
+// Reclassifies a stored run from its fields (no re-simulation).
+std::vector<PrefractureOutcome> classify_run(const Scene& scene, const SimulationResult& r,
+                                             double borehole_x, double borehole_y,
+                                             const ClassifyThresholds& thresholds = {});
 
 // Marks the bonds whose contact point lies inside a pre-fracture band and
 // scales their strengths by alpha. Returns the number marked.
@@ -78,6 +100,7 @@ std::size_t mark_prefracture_bonds(World& w, const Scene& scene, double cx, doub
 // Runs the scene on the specimen. Never throws for numerical trouble: the
 // result's status names it.
 SimulationResult simulate(const Scene& scene, const Specimen& specimen,
-                          const SimulationControl& control = {});
+                          const SimulationControl& control = {},
+                          const AnalysisSettings& analysis = {});
 
 }  // namespace fracmap::engine

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "engine/fluid.h"
 #include "engine/neighbors.h"
 #include "engine/parallel.h"
 
@@ -154,6 +155,8 @@ void World::step() {
   contact_forces();
   bond_forces();
   break_bonds();
+  fluid_step();
+  if (!health.ok()) return;
   wall_forces();
   gather_forces();
   integrate();
@@ -177,8 +180,9 @@ void World::refresh_neighbors() {
 
   std::vector<std::uint32_t> old_a = std::move(contacts.a), old_b = std::move(contacts.b);
   std::vector<double> old_fs = std::move(contacts.fs);
+  std::vector<std::uint8_t> old_touching = std::move(contacts.touching);
   find_pairs(particles, skin_, settings.threads, contacts.a, contacts.b);
-  update_contacts(old_a, old_b, old_fs);
+  update_contacts(old_a, old_b, old_fs, old_touching);
   bonds.build_incidence(n);
 
   for (std::size_t i = 0; i < n; ++i) {
@@ -200,10 +204,11 @@ void World::refresh_neighbors() {
 }
 
 void World::update_contacts(std::vector<std::uint32_t>& old_a, std::vector<std::uint32_t>& old_b,
-                            std::vector<double>& old_fs) {
+                            std::vector<double>& old_fs, std::vector<std::uint8_t>& old_touching) {
   StageTimer timer(profile, Stage::update_contacts);
   std::size_t m = contacts.a.size();
   contacts.fs.assign(m, 0.0);
+  contacts.touching.assign(m, 0);
   // Both lists are sorted by (a, b): carry shear history by a linear merge.
   std::size_t o = 0;
   for (std::size_t k = 0; k < m && o < old_a.size(); ++k) {
@@ -213,6 +218,19 @@ void World::update_contacts(std::vector<std::uint32_t>& old_a, std::vector<std::
     }
     if (o < old_a.size() && old_a[o] == contacts.a[k] && old_b[o] == contacts.b[k]) {
       contacts.fs[k] = old_fs[o];
+      if (o < old_touching.size()) contacts.touching[k] = old_touching[o];
+    }
+  }
+  // Pair -> bond, by the same merge (bonds are sorted by (a, b) too).
+  contacts.bond.assign(m, -1);
+  std::size_t q = 0;
+  for (std::size_t k = 0; k < m && q < bonds.size(); ++k) {
+    while (q < bonds.size() &&
+           (bonds.a[q] < contacts.a[k] || (bonds.a[q] == contacts.a[k] && bonds.b[q] < contacts.b[k]))) {
+      ++q;
+    }
+    if (q < bonds.size() && bonds.a[q] == contacts.a[k] && bonds.b[q] == contacts.b[k]) {
+      contacts.bond[k] = static_cast<std::int32_t>(q);
     }
   }
   contacts.fn.assign(m, 0.0);
@@ -221,7 +239,6 @@ void World::update_contacts(std::vector<std::uint32_t>& old_a, std::vector<std::
   contacts.moment_a.assign(m, 0.0);
   contacts.moment_b.assign(m, 0.0);
   contacts.slip_work.assign(m, 0.0);
-  contacts.touching.assign(m, 0);
   build_incidence(particles.size(), contacts.a, contacts.b, contacts.first_a, contacts.first_b,
                   contacts.as_b);
 }
@@ -264,6 +281,24 @@ void World::compute_timestep() {
   for (std::size_t e = 0; e < walls.near_particle.size(); ++e) {
     kt[walls.near_particle[e]] += walls.stiffness;
   }
+  // Pore fluid is a spring too: moving a boundary particle by dx changes the
+  // domain volume by about t*(l_in + l_out)*dx, so its stiffness on that
+  // particle is K_f (t (l_in + l_out))^2 / V.
+  if (fluid) {
+    const FluidNetwork& net = *fluid;
+    const double kf = net.params.bulk_modulus;
+    for (std::size_t d = 0; d < net.domain_count(); ++d) {
+      std::uint32_t b0 = net.first[d], nv = net.first[d + 1] - b0;
+      for (std::uint32_t k = 0; k < nv; ++k) {
+        std::uint32_t u = net.vertex[b0 + (k + nv - 1) % nv], v = net.vertex[b0 + k];
+        std::uint32_t x = net.vertex[b0 + (k + 1) % nv];
+        double lin = std::min(p.radius[v], std::hypot(p.x[v] - p.x[u], p.y[v] - p.y[u]));
+        double lout = std::min(p.radius[v], std::hypot(p.x[x] - p.x[v], p.y[x] - p.y[v]));
+        double arm = t * (lin + lout);
+        kt[v] += kf * arm * arm / net.volume[d];
+      }
+    }
+  }
   double crit = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < n; ++i) {
     // Margin: one more contact may form before the next rebuild.
@@ -298,6 +333,8 @@ void World::contact_forces() {
   const double limit = settings.overlap_limit;
   std::atomic<std::uint64_t> over{0};
   std::atomic<bool> over_any{false};
+  std::atomic<bool> changed{false};
+  const Bonds& bd = bonds;
   parallel_for_each(c.size(), settings.threads, [&](std::size_t k) {
     std::uint32_t i = c.a[k], j = c.b[k];
     double ri = p.radius[i], rj = p.radius[j];
@@ -305,6 +342,9 @@ void World::contact_forces() {
     double d2 = dx * dx + dy * dy;
     double reach = ri + rj;
     if (d2 >= reach * reach) {
+      if (c.touching[k] && (c.bond[k] < 0 || !bd.intact[static_cast<std::size_t>(c.bond[k])])) {
+        changed.store(true, std::memory_order_relaxed);
+      }
       c.touching[k] = 0;
       c.fn[k] = 0.0;
       c.fs[k] = 0.0;
@@ -327,6 +367,9 @@ void World::contact_forces() {
     ContactLaw law{2.0 * rmin * t * ec / reach, 0.0, mu};
     law.ks = law.kn * inv_kappa;
     ContactResult r = contact_law(law, overlap, rm.vt, c.fs[k], h);
+    if (!c.touching[k] && (c.bond[k] < 0 || !bd.intact[static_cast<std::size_t>(c.bond[k])])) {
+      changed.store(true, std::memory_order_relaxed);
+    }
     c.touching[k] = 1;
     c.fn[k] = r.fn;
     c.fs[k] = r.fs;
@@ -336,6 +379,7 @@ void World::contact_forces() {
     c.moment_a[k] = -la * r.fs;
     c.moment_b[k] = -lb * r.fs;
   }, settings.grain);
+  if (changed.load()) topology_changed_ = true;
   if (over_any.load()) {
     health.excessive_overlap += over.load();
     health.fail(RunStatus::excessive_overlap, steps, limit);
@@ -402,6 +446,7 @@ void World::break_bonds() {
     double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
     double d = std::sqrt(dx * dx + dy * dy);
     double gap = d - p.radius[i] - p.radius[j];
+    if (gap >= 0.0) topology_changed_ = true;  // the edge disappears with the bond
     double frac = d > 0.0 ? (p.radius[i] + 0.5 * gap) / d : 0.5;
     Crack cr{};
     cr.time = time;
@@ -423,6 +468,16 @@ void World::break_bonds() {
     bd.force_x[k] = bd.force_y[k] = 0.0;
     bd.moment_a[k] = bd.moment_b[k] = 0.0;
     bd.failure_ratio[k] = 0.0;
+  }
+}
+
+// ---- fluid_step -----------------------------------------------------------
+
+void World::fluid_step() {
+  StageTimer timer(profile, Stage::fluid_step);
+  if (!fluid) return;
+  if (!engine::fluid_step(*this, *fluid, dt)) {
+    health.fail(RunStatus::fluid_unstable, steps, 0.0);
   }
 }
 
@@ -520,7 +575,8 @@ void World::integrate() {
   std::size_t n = p.size();
   // Per-particle damping power and kinetic energy go through block sums so
   // that the totals are identical at any thread count.
-  auto advance = [&](std::size_t i, double& damp, double& kin) {
+  const bool has_fluid = fluid != nullptr;
+  auto advance = [&](std::size_t i, double& damp, double& kin, double& fw) {
     double m = p.mass[i], inertia = p.inertia[i];
     double vx0 = p.vx[i], vy0 = p.vy[i], w0 = p.omega[i];
     double fx = p.fx[i], fy = p.fy[i], mz = p.moment[i];
@@ -547,34 +603,39 @@ void World::integrate() {
     if (track && !p.fixed[i]) {
       damp = -(dfx * (vx0 + vx1) + dfy * (vy0 + vy1) + dmz * (w0 + w1)) * 0.5 * h;
       kin = 0.5 * (m * (vx0 * vx1 + vy0 * vy1) + inertia * w0 * w1);
+      if (has_fluid) fw = (p.ext_fx[i] * (vx0 + vx1) + p.ext_fy[i] * (vy0 + vy1)) * 0.5 * h;
     }
   };
   if (track) {
     std::size_t blocks = (n + kReduceBlock - 1) / kReduceBlock;
-    std::vector<double> damp_sum(blocks, 0.0), kin_sum(blocks, 0.0);
+    std::vector<double> damp_sum(blocks, 0.0), kin_sum(blocks, 0.0), fluid_sum(blocks, 0.0);
     parallel_for_each(blocks, settings.threads, [&](std::size_t b) {
-      double ds = 0.0, ks = 0.0;
+      double ds = 0.0, ks = 0.0, fs = 0.0;
       std::size_t end = std::min(n, (b + 1) * kReduceBlock);
       for (std::size_t i = b * kReduceBlock; i < end; ++i) {
-        double d = 0.0, k = 0.0;
-        advance(i, d, k);
+        double d = 0.0, k = 0.0, f = 0.0;
+        advance(i, d, k, f);
         ds += d;
         ks += k;
+        fs += f;
       }
       damp_sum[b] = ds;
       kin_sum[b] = ks;
+      fluid_sum[b] = fs;
     }, 1);
-    double ds = 0.0, ks = 0.0;
+    double ds = 0.0, ks = 0.0, fs = 0.0;
     for (std::size_t b = 0; b < blocks; ++b) {
       ds += damp_sum[b];
       ks += kin_sum[b];
+      fs += fluid_sum[b];
     }
     energy.damping += ds;
+    energy.fluid_work += fs;
     kinetic_now_ = ks;
   } else {
     parallel_for_each(n, settings.threads, [&](std::size_t i) {
-      double d = 0.0, k = 0.0;
-      advance(i, d, k);
+      double d = 0.0, k = 0.0, f = 0.0;
+      advance(i, d, k, f);
     }, settings.grain);
   }
   if (bad.load()) {

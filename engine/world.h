@@ -56,6 +56,14 @@ class World {
   double dt = 0.0;              // s, current step
   double critical_dt = 0.0;     // s, min sqrt(m/k) over particles (no safety factor)
   std::uint64_t rebuilds = 0;   // neighbour list rebuilds
+  // Fluid network coupled to this world (owned by the caller); null: none.
+  struct FluidNetwork* fluid = nullptr;
+
+  // The graph of bonded or touching pairs changed since the last clear
+  // (a contact formed or opened between unbonded disks, or a bond broke
+  // between disks not in contact). The fluid network rebuilds on it.
+  bool topology_changed() const { return topology_changed_; }
+  void clear_topology_changed() { topology_changed_ = false; }
 
   // Advances one step; does nothing once health has failed.
   void step();
@@ -84,6 +92,9 @@ class World {
   void reset_energy();
   // Number of touching contacts of each particle (rebuilds the list if stale).
   std::vector<int> coordination();
+  // Recomputes the critical and current step (also done at every
+  // neighbour rebuild); includes the stiffness of pore fluid when coupled.
+  void compute_timestep();
   // Sets every velocity to zero.
   void freeze();
   // Smallest radius in the world, m.
@@ -95,16 +106,17 @@ class World {
  private:
   void refresh_neighbors();
   void update_contacts(std::vector<std::uint32_t>& old_a, std::vector<std::uint32_t>& old_b,
-                       std::vector<double>& old_fs);
+                       std::vector<double>& old_fs, std::vector<std::uint8_t>& old_touching);
   void contact_forces();
   void bond_forces();
   void break_bonds();
   void wall_forces();
+  void fluid_step();
   void gather_forces();
   void integrate();
-  void compute_timestep();
 
   bool needs_rebuild_ = true;
+  bool topology_changed_ = false;
   double skin_ = 0.0;
   double kinetic_now_ = 0.0;
   std::unique_ptr<tbb::task_arena> arena_;

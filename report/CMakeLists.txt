@@ -1,5 +1,12 @@
 add_library(fracmap_report
   cairo_info.cpp
+  criteria.cpp
+  data.cpp
+  drawing.cpp
+  figures.cpp
+  plot.cpp
+  report.cpp
+  vtk.cpp
 )
 add_library(fracmap::report ALIAS fracmap_report)
 target_include_directories(fracmap_report PUBLIC ${PROJECT_SOURCE_DIR})

@@ -12,6 +12,7 @@ add_library(fracmap_study
   presets.cpp
   scene_file.cpp
   scene_schema.cpp
+  specimen_cache.cpp
   study.cpp
 )
 add_library(fracmap::study ALIAS fracmap_study)
@@ -24,3 +25,10 @@ target_compile_definitions(fracmap_study PRIVATE
   FRACMAP_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 target_link_libraries(fracmap_study PUBLIC fracmap::engine tomlplusplus::tomlplusplus fmt::fmt TBB::tbb)
 fracmap_set_warnings(fracmap_study)
+
+# The runner writes through db/, which itself links fracmap::study: a library
+# of its own keeps the link order one way (runner -> db -> study).
+add_library(fracmap_runner runner.cpp)
+add_library(fracmap::runner ALIAS fracmap_runner)
+target_link_libraries(fracmap_runner PUBLIC fracmap::study fracmap::db fracmap::engine TBB::tbb fmt::fmt)
+fracmap_set_warnings(fracmap_runner)

@@ -115,8 +115,9 @@ const UnitSpelling* group_unit(std::string_view name) {
 
 class StudyReader {
  public:
-  StudyReader(std::string_view file, std::filesystem::path base_dir, Diagnostics& d)
-      : file_(file), base_dir_(std::move(base_dir)), d_(d) {}
+  StudyReader(std::string_view file, std::filesystem::path base_dir, Diagnostics& d,
+              std::string_view fidelity_override = {})
+      : file_(file), base_dir_(std::move(base_dir)), d_(d), fidelity_override_(fidelity_override) {}
 
   Study read(const toml::table& root, std::string_view text);
 
@@ -149,6 +150,7 @@ class StudyReader {
   std::vector<PointSpec> points_;
   std::vector<PointSpec> excludes_;
   Location study_at_;
+  std::string fidelity_override_;  // non-empty: replaces the file's fidelity
 };
 
 std::optional<Assignment> StudyReader::read_one(const Entry& e, const UnitSpelling* default_unit,
@@ -852,6 +854,7 @@ Study StudyReader::read(const toml::table& root, std::string_view text) {
   if (s.fidelity.empty()) {
     s.fidelity = scene_.fidelity.empty() ? std::string(kDefaultFidelity) : scene_.fidelity;
   }
+  if (!fidelity_override_.empty()) s.fidelity = fidelity_override_;
   for (std::int64_t seed : seeds) s.seeds.push_back(static_cast<std::uint64_t>(seed));
   // Expansion needs a valid base; its own errors come in a second round.
   if (!d_.empty() || !have_scene_) return s;
@@ -872,7 +875,7 @@ bool is_study(const toml::table& root) {
 }
 
 Study scene_as_study(const toml::table& root, std::string_view text, std::string_view file,
-                     Diagnostics& d) {
+                     Diagnostics& d, std::string_view fidelity_override) {
   Study s;
   s.kind = InputKind::scene;
   s.file = file;
@@ -885,6 +888,7 @@ Study scene_as_study(const toml::table& root, std::string_view text, std::string
   s.name = src.name;
   s.scene_ref = src.preset;
   s.fidelity = src.fidelity.empty() ? std::string(kDefaultFidelity) : src.fidelity;
+  if (!fidelity_override.empty()) s.fidelity = fidelity_override;
   StudyPoint p;
   p.scene = detail::resolve_scene(src, *find_fidelity(s.fidelity), {}, d);
   p.seed = p.scene.specimen.seed;
@@ -898,22 +902,29 @@ Study scene_as_study(const toml::table& root, std::string_view text, std::string
 }  // namespace
 
 Study load_study_text(std::string_view text, std::string_view file_name,
-                      const std::filesystem::path& base_dir) {
+                      const std::filesystem::path& base_dir, std::string_view fidelity) {
   Diagnostics d;
+  if (!fidelity.empty() && find_fidelity(fidelity) == nullptr) {
+    std::vector<std::string> names;
+    for (const Fidelity& f : fidelities()) names.emplace_back(f.name);
+    d.error(Location{std::string(file_name), 0, 0},
+            fmt::format("unknown fidelity '{}' (known: {})", fidelity, fmt::join(names, ", ")));
+    d.throw_if_any();
+  }
   auto root = detail::parse_toml(text, file_name, d);
   d.throw_if_any();
   Study s;
   if (is_study(*root)) {
-    StudyReader reader(file_name, base_dir, d);
+    StudyReader reader(file_name, base_dir, d, fidelity);
     s = reader.read(*root, text);
   } else {
-    s = scene_as_study(*root, text, file_name, d);
+    s = scene_as_study(*root, text, file_name, d, fidelity);
   }
   d.throw_if_any();
   return s;
 }
 
-Study load_study(const std::filesystem::path& file) {
+Study load_study(const std::filesystem::path& file, std::string_view fidelity) {
   std::error_code ec;
   std::ifstream in(file, std::ios::binary);
   if (!std::filesystem::is_regular_file(file, ec) || !in) {
@@ -922,7 +933,7 @@ Study load_study(const std::filesystem::path& file) {
   std::ostringstream ss;
   ss << in.rdbuf();
   const std::filesystem::path dir = file.has_parent_path() ? file.parent_path() : ".";
-  return load_study_text(ss.str(), file.string(), dir);
+  return load_study_text(ss.str(), file.string(), dir, fidelity);
 }
 
 }  // namespace fracmap::study

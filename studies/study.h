@@ -63,11 +63,12 @@ struct Study {
 };
 
 // Loads, validates and expands a study (or scene) file; throws InputError
-// with every problem found.
-Study load_study(const std::filesystem::path& file);
+// with every problem found. A non-empty `fidelity` replaces the file's
+// fidelity (`fracmap run --fidelity NAME`); an unknown name is an InputError.
+Study load_study(const std::filesystem::path& file, std::string_view fidelity = {});
 
 // The same from text; relative scene paths resolve against base_dir.
 Study load_study_text(std::string_view text, std::string_view file_name,
-                      const std::filesystem::path& base_dir);
+                      const std::filesystem::path& base_dir, std::string_view fidelity = {});
 
 }  // namespace fracmap::study

@@ -24,4 +24,6 @@ add_test(NAME cli_exit_codes COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_exit_c
 
 add_subdirectory(engine)
 add_subdirectory(db)
+add_subdirectory(report)
 add_subdirectory(studies)
+add_subdirectory(runner)

@@ -1,0 +1,218 @@
+// `fracmap run FILE [--db PATH] [-j J] [-t T] [--fidelity NAME]`: runs what
+// is missing of a study (studies/runner.h) with a live progress line.
+//
+// Ctrl-C once: no new runs start, running runs stop at their next check and
+// are recorded `interrupted` (exit 130). Ctrl-C twice: exit at once; the runs
+// stay `running` in the database and the next `run` redoes them.
+#include <signal.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "cli/commands.h"
+#include "cli/db_errors.h"
+#include "studies/runner.h"
+#include "studies/study.h"
+
+namespace fracmap::cli {
+
+namespace {
+
+inline constexpr int kExitInterrupted = 130;  // 128 + SIGINT, as shells report it
+
+std::atomic<int> g_sigints{0};
+static_assert(std::atomic<int>::is_always_lock_free, "signal handler needs a lock-free atomic");
+
+void write_stderr(const char* s, std::size_t n) {
+  // write(2) is async-signal-safe; its result is irrelevant here.
+  [[maybe_unused]] const ssize_t w = ::write(STDERR_FILENO, s, n);
+}
+
+extern "C" void on_sigint(int) {
+  if (g_sigints.fetch_add(1) == 0) {
+    static const char msg[] =
+        "\nfracmap: stopping: no new runs; running runs stop at their next check "
+        "(Ctrl-C again to cancel at once)\n";
+    write_stderr(msg, sizeof msg - 1);
+    return;
+  }
+  static const char msg[] =
+      "\nfracmap: cancelled; unfinished runs stay 'running' and are redone by the next run\n";
+  write_stderr(msg, sizeof msg - 1);
+  ::_exit(kExitInterrupted);
+}
+
+// Installs the handler for the lifetime of the object.
+class SigintGuard {
+ public:
+  SigintGuard() {
+    g_sigints.store(0);
+    struct sigaction sa {};
+    sa.sa_handler = &on_sigint;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = SA_RESTART;
+    ::sigaction(SIGINT, &sa, &old_);
+  }
+  ~SigintGuard() { ::sigaction(SIGINT, &old_, nullptr); }
+  SigintGuard(const SigintGuard&) = delete;
+  SigintGuard& operator=(const SigintGuard&) = delete;
+
+ private:
+  struct sigaction old_ {};
+};
+
+std::string duration_text(double s) {
+  if (!std::isfinite(s) || s < 0) return "--";
+  const auto total = static_cast<long long>(std::llround(s));
+  if (total < 60) return fmt::format("{}s", total);
+  if (total < 3600) return fmt::format("{}m{:02}s", total / 60, total % 60);
+  return fmt::format("{}h{:02}m", total / 3600, total / 60 % 60);
+}
+
+std::string progress_text(const study::RunProgress& p) {
+  std::string s = fmt::format("done {}/{}  running {}  failed {}  pending {}", p.done, p.total,
+                              p.running, p.failed, p.pending);
+  if (p.interrupted > 0) s += fmt::format("  interrupted {}", p.interrupted);
+  s += "  ETA " + (p.eta_s ? duration_text(*p.eta_s) : std::string("--"));
+  s += fmt::format("  [{}]", duration_text(p.elapsed_s));
+  if (p.stopping) s += "  stopping";
+  return s;
+}
+
+// Progress on stderr: one updating line on a terminal, plain lines otherwise.
+class ProgressPrinter {
+ public:
+  explicit ProgressPrinter(bool tty) : tty_(tty) {}
+
+  void progress(const study::RunProgress& p) {
+    std::lock_guard lock(mutex_);
+    if (tty_) {
+      fmt::print(stderr, "\r\033[K{}", progress_text(p));
+      std::fflush(stderr);
+      line_open_ = true;
+      return;
+    }
+    // Plain output: a line every kPlainInterval at most.
+    const auto now = std::chrono::steady_clock::now();
+    if (now < next_plain_) return;
+    next_plain_ = now + kPlainInterval;
+    fmt::print(stderr, "progress: {}\n", progress_text(p));
+  }
+
+  void finished(const study::RunEvent& e, const study::RunProgress& p) {
+    std::lock_guard lock(mutex_);
+    std::string line = fmt::format("run {} (point {}) {} in {:.2f} s", e.run_id, e.point,
+                                   db::to_string(e.status), e.wall_s);
+    if (!e.reason.empty()) line += ": " + e.reason;
+    if (tty_) {
+      // Only what needs attention scrolls; the line shows the rest.
+      if (e.status != db::RunStatus::done) fmt::print(stderr, "\r\033[K{}\n", line);
+      fmt::print(stderr, "\r\033[K{}", progress_text(p));
+      std::fflush(stderr);
+      line_open_ = true;
+      return;
+    }
+    fmt::print(stderr, "{}  [{}]\n", line, progress_text(p));
+  }
+
+  void end_line() {
+    std::lock_guard lock(mutex_);
+    if (line_open_) fmt::print(stderr, "\n");
+    line_open_ = false;
+  }
+
+ private:
+  static constexpr std::chrono::seconds kPlainInterval{10};
+  bool tty_;
+  bool line_open_ = false;
+  std::chrono::steady_clock::time_point next_plain_{};
+  std::mutex mutex_;
+};
+
+struct RunArgs {
+  std::string file;
+  std::string db = "fracmap.db";
+  int jobs = 1;
+  int threads = 1;
+  std::string fidelity;
+};
+
+int run_command(const RunArgs& a) {
+  study::Study s = study::load_study(a.file, a.fidelity);
+  if (!a.fidelity.empty()) s.name = study::registered_name(s, study::load_study(a.file).fidelity);
+
+  study::RunnerOptions options;
+  options.db_path = a.db;
+  options.jobs = a.jobs;
+  options.threads = a.threads;
+  const bool tty = ::isatty(STDERR_FILENO) == 1;
+  options.progress_interval_s = tty ? 0.5 : 1.0;
+
+  ProgressPrinter printer(tty);
+  study::RunnerCallbacks callbacks;
+  callbacks.stop_requested = [] { return g_sigints.load(std::memory_order_relaxed) > 0; };
+  callbacks.progress = [&](const study::RunProgress& p) { printer.progress(p); };
+  callbacks.finished = [&](const study::RunEvent& e, const study::RunProgress& p) {
+    printer.finished(e, p);
+  };
+
+  fmt::print(stderr, "study {}: {} points, fidelity {}, database {}, {} x {} threads\n", s.name,
+             s.points.size(), s.fidelity, a.db, a.jobs, a.threads);
+  study::RunSummary r;
+  {
+    SigintGuard guard;
+    with_db_errors([&] { r = study::run_study(s, options, callbacks); });
+  }
+  printer.end_line();
+
+  if (r.stale > 0) {
+    fmt::print(stderr, "{} run(s) left 'running' by an earlier runner were redone\n", r.stale);
+  }
+  fmt::print("study {}: {} runs: {} already done, {} done now, {} failed, {} interrupted, "
+             "{} not started; {:.2f} s\n",
+             r.study, r.total, r.already_done, r.done, r.failed, r.interrupted, r.not_started,
+             r.wall_s);
+  const study::SpecimenCacheStats& c = r.specimens;
+  fmt::print("specimens: {} generated, {} loaded from cache, {} shared in memory{}\n", c.generated,
+             c.loaded, c.memory_hits,
+             c.corrupt > 0 ? fmt::format(", {} corrupt cache file(s) regenerated", c.corrupt)
+                           : std::string());
+  for (const study::RunEvent& e : r.failures) {
+    fmt::print(stderr, "failed: run {} (point {}): {}\n", e.run_id, e.point, e.reason);
+  }
+  for (const std::string& e : r.db_errors) fmt::print(stderr, "database: {}\n", e);
+
+  if (r.failed > 0 || !r.db_errors.empty()) return kExitRuntime;
+  if (r.all_done()) return kExitOk;
+  return r.stopped ? kExitInterrupted : kExitRuntime;
+}
+
+}  // namespace
+
+void add_run(CLI::App& app, Outcome& outcome) {
+  auto args = std::make_shared<RunArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "run", "Run what is missing of a study: J concurrent runs x T threads, results in the database");
+  cmd->add_option("FILE", args->file, "Study or scene file (TOML)")->required();
+  cmd->add_option("--db", args->db, "Database file")->capture_default_str();
+  cmd->add_option("-j,--jobs", args->jobs, "Concurrent runs")
+      ->check(CLI::Range(1, 1024))
+      ->capture_default_str();
+  cmd->add_option("-t,--threads", args->threads, "Threads per run")
+      ->check(CLI::Range(1, 1024))
+      ->capture_default_str();
+  cmd->add_option("--fidelity", args->fidelity,
+                  "Fidelity instead of the study's (fast, standard, paper); the study is then "
+                  "recorded as NAME@FIDELITY");
+  cmd->callback([args, &outcome] { outcome.exit_code = run_command(*args); });
+}
+
+}  // namespace fracmap::cli

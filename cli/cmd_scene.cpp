@@ -1,0 +1,145 @@
+// `fracmap scene FILE`: one simulation of a scene file; prints a summary,
+// one JSON object with --json, and the time per step stage with --profile.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "cli/commands.h"
+#include "engine/simulation.h"
+#include "studies/scene_file.h"
+#include "studies/specimen_cache.h"
+
+namespace fracmap::cli {
+
+namespace {
+
+struct SceneArgs {
+  std::string file;
+  std::string fidelity;
+  std::string cache;
+  int threads = 1;
+  bool json = false;
+  bool profile = false;
+};
+
+// JSON number: finite values only (NaN never leaves the engine as a number).
+std::string num(double v) {
+  return std::isfinite(v) ? fmt::format("{}", v) : std::string("null");
+}
+
+int run_scene(const SceneArgs& a) {
+  engine::Scene scene = study::load_scene_file(a.file, a.fidelity);
+  scene.numerics.threads = a.threads;
+  study::SpecimenCache cache{a.cache.empty() ? std::filesystem::path{} : std::filesystem::path{a.cache}};
+  auto specimen = cache.get(scene.material, scene.specimen, a.threads);
+  engine::SimulationResult r = engine::simulate(scene, *specimen);
+
+  std::size_t tensile = 0, shear = 0, in_band = 0;
+  for (const engine::Crack& c : r.cracks) {
+    (c.type == engine::CrackType::tensile ? tensile : shear) += 1;
+    in_band += c.in_band;
+  }
+  std::size_t ev_shear = 0, ev_exp = 0, ev_imp = 0;
+  double mw_min = std::numeric_limits<double>::infinity(), mw_max = -mw_min;
+  for (const engine::SeismicEvent& e : r.events) {
+    if (e.type == engine::SourceType::shear) ++ev_shear;
+    if (e.type == engine::SourceType::explosive) ++ev_exp;
+    if (e.type == engine::SourceType::implosive) ++ev_imp;
+    if (std::isfinite(e.mw)) {
+      mw_min = std::min(mw_min, e.mw);
+      mw_max = std::max(mw_max, e.mw);
+    }
+  }
+  const engine::PrefractureOutcome* o = r.outcomes.empty() ? nullptr : &r.outcomes.front();
+  std::string cls = o ? std::string(engine::to_string(o->cls)) : "none";
+  std::string sub = o && o->subtype != engine::CrossSubtype::none ? std::string(engine::to_string(o->subtype)) : "";
+  if (a.json) {
+    std::string out = fmt::format(
+        "{{\"scene\":\"{}\",\"particles\":{},\"bonds\":{},\"steps\":{},\"simulated_time_s\":{},"
+        "\"injected_time_s\":{},\"wall_s\":{},\"dt_s\":{},\"breakdown_pressure_Pa\":{},"
+        "\"max_pressure_Pa\":{},\"injected_volume_m3\":{},\"mass_balance_error\":{},"
+        "\"energy_balance_error\":{},\"fluid_rebuilds\":{},\"fluid_implicit_steps\":{},\"cracks_tensile\":{},\"cracks_shear\":{},"
+        "\"cracks_in_prefracture\":{},\"events\":{},\"events_shear\":{},\"events_explosive\":{},"
+        "\"events_implosive\":{},\"mw_min\":{},\"mw_max\":{},\"moment_units\":\"N*m per metre of "
+        "thickness (2D)\",\"class\":\"{}\",\"subtype\":{},\"status\":\"{}\",\"reason\":\"{}\"",
+        a.file, r.particles, r.bonds, r.steps, num(r.simulated_time),
+        num(r.simulated_time - r.injection_start), num(r.wall_s), num(r.dt),
+        num(r.breakdown_pressure), num(r.max_pressure), num(r.injected_volume),
+        num(r.mass_balance_error), num(r.energy_balance_error), r.fluid_rebuilds,
+        r.fluid_implicit_steps, tensile, shear, in_band,
+        r.events.size(), ev_shear, ev_exp, ev_imp, r.events.empty() ? "null" : num(mw_min),
+        r.events.empty() ? "null" : num(mw_max), cls, sub.empty() ? "null" : "\"" + sub + "\"",
+        engine::to_string(r.status), r.reason);
+    if (o) {
+      const engine::PrefractureMetrics& m = o->metrics;
+      out += fmt::format(
+          ",\"metrics\":{{\"reached\":{},\"time_reached_s\":{},\"far_cracks\":{},"
+          "\"crossing_cracks\":{},\"far_reach_m\":{},\"strands\":{},\"offset_m\":{},"
+          "\"pressurised_fraction\":{},\"fluid_volume_m3\":{},\"max_band_pressure_Pa\":{},"
+          "\"normal_stress_Pa\":{},\"shear_stress_Pa\":{},\"band_tensile\":{},\"band_shear\":{},"
+          "\"slip_proxy_m\":{},\"hydraulic_cracks\":{},\"cracks_before_injection\":{}}}",
+          m.reached, m.time_reached ? num(*m.time_reached) : "null", m.far_cracks,
+          m.crossing_cracks, num(m.far_reach), m.strands, m.offset ? num(*m.offset) : "null",
+          num(m.pressurised_fraction), num(m.fluid_volume), num(m.max_band_pressure),
+          num(m.normal_stress), num(m.shear_stress), m.band_tensile, m.band_shear,
+          num(m.band_shear_length), m.hydraulic_cracks, m.cracks_before_injection);
+    }
+    if (a.profile) {
+      out += ",\"profile_s\":{";
+      for (std::size_t k = 0; k < r.stage_seconds.size(); ++k) {
+        out += fmt::format("{}\"{}\":{}", k ? "," : "", engine::kStageNames[k], num(r.stage_seconds[k]));
+      }
+      out += "}";
+    }
+    fmt::print("{}}}\n", out);
+  } else {
+    fmt::print("scene {}: {} particles, {} bonds, {} steps, {:.4g} s simulated ({:.4g} s injected), "
+               "{:.1f} s wall\n",
+               a.file, r.particles, r.bonds, r.steps, r.simulated_time,
+               r.simulated_time - r.injection_start, r.wall_s);
+    fmt::print("borehole: breakdown {:.3f} MPa, max {:.3f} MPa, injected {:.4g} m^3/m, mass "
+               "balance {:.2e}\n",
+               r.breakdown_pressure / 1e6, r.max_pressure / 1e6, r.injected_volume,
+               r.mass_balance_error);
+    fmt::print("fluid: {} network rebuilds, {} implicit steps, {} explicit (sub)steps\n",
+               r.fluid_rebuilds, r.fluid_implicit_steps, r.fluid_explicit_steps);
+    fmt::print("cracks: {} tensile, {} shear, {} in the pre-fracture band\n", tensile, shear, in_band);
+    fmt::print("events: {} (shear {}, explosive {}, implosive {}), Mw {} to {} (M0 per metre of "
+               "thickness)\n",
+               r.events.size(), ev_shear, ev_exp, ev_imp,
+               r.events.empty() ? "-" : fmt::format("{:.2f}", mw_min),
+               r.events.empty() ? "-" : fmt::format("{:.2f}", mw_max));
+    fmt::print("class: {}{}   status: {}{}\n", cls, sub.empty() ? "" : " (" + sub + ")",
+               engine::to_string(r.status), r.reason.empty() ? "" : " - " + r.reason);
+    if (a.profile) {
+      double total = 0.0;
+      for (double v : r.stage_seconds) total += v;
+      for (std::size_t k = 0; k < r.stage_seconds.size(); ++k) {
+        fmt::print("  {:<18} {:8.3f} s {:6.1f}%\n", engine::kStageNames[k], r.stage_seconds[k],
+                   total > 0 ? 100.0 * r.stage_seconds[k] / total : 0.0);
+      }
+    }
+  }
+  return r.status == engine::RunStatus::ok ? kExitOk : kExitRuntime;
+}
+
+}  // namespace
+
+void add_scene(CLI::App& app, Outcome& outcome) {
+  static SceneArgs a;
+  CLI::App* sub = app.add_subcommand("scene", "Run one simulation of a scene file and print a summary");
+  sub->add_option("FILE", a.file, "Scene file (TOML)")->required();
+  sub->add_option("--fidelity", a.fidelity, "Fidelity level: fast, standard or paper");
+  sub->add_option("--cache", a.cache, "Folder for cached specimens (default: none, in memory)");
+  sub->add_option("-t,--threads", a.threads, "Threads for the run")->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  sub->add_flag("--json", a.json, "Print one JSON object");
+  sub->add_flag("--profile", a.profile, "Print the time spent per step stage");
+  sub->callback([&outcome] { outcome.exit_code = run_scene(a); });
+}
+
+}  // namespace fracmap::cli

@@ -1,0 +1,236 @@
+#include "report/data.h"
+
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+namespace fracmap::report {
+
+std::string sql_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) {
+    out += c;
+    if (c == '\'') out += '\'';
+  }
+  return out + "'";
+}
+
+double value_double(const db::Value& v, double fallback) {
+  if (const auto* d = std::get_if<double>(&v)) return *d;
+  if (const auto* i = std::get_if<std::int64_t>(&v)) return static_cast<double>(*i);
+  return fallback;
+}
+
+std::int64_t value_int(const db::Value& v, std::int64_t fallback) {
+  if (const auto* i = std::get_if<std::int64_t>(&v)) return *i;
+  if (const auto* d = std::get_if<double>(&v)) return static_cast<std::int64_t>(std::llround(*d));
+  return fallback;
+}
+
+std::string value_text(const db::Value& v) {
+  struct Visitor {
+    std::string operator()(std::monostate) const { return {}; }
+    std::string operator()(std::int64_t i) const { return std::to_string(i); }
+    std::string operator()(double d) const { return fmt::format("{}", d); }
+    std::string operator()(const std::string& s) const { return s; }
+    std::string operator()(const db::Blob& b) const {
+      return fmt::format("({} bytes)", b.bytes.size());
+    }
+  };
+  return std::visit(Visitor{}, v);
+}
+
+ReportData::ReportData(const std::string& db_path) : db_(db::open_guarded(db_path)) {}
+
+std::vector<std::string> ReportData::studies() {
+  auto r = db::run_query(db_, "SELECT name FROM studies ORDER BY name");
+  std::vector<std::string> out;
+  for (const auto& row : r.rows) out.push_back(value_text(row[0]));
+  return out;
+}
+
+std::vector<MapRow> ReportData::map(const std::string& study) {
+  auto r = db::run_query(
+      db_, fmt::format("SELECT point, theta_deg, sigma_Hmax_MPa, sigma_hmin_MPa, dsigma_MPa, alpha, "
+                       "beta, seed, fidelity, prefracture, class, subtype, status, run_id "
+                       "FROM interaction_map WHERE study = {} ORDER BY point, prefracture",
+                       sql_quote(study)));
+  std::vector<MapRow> out;
+  for (const auto& v : r.rows) {
+    MapRow m;
+    m.point = value_int(v[0]);
+    m.theta_deg = value_double(v[1]);
+    m.sigma_H_MPa = value_double(v[2]);
+    m.sigma_h_MPa = value_double(v[3]);
+    m.dsigma_MPa = value_double(v[4]);
+    m.alpha = value_double(v[5]);
+    m.beta = value_double(v[6]);
+    m.seed = value_int(v[7]);
+    m.fidelity = value_text(v[8]);
+    m.prefracture = value_int(v[9]);
+    m.cls = value_text(v[10]);
+    m.subtype = value_text(v[11]);
+    m.status = value_text(v[12]);
+    m.run_id = value_text(v[13]);
+    out.push_back(std::move(m));
+  }
+  return out;
+}
+
+std::vector<RunInfo> ReportData::runs(const std::string& study) {
+  constexpr const char* kCols =
+      "r.run_id, r.status, r.reason, r.attempts, r.study, r.wall_s, r.simulated_time_s, r.steps, "
+      "r.particles, r.model_version, r.git_commit, r.compiler, r.libraries_json, r.host, "
+      "r.threads, r.peak_memory_bytes, r.created_utc, r.started_utc, r.finished_utc";
+  auto r = db::run_query(
+      db_, fmt::format(
+               "SELECT {}, "
+               "json_extract(r.scene_json, '$.material.friction'), "
+               "json_extract(r.scene_json, '$.material.bond_tensile_mean'), "
+               "json_extract(r.scene_json, '$.material.bond_shear_mean'), "
+               "json_extract(r.scene_json, '$.material.contact_modulus'), "
+               "json_extract(r.scene_json, '$.borehole_radius'), "
+               "json_extract(r.scene_json, '$.specimen.width'), "
+               "json_extract(r.scene_json, '$.specimen.height'), "
+               "json_extract(r.scene_json, '$.sigma_H'), json_extract(r.scene_json, '$.sigma_h'), "
+               "json_array_length(r.scene_json, '$.prefractures') "
+               "FROM runs r JOIN (SELECT run_id, min(idx) AS first FROM points WHERE study = {} "
+               "GROUP BY run_id) p ON p.run_id = r.run_id ORDER BY p.first",
+               kCols, sql_quote(study)));
+  const std::size_t nprov = 19;
+  std::vector<RunInfo> out;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const auto& v : r.rows) {
+    RunInfo info;
+    info.run_id = value_text(v[0]);
+    info.status = value_text(v[1]);
+    info.reason = value_text(v[2]);
+    for (std::size_t i = 0; i < nprov; ++i) {
+      info.provenance_columns.push_back(r.columns[i]);
+      info.provenance.push_back(value_text(v[i]));
+    }
+    SceneParams& s = info.scene;
+    s.friction = value_double(v[nprov], 0.5);
+    s.bond_tensile_mean = value_double(v[nprov + 1], nan);
+    s.bond_shear_mean = value_double(v[nprov + 2], nan);
+    s.contact_modulus = value_double(v[nprov + 3], nan);
+    s.borehole_radius = value_double(v[nprov + 4], 0.0);
+    s.width = value_double(v[nprov + 5], nan);
+    s.height = value_double(v[nprov + 6], nan);
+    s.sigma_H = value_double(v[nprov + 7], nan);
+    s.sigma_h = value_double(v[nprov + 8], nan);
+    std::int64_t npf = value_int(v[nprov + 9], 0);
+    for (std::int64_t k = 0; k < npf; ++k) {
+      auto pf = db::run_query(
+          db_, fmt::format("SELECT json_extract(scene_json, '$.prefractures[{0}].theta'), "
+                           "json_extract(scene_json, '$.prefractures[{0}].distance'), "
+                           "json_extract(scene_json, '$.prefractures[{0}].half_length'), "
+                           "json_extract(scene_json, '$.prefractures[{0}].thickness'), "
+                           "json_extract(scene_json, '$.prefractures[{0}].strength_ratio'), "
+                           "json_extract(scene_json, '$.prefractures[{0}].aperture_ratio') "
+                           "FROM runs WHERE run_id = {1}",
+                           k, sql_quote(info.run_id)));
+      if (pf.rows.empty()) break;
+      const auto& p = pf.rows[0];
+      s.prefractures.push_back({value_double(p[0]), value_double(p[1], 0.04),
+                                value_double(p[2], 0.04), value_double(p[3], 0.005),
+                                value_double(p[4], 1.0), value_double(p[5], 1.0)});
+    }
+    out.push_back(std::move(info));
+  }
+  return out;
+}
+
+std::vector<engine::Crack> ReportData::cracks(const std::string& run_id) {
+  auto r = db::run_query(
+      db_, fmt::format("SELECT time_s, x_m, y_m, angle_rad, size_m, energy_J, type, in_band, a, b, "
+                       "bond FROM cracks WHERE run_id = {} ORDER BY seq",
+                       sql_quote(run_id)));
+  std::vector<engine::Crack> out;
+  out.reserve(r.rows.size());
+  for (const auto& v : r.rows) {
+    engine::Crack c{};
+    c.time = value_double(v[0]);
+    c.x = value_double(v[1]);
+    c.y = value_double(v[2]);
+    c.angle = value_double(v[3]);
+    c.size = value_double(v[4]);
+    c.energy = value_double(v[5]);
+    c.type = value_text(v[6]) == "shear" ? engine::CrackType::shear : engine::CrackType::tensile;
+    c.in_band = value_int(v[7]) != 0 ? 1 : 0;
+    c.a = static_cast<std::uint32_t>(value_int(v[8]));
+    c.b = static_cast<std::uint32_t>(value_int(v[9]));
+    c.bond = static_cast<std::uint32_t>(value_int(v[10]));
+    out.push_back(c);
+  }
+  return out;
+}
+
+std::vector<db::StateSnapshot> ReportData::state_snapshots(const std::string& run_id) {
+  auto r = db::run_query(
+      db_, fmt::format("SELECT payload FROM snapshots WHERE run_id = {} AND kind = {} AND "
+                       "encoding = 'binary' ORDER BY time_s, seq",
+                       sql_quote(run_id), sql_quote(db::kSnapshotKindState)));
+  std::vector<db::StateSnapshot> out;
+  for (const auto& v : r.rows) {
+    const auto* blob = std::get_if<db::Blob>(&v[0]);
+    if (!blob) continue;
+    out.push_back(db::decode_snapshot(blob->bytes));
+  }
+  return out;
+}
+
+RunDetail ReportData::detail(const std::string& run_id) {
+  RunDetail d;
+  d.cracks = cracks(run_id);
+  auto ev = db::run_query(
+      db_, fmt::format("SELECT time_s, x_m, y_m, m11, m12, m22, m0_Nm_per_m, mw, type FROM events "
+                       "WHERE run_id = {} ORDER BY seq",
+                       sql_quote(run_id)));
+  for (const auto& v : ev.rows) {
+    d.events.push_back({value_double(v[0]), value_double(v[1]), value_double(v[2]),
+                        value_double(v[3]), value_double(v[4]), value_double(v[5]),
+                        value_double(v[6]), value_double(v[7]), value_text(v[8])});
+  }
+  auto ts = db::run_query(
+      db_, fmt::format("SELECT t_s, injection_pressure_Pa, injected_volume_m3, cracks_tensile, "
+                       "cracks_shear, events FROM timeseries WHERE run_id = {} ORDER BY seq",
+                       sql_quote(run_id)));
+  for (const auto& v : ts.rows) {
+    d.timeseries.push_back({value_double(v[0]), value_double(v[1]), value_double(v[2]),
+                            value_int(v[3]), value_int(v[4]), value_int(v[5])});
+  }
+  d.snapshots = value_int(
+      db::run_query(db_, fmt::format("SELECT count(*) FROM snapshots WHERE run_id = {}",
+                                     sql_quote(run_id)))
+          .rows.at(0)
+          .at(0));
+  auto latest = db::run_query(
+      db_, fmt::format("SELECT payload FROM snapshots WHERE run_id = {} AND kind = {} AND "
+                       "encoding = 'binary' ORDER BY time_s DESC, seq DESC LIMIT 1",
+                       sql_quote(run_id), sql_quote(db::kSnapshotKindState)));
+  if (!latest.rows.empty()) {
+    if (const auto* blob = std::get_if<db::Blob>(&latest.rows[0][0])) {
+      d.snapshot = db::decode_snapshot(blob->bytes);
+    }
+  }
+  return d;
+}
+
+std::optional<std::string> ReportData::run_status(const std::string& run_id) {
+  auto r = db::run_query(
+      db_, fmt::format("SELECT status FROM runs WHERE run_id = {}", sql_quote(run_id)));
+  if (r.rows.empty()) return std::nullopt;
+  return value_text(r.rows[0][0]);
+}
+
+db::QueryResult ReportData::outcomes(const std::string& study) {
+  return db::run_query(
+      db_, fmt::format("SELECT o.* FROM outcomes o JOIN (SELECT run_id, min(idx) AS first FROM "
+                       "points WHERE study = {} GROUP BY run_id) p ON p.run_id = o.run_id "
+                       "ORDER BY p.first, o.prefracture",
+                       sql_quote(study)));
+}
+
+}  // namespace fracmap::report

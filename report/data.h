@@ -1,0 +1,102 @@
+#pragma once
+// What the report reads from the database, through one guarded read-only
+// connection (db::open_guarded): the map rows of a study, each run's
+// provenance and scene parameters, and per-run cracks, events, time series
+// and the latest state snapshot.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "db/query.h"
+#include "db/snapshot_payload.h"
+#include "engine/bonds.h"
+
+namespace fracmap::report {
+
+// One row of the interaction_map view.
+struct MapRow {
+  std::int64_t point = 0;
+  double theta_deg = 0.0, sigma_H_MPa = 0.0, sigma_h_MPa = 0.0, dsigma_MPa = 0.0;
+  double alpha = 0.0, beta = 0.0;
+  std::int64_t seed = 0;
+  std::string fidelity;
+  std::int64_t prefracture = 0;
+  std::string cls;      // empty: no outcome
+  std::string subtype;  // empty: none
+  std::string status;
+  std::string run_id;
+};
+
+struct PrefractureGeometry {
+  double theta = 0.0, distance = 0.0, half_length = 0.0, thickness = 0.0;  // rad, m
+  double alpha = 0.0, beta = 0.0;
+};
+
+// Scene values the figures and the analytic criteria need (SI; NaN when
+// the scene JSON lacks them).
+struct SceneParams {
+  double friction = 0.5;
+  double bond_tensile_mean = 0.0, bond_shear_mean = 0.0, contact_modulus = 0.0;
+  double borehole_radius = 0.0, width = 0.0, height = 0.0;
+  double sigma_H = 0.0, sigma_h = 0.0;
+  std::vector<PrefractureGeometry> prefractures;
+};
+
+struct RunInfo {
+  std::string run_id;
+  std::string status, reason;
+  SceneParams scene;
+  // Provenance and timings, as stored (text; empty for NULL), in column order.
+  std::vector<std::string> provenance_columns;
+  std::vector<std::string> provenance;
+};
+
+struct TimeRow {
+  double t_s = 0.0, injection_pressure_Pa = 0.0, injected_volume_m3 = 0.0;
+  std::int64_t cracks_tensile = 0, cracks_shear = 0, events = 0;
+};
+
+struct EventRow {
+  double time_s = 0.0, x_m = 0.0, y_m = 0.0;
+  double m11 = 0.0, m12 = 0.0, m22 = 0.0, m0 = 0.0, mw = 0.0;
+  std::string type;
+};
+
+struct RunDetail {
+  std::vector<engine::Crack> cracks;
+  std::vector<EventRow> events;
+  std::vector<TimeRow> timeseries;
+  std::optional<db::StateSnapshot> snapshot;  // the latest of kind "state"
+  std::int64_t snapshots = 0;                 // rows of any kind
+};
+
+class ReportData {
+ public:
+  // Opens the database read-only. Throws db::NotFound / db::SchemaError.
+  explicit ReportData(const std::string& db_path);
+  std::vector<std::string> studies();
+  std::vector<MapRow> map(const std::string& study);
+  // Distinct runs of the study's points, in point order.
+  std::vector<RunInfo> runs(const std::string& study);
+  RunDetail detail(const std::string& run_id);
+  // All snapshots of kind "state" of a run, decoded, in time order.
+  std::vector<db::StateSnapshot> state_snapshots(const std::string& run_id);
+  std::vector<engine::Crack> cracks(const std::string& run_id);
+  std::optional<std::string> run_status(const std::string& run_id);
+  // outcomes rows of the study's runs (all columns).
+  db::QueryResult outcomes(const std::string& study);
+  db::Connection& connection() { return db_; }
+
+ private:
+  db::Connection db_;
+};
+
+// SQL string literal with quotes doubled.
+std::string sql_quote(const std::string& s);
+// Conversions from query values (NULL gives the fallback / empty).
+double value_double(const db::Value& v, double fallback = 0.0);
+std::int64_t value_int(const db::Value& v, std::int64_t fallback = 0);
+std::string value_text(const db::Value& v);
+
+}  // namespace fracmap::report

@@ -1,0 +1,322 @@
+#include "report/report.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+
+#include <fmt/format.h>
+
+#include "report/data.h"
+#include "report/drawing.h"
+#include "report/figures.h"
+
+namespace fracmap::report {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kCss = R"css(
+body { font-family: "DejaVu Sans", Verdana, sans-serif; color: #111; background: #fff;
+       margin: 1.5em auto; max-width: 1200px; padding: 0 1em; line-height: 1.4; }
+h1 { font-size: 1.6em; } h2 { font-size: 1.35em; border-bottom: 2px solid #444; margin-top: 2em; }
+h3 { font-size: 1.15em; margin-top: 1.6em; }
+figure { margin: 1em 0; } figcaption { font-size: 0.9em; color: #333; max-width: 900px; }
+svg { max-width: 100%; height: auto; display: block; }
+table { border-collapse: collapse; font-size: 0.82em; margin: 0.5em 0 1em 0; }
+th, td { border: 1px solid #bbb; padding: 2px 6px; text-align: right; vertical-align: top; }
+th { background: #eee; } td.t { text-align: left; }
+.scroll { overflow-x: auto; max-width: 100%; }
+details { margin: 0.6em 0; border: 1px solid #ccc; padding: 0.3em 0.8em; }
+summary { cursor: pointer; font-weight: bold; }
+code { font-size: 0.95em; }
+@media print { details { border: none; } .scroll { overflow: visible; } }
+)css";
+
+std::string esc(std::string_view s) { return xml_escape(s); }
+
+std::string slug(std::string_view s) {
+  std::string out;
+  for (char c : s) {
+    bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+              c == '-' || c == '_';
+    out += ok ? c : '_';
+  }
+  return out.empty() ? "_" : out;
+}
+
+std::string cell(const std::string& text, bool is_text) {
+  return fmt::format("<td{}>{}</td>", is_text ? " class=\"t\"" : "", esc(text));
+}
+
+bool looks_numeric(const db::Value& v) {
+  return std::holds_alternative<double>(v) || std::holds_alternative<std::int64_t>(v);
+}
+
+std::string run_link(const std::string& run_id) {
+  return fmt::format("<td class=\"t\"><a href=\"#run-{}\"><code>{}</code></a></td>", slug(run_id),
+                     esc(run_id));
+}
+
+class Builder {
+ public:
+  Builder(const ReportOptions& o, fs::path out) : opt_(o), out_(std::move(out)) {}
+
+  std::string html;
+  ReportSummary summary;
+
+  // Inline SVG plus a PNG beside the page; returns the figure element.
+  std::string figure(const Drawing& d, const std::string& file_stem, const std::string& label,
+                     const std::string& caption) {
+    std::string png = fmt::format("figures/{}.png", file_stem);
+    if (written_.insert(png).second) {
+      write_png(d, (out_ / png).string(), opt_.png_scale);
+      ++summary.figures;
+    }
+    std::string id = fmt::format("fig-{}", ++figure_count_);
+    return fmt::format("<figure id=\"{}\">\n{}<figcaption>{} <a href=\"{}\">PNG</a></figcaption>\n"
+                       "</figure>\n",
+                       id, to_svg(d, fmt::format("{}-svg", id), label), caption, esc(png));
+  }
+
+ private:
+  const ReportOptions& opt_;
+  fs::path out_;
+  std::set<std::string> written_;
+  int figure_count_ = 0;
+};
+
+std::string status_line(const std::vector<RunInfo>& runs) {
+  std::map<std::string, int> counts;
+  for (const auto& r : runs) ++counts[r.status];
+  std::string out;
+  for (const auto& [k, n] : counts) out += fmt::format("{}{} {}", out.empty() ? "" : ", ", n, k);
+  return out.empty() ? "no runs" : out;
+}
+
+void study_section(Builder& b, ReportData& data, const std::string& study,
+                   const ReportOptions& opt) {
+  std::vector<MapRow> rows = data.map(study);
+  std::vector<RunInfo> runs = data.runs(study);
+  std::map<std::string, const RunInfo*> by_id;
+  for (const auto& r : runs) by_id[r.run_id] = &r;
+  const std::string sid = slug(study);
+  std::string& h = b.html;
+  h += fmt::format("<section id=\"study-{}\">\n<h2>Study {}</h2>\n", sid, esc(study));
+  h += fmt::format("<p>{} map cells over {} runs: {}.</p>\n", rows.size(), runs.size(),
+                   esc(status_line(runs)));
+
+  // Interaction map panels.
+  h += fmt::format("<h3 id=\"map-{}\">Interaction map</h3>\n", sid);
+  auto panels = map_panels(rows);
+  if (panels.empty()) h += "<p>The study has no points.</p>\n";
+  int k = 0;
+  for (const auto& p : panels) {
+    ++k;
+    SceneParams scene;
+    for (const auto& r : p.rows) {
+      if (auto it = by_id.find(r.run_id); it != by_id.end()) {
+        scene = it->second->scene;
+        break;
+      }
+    }
+    CriteriaInputs in = criteria_inputs(scene, p.alpha, opt.criteria);
+    Drawing d = map_figure(p, in);
+    b.summary.map_symbols += p.rows.size();
+    std::string caption = fmt::format(
+        "Outcome of every stored run for α = {:g}, β = {:g}, fidelity {}: Δσ against the approach "
+        "angle θ. Criteria for these inputs: T0 = {:.3g} MPa ({}), μf = {:.2f} (material "
+        "friction), cohesion c = {:.3g} MPa (α × shear/tensile bond-strength ratio × T0). "
+        "Renshaw-Pollard: crossing at 90° when σH/(T0 + σh) &gt; (0.35 + 0.35/μf)/1.06, one mark "
+        "per σh of the study. Blanton: crossing when Δσ &gt; −T0/(cos 2θ − b sin 2θ), b = {:.2f}. "
+        "Warpinski-Teufel with fluid pressure p = σh + p_net (p_net = {:.3g} MPa) in the "
+        "pre-fracture: it opens below WT-o (p &gt; σn) and slips above WT-s (|τ| &gt; c + "
+        "μf(σn − p)).",
+        p.alpha, p.beta, esc(p.fidelity), in.T0, esc(in.T0_source), in.mu_f, in.cohesion,
+        in.blanton_b, in.net_pressure);
+    h += b.figure(d, fmt::format("{}-map-{}", sid, k),
+                  fmt::format("Interaction map of {}, panel {}", study, k), caption);
+  }
+
+  // The map as a table.
+  h += "<h3>The map as a table</h3>\n<div class=\"scroll\"><table>\n<tr>";
+  for (const char* c : {"point", "θ (deg)", "σH (MPa)", "σh (MPa)", "Δσ (MPa)", "α", "β", "seed",
+                        "fidelity", "pre-fracture", "class", "subtype", "status", "run"}) {
+    h += fmt::format("<th>{}</th>", esc(c));
+  }
+  h += "</tr>\n";
+  for (const auto& r : rows) {
+    h += "<tr>";
+    for (const std::string& t :
+         {std::to_string(r.point), fmt::format("{:g}", r.theta_deg), fmt::format("{:g}", r.sigma_H_MPa),
+          fmt::format("{:g}", r.sigma_h_MPa), fmt::format("{:g}", r.dsigma_MPa),
+          fmt::format("{:g}", r.alpha), fmt::format("{:g}", r.beta), std::to_string(r.seed)}) {
+      h += cell(t, false);
+    }
+    h += cell(r.fidelity, true);
+    h += cell(std::to_string(r.prefracture), false);
+    h += cell(r.cls.empty() ? "—" : r.cls, true);
+    h += cell(r.subtype, true);
+    h += cell(r.status, true);
+    h += run_link(r.run_id);
+    h += "</tr>\n";
+  }
+  h += "</table></div>\n";
+
+  // Metrics per run.
+  db::QueryResult oc = data.outcomes(study);
+  h += "<h3>Metrics per run</h3>\n";
+  if (oc.rows.empty()) {
+    h += "<p>No outcomes stored yet.</p>\n";
+  } else {
+    h += "<p>Every column of the <code>outcomes</code> table (SI units).</p>\n"
+         "<div class=\"scroll\"><table>\n<tr>";
+    for (const auto& c : oc.columns) h += fmt::format("<th>{}</th>", esc(c));
+    h += "</tr>\n";
+    for (const auto& row : oc.rows) {
+      h += "<tr>";
+      for (std::size_t i = 0; i < row.size(); ++i) {
+        if (oc.columns[i] == "run_id") {
+          h += run_link(value_text(row[i]));
+        } else {
+          h += cell(value_text(row[i]), !looks_numeric(row[i]));
+        }
+      }
+      h += "</tr>\n";
+    }
+    h += "</table></div>\n";
+  }
+
+  // Per-run figures.
+  h += "<h3>Runs</h3>\n";
+  std::map<std::string, std::string> classes;
+  for (const auto& r : rows) {
+    auto& c = classes[r.run_id];
+    if (r.cls.empty()) continue;
+    if (!c.empty()) c += ", ";
+    c += r.cls;
+    if (!r.subtype.empty()) c += fmt::format("/{}", r.subtype);
+  }
+  for (const auto& run : runs) {
+    h += fmt::format("<details id=\"run-{}\"><summary>run <code>{}</code>: {}{}</summary>\n",
+                     slug(run.run_id), esc(run.run_id), esc(run.status),
+                     classes[run.run_id].empty() ? std::string() : fmt::format(" — {}", esc(classes[run.run_id])));
+    if (!run.reason.empty()) h += fmt::format("<p>Reason: {}</p>\n", esc(run.reason));
+    RunDetail d = data.detail(run.run_id);
+    h += fmt::format("<p>{} cracks, {} events, {} time samples, {} snapshots stored.</p>\n",
+                     d.cracks.size(), d.events.size(), d.timeseries.size(), d.snapshots);
+    const std::string stem = slug(run.run_id);
+    int shown = 0;
+    auto add = [&](const std::optional<Drawing>& fig, const char* what, const char* label,
+                   const std::string& caption) {
+      if (!fig) return;
+      ++shown;
+      h += b.figure(*fig, fmt::format("{}-{}", stem, what), fmt::format("{} of run {}", label, run.run_id),
+                    caption);
+    };
+    add(crack_field_figure(run, d), "cracks", "Crack field",
+        "Tensile cracks as blue lines along the crack, shear cracks as vermilion lines with a "
+        "square; particles of the pre-fracture band shaded grey, band outline dashed, borehole "
+        "white.");
+    add(pressure_field_figure(run, d), "pressure", "Fluid pressure field",
+        "Fluid pressure next to each particle: circle area proportional to the pressure.");
+    add(moment_tensor_figure(run, d), "moment-tensors", "Moment tensors",
+        "Principal axes of each event's moment tensor at its largest M0: solid outward arrows "
+        "for tension, dashed inward arrows for compression, length proportional to the "
+        "eigenvalue.");
+    add(events_figure(run, d), "events", "Seismic events",
+        "Events at their centroids: circle size by moment magnitude Mw, colour by time.");
+    add(history_figure(d), "history", "Injection history",
+        "Borehole injection pressure and cumulative crack counts against time since injection "
+        "start.");
+    if (shown == 0) h += "<p>Nothing stored to draw for this run yet.</p>\n";
+    h += "</details>\n";
+  }
+
+  // Provenance.
+  h += "<h3>Provenance</h3>\n";
+  if (runs.empty()) {
+    h += "<p>No runs.</p>\n";
+  } else {
+    h += "<div class=\"scroll\"><table>\n<tr>";
+    for (const auto& c : runs.front().provenance_columns) h += fmt::format("<th>{}</th>", esc(c));
+    h += "</tr>\n";
+    for (const auto& run : runs) {
+      h += "<tr>";
+      for (std::size_t i = 0; i < run.provenance.size(); ++i) {
+        h += i == 0 ? run_link(run.provenance[i]) : cell(run.provenance[i], true);
+      }
+      h += "</tr>\n";
+    }
+    h += "</table></div>\n";
+  }
+  h += "</section>\n";
+}
+
+}  // namespace
+
+std::string default_out_dir(const std::string& db_path, const std::optional<std::string>& study) {
+  fs::path p(db_path);
+  fs::path dir = p.parent_path() / fmt::format("{}-report", p.stem().string());
+  if (study) dir /= slug(*study);
+  return dir.string();
+}
+
+ReportSummary build_report(const ReportOptions& options) {
+  ReportData data(options.db_path);
+  std::vector<std::string> all = data.studies();
+  std::vector<std::string> studies;
+  if (options.study) {
+    if (std::find(all.begin(), all.end(), *options.study) == all.end()) {
+      std::string known;
+      for (const auto& s : all) {
+        if (!known.empty()) known += ", ";
+        known += s;
+      }
+      throw ReportError(fmt::format("study '{}' is not in '{}' (studies: {})", *options.study,
+                                    options.db_path, known.empty() ? "none" : known));
+    }
+    studies.push_back(*options.study);
+  } else {
+    studies = all;
+  }
+  fs::path out = options.out_dir.empty() ? fs::path(default_out_dir(options.db_path, options.study))
+                                         : fs::path(options.out_dir);
+  fs::create_directories(out / "figures");
+
+  Builder b(options, out);
+  std::string title =
+      options.study ? fmt::format("fracmap report: {}", *options.study) : "fracmap report";
+  std::string& h = b.html;
+  h += "<!DOCTYPE html>\n<html xmlns=\"http://www.w3.org/1999/xhtml\" lang=\"en\">\n<head>\n"
+       "<meta charset=\"utf-8\"/>\n<meta name=\"viewport\" content=\"width=device-width\"/>\n";
+  h += fmt::format("<title>{}</title>\n<style>{}</style>\n</head>\n<body>\n", esc(title), kCss);
+  h += fmt::format("<h1>{}</h1>\n", esc(title));
+  h += fmt::format(
+      "<p>Rebuilt by <code>fracmap report</code> from the database <code>{}</code> alone. "
+      "Figures are inline SVG; each has a PNG copy under <code>figures/</code>.</p>\n",
+      esc(fs::path(options.db_path).filename().string()));
+  if (studies.empty()) h += "<p>The database holds no study yet.</p>\n";
+  h += "<nav><ul>\n";
+  for (const auto& s : studies) {
+    h += fmt::format("<li><a href=\"#study-{}\">{}</a></li>\n", slug(s), esc(s));
+  }
+  h += "</ul></nav>\n";
+  for (const auto& s : studies) study_section(b, data, s, options);
+  h += "</body>\n</html>\n";
+
+  fs::path index = out / "index.html";
+  {
+    std::ofstream f(index, std::ios::binary | std::ios::trunc);
+    f << h;
+    f.close();
+    if (!f) throw std::runtime_error(fmt::format("cannot write '{}'", index.string()));
+  }
+  b.summary.index_html = index.string();
+  b.summary.studies = studies;
+  return b.summary;
+}
+
+}  // namespace fracmap::report

@@ -1,0 +1,108 @@
+#pragma once
+// The study runner (`fracmap run`): J concurrent runs x T threads per run.
+//
+// run_study registers the study and its points, skips the runs already
+// `done`, and runs the rest longest-expected first, each inside its own
+// tbb::task_arena of T threads (Scene::numerics.threads = T; not part of the
+// run id). Workers never touch SQLite: every row goes through db::Writer.
+// Specimens come from a SpecimenCache beside the database.
+//
+// Stopping: once callbacks.stop_requested() returns true, nothing new is
+// dispatched and running runs stop at their next poll and are recorded
+// `interrupted`. On start, `running` rows left by a runner that died (kill -9,
+// second Ctrl-C) are marked `interrupted` and redone. A lock file
+// (`<db>.cache/runner.lock`, flock) keeps two runners off one database.
+//
+// Outcomes: engine status ok -> `done`; interrupted -> `interrupted`; any
+// other status (or an exception) -> `failed` with the reason. Provenance per
+// run: build_info() + SQLite, host, threads, the run's wall time (specimen +
+// simulation + record), peak memory (getrusage ru_maxrss: the whole
+// process, so with J > 1 it is the peak over the concurrent runs).
+//
+// This module prints nothing: progress goes to the callbacks.
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "db/records.h"
+#include "studies/specimen_cache.h"
+#include "studies/study.h"
+
+namespace fracmap::study {
+
+struct RunnerOptions {
+  std::string db_path = "fracmap.db";
+  int jobs = 1;                     // concurrent runs (J)
+  int threads = 1;                  // threads per run (T)
+  std::filesystem::path cache_dir;  // empty: SpecimenCache::dir_for_database(db_path)
+  double progress_interval_s = 1.0; // cadence of callbacks.progress
+  std::uint64_t poll_every = 500;   // steps between stop checks inside a run
+};
+
+// Counts over the distinct runs of the study.
+struct RunProgress {
+  std::size_t total = 0;
+  std::size_t done = 0;         // including those done before this invocation
+  std::size_t running = 0;
+  std::size_t failed = 0;       // in this invocation
+  std::size_t interrupted = 0;  // in this invocation
+  std::size_t pending = 0;      // not yet started
+  double elapsed_s = 0.0;
+  std::optional<double> eta_s;  // from measured run costs; empty until there are some
+  bool stopping = false;        // a stop was requested
+};
+
+// One run of this invocation ended.
+struct RunEvent {
+  std::string run_id;
+  std::size_t point = 0;        // its first point in the study
+  db::RunStatus status = db::RunStatus::done;
+  std::string reason;           // failed / interrupted: why
+  double wall_s = 0.0;          // the run as the runner saw it
+  double engine_s = 0.0;        // of which inside engine::simulate
+};
+
+struct RunnerCallbacks {
+  std::function<bool()> stop_requested;                        // polled often; must be cheap
+  std::function<void(const RunProgress&)> progress;            // every progress_interval_s
+  std::function<void(const RunEvent&, const RunProgress&)> finished;  // after each run
+};
+
+struct RunSummary {
+  std::string study;
+  std::size_t total = 0;         // distinct runs
+  std::size_t already_done = 0;  // skipped
+  std::size_t done = 0;          // computed now
+  std::size_t failed = 0;
+  std::size_t interrupted = 0;
+  std::size_t not_started = 0;   // left pending by a stop
+  std::size_t stale = 0;         // `running` rows of a dead runner, marked interrupted
+  double wall_s = 0.0;           // the whole invocation
+  double runs_wall_s = 0.0;      // sum over runs of RunEvent::wall_s
+  double engine_s = 0.0;         // sum over runs of the engine's own simulate() time
+  SpecimenCacheStats specimens;
+  std::vector<RunEvent> failures;  // failed runs, in the order they ended
+  std::vector<std::string> db_errors;  // database writes that failed (each also a failed run)
+  bool stopped = false;
+
+  bool all_done() const { return already_done + done == total; }
+};
+
+// Estimated cost of a scene in particle-steps (particles x steps), for the
+// order of the runs and, scaled by measured seconds per particle-step, the ETA.
+double estimated_particle_steps(const engine::Scene& scene);
+
+// The name a study is registered under: its own, or `NAME@FIDELITY` when
+// `fidelity_override` changes the file's fidelity (so both run lists stay).
+std::string registered_name(const Study& study, std::string_view file_fidelity);
+
+// Runs what is missing of `study`. Throws db::Error / db::SchemaError when the
+// database cannot be used and std::runtime_error when another runner holds it.
+RunSummary run_study(const Study& study, const RunnerOptions& options,
+                     const RunnerCallbacks& callbacks = {});
+
+}  // namespace fracmap::study

@@ -1,0 +1,211 @@
+// Fluid network: 1D diffusion against the analytic solution, Darcy
+// permeability, mass balance through fracturing, stability at the extremes.
+#include <cmath>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "engine/fluid.h"
+#include "engine/genesis.h"
+#include "engine/materials.h"
+#include "engine/world.h"
+
+namespace fe = fracmap::engine;
+
+namespace {
+
+// Two rows of touching, bonded disks: a 1D chain of square domains.
+void ladder(fe::World& w, int n, double r) {
+  for (int i = 0; i < n; ++i) {
+    w.particles.add(2.0 * r * i, 0.0, r);
+    w.particles.add(2.0 * r * i, 2.0 * r, r);
+  }
+  w.update_masses();
+  w.walls.active = {0, 0, 0, 0};
+  w.configure_walls();
+  double inf = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < n; ++i) {
+    auto b = static_cast<std::uint32_t>(2 * i), t = b + 1;
+    w.add_bond(b, t, inf, inf);
+    if (i + 1 < n) {
+      w.add_bond(b, b + 2, inf, inf);
+      w.add_bond(t, t + 2, inf, inf);
+    }
+  }
+  for (auto& f : w.particles.fixed) f = 1;
+}
+
+// Analytic: semi-infinite chain held at P0 at x = 0 from t = 0.
+double erfc_profile(double p0, double x, double diffusivity, double t) {
+  return p0 * std::erfc(x / (2.0 * std::sqrt(diffusivity * t)));
+}
+
+void diffusion_case(double dt_over_limit) {
+  fe::Material m;
+  fe::WorldSettings ws;
+  ws.damping = 0.0;
+  fe::World w(m, ws);
+  const int n = 80;
+  const double r = 1e-3;
+  ladder(w, n, r);
+  w.step();  // contacts and bonds in place
+  w.clear_topology_changed();
+  fe::FluidNetwork net;
+  net.params.viscosity = 1e-3;
+  net.params.bulk_modulus = 2e9;
+  net.params.aperture_force = 1.0;  // no contact force: w = w0 everywhere
+  build_fluid_network(w, 1e-15, net);
+  ASSERT_EQ(net.domain_count(), static_cast<std::size_t>(n - 1));
+  // Domains in x order; hold the first at P0.
+  std::vector<std::size_t> order(net.domain_count());
+  for (std::size_t d = 0; d < order.size(); ++d) order[d] = d;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return net.cx[a] < net.cx[b]; });
+  const double p0 = 1e6;
+  net.held.assign(net.domain_count(), std::numeric_limits<double>::quiet_NaN());
+  net.held[order[0]] = p0;
+  // Diffusivity of the chain: D = K_f C a^2 / V (a = domain spacing).
+  double c = net.pipe_conductance[0];
+  for (std::size_t k = 0; k < net.pipe_p.size(); ++k) {
+    if (net.pipe_b[k] >= 0) c = net.pipe_conductance[k];
+  }
+  const double a = 2.0 * r, v = net.volume[order[1]];
+  const double diff = net.params.bulk_modulus * c * a * a / v;
+  const double limit = v / (2.0 * net.params.bulk_modulus * c);
+  const double dt = dt_over_limit * limit;
+  // Run until the front (P = P0/2) has travelled ~15 domains.
+  const double t_end = std::pow(15.0 * a / (2.0 * 0.4769), 2) / diff;
+  double t = 0.0;
+  while (t < t_end) {
+    ASSERT_TRUE(fe::fluid_step(w, net, dt));
+    t += dt;
+  }
+  if (dt_over_limit > 16.0) {
+    EXPECT_GT(net.implicit_steps, 0u);
+  } else {
+    EXPECT_EQ(net.implicit_steps, 0u);
+  }
+  double worst = 0.0;
+  for (std::size_t i = 1; i < 40; ++i) {
+    double x = static_cast<double>(i) * a;
+    double want = erfc_profile(p0, x, diff, t);
+    worst = std::max(worst, std::fabs(net.pressure[order[i]] - want) / p0);
+  }
+  EXPECT_LT(worst, 0.05) << "largest deviation from erfc, as a fraction of P0";
+  EXPECT_LT(net.mass_balance_error(), 1e-9);
+}
+
+const fe::CalibratedMaterial& lab() { return *fe::find_calibrated("lab", "fast"); }
+
+fe::Specimen specimen(double side, double rmin, std::uint64_t seed) {
+  fe::SpecimenSpec s;
+  s.width = s.height = side;
+  s.radius_min = rmin;
+  s.seed = seed;
+  return fe::make_specimen(lab().micro, s);
+}
+
+}  // namespace
+
+TEST(Fluid, OneDimensionalDiffusionMatchesErfcExplicit) { diffusion_case(0.5); }
+
+TEST(Fluid, OneDimensionalDiffusionMatchesErfcImplicit) { diffusion_case(40.0); }
+
+TEST(Fluid, DarcyPermeabilityMatchesPipeSum) {
+  fe::Specimen sp = specimen(0.03, 0.5e-3, 5);
+  fe::WorldSettings ws;
+  auto w = fe::make_world(sp, ws);
+  for (auto& f : w->particles.fixed) f = 1;
+  w->step();
+  w->clear_topology_changed();
+  fe::FluidNetwork net;
+  net.params.viscosity = 1e-3;
+  net.params.bulk_modulus = 2e9;
+  net.params.aperture_force = 1e300;  // uniform apertures: the geometry alone
+  build_fluid_network(*w, 1e-15, net);
+  // Hold the domains in the left and right bands; steady state by implicit steps.
+  double x0 = sp.walls[fe::kLeft], x1 = sp.walls[fe::kRight];
+  double band = 3.0 * w->max_radius();
+  net.held.assign(net.domain_count(), std::numeric_limits<double>::quiet_NaN());
+  const double p_in = 1e5;
+  for (std::size_t d = 0; d < net.domain_count(); ++d) {
+    if (net.cx[d] < x0 + band) net.held[d] = p_in;
+    if (net.cx[d] > x1 - band) net.held[d] = 0.0;
+  }
+  for (int s = 0; s < 50; ++s) ASSERT_TRUE(fe::fluid_step(*w, net, 1.0));
+  // Flux across the middle line and the mean gradient between the bands.
+  double mid = 0.5 * (x0 + x1), flux = 0.0;
+  for (std::size_t k = 0; k < net.pipe_p.size(); ++k) {
+    if (net.pipe_b[k] < 0) continue;
+    auto a = static_cast<std::size_t>(net.pipe_a[k]), b = static_cast<std::size_t>(net.pipe_b[k]);
+    if ((net.cx[a] < mid) == (net.cx[b] < mid)) continue;
+    double q = net.pipe_conductance[k] * (net.pressure[a] - net.pressure[b]);
+    flux += net.cx[a] < mid ? q : -q;
+  }
+  // Mean gradient: least squares of P against x over the free domains.
+  std::vector<double> xs, ps;
+  for (std::size_t d = 0; d < net.domain_count(); ++d) {
+    if (!std::isnan(net.held[d])) continue;
+    xs.push_back(net.cx[d]);
+    ps.push_back(net.pressure[d]);
+  }
+  double mx = 0.0, mp = 0.0;
+  for (std::size_t i = 0; i < xs.size(); ++i) { mx += xs[i]; mp += ps[i]; }
+  mx /= static_cast<double>(xs.size());
+  mp /= static_cast<double>(xs.size());
+  double sxy = 0.0, sxx = 0.0;
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    sxy += (xs[i] - mx) * (ps[i] - mp);
+    sxx += (xs[i] - mx) * (xs[i] - mx);
+  }
+  double gradient = -sxy / sxx;  // Pa/m, > 0 for flow along +x
+  // Flow height of the network: its area over its extent along x.
+  double xmin = 1e300, xmax = -1e300;
+  for (std::uint32_t v : net.vertex) {
+    xmin = std::min(xmin, w->particles.x[v]);
+    xmax = std::max(xmax, w->particles.x[v]);
+  }
+  double height = net.network_area() / (xmax - xmin);
+  double measured = flux * net.params.viscosity / (gradient * height);
+  double predicted = net.network_permeability(*w, true);
+  EXPECT_NEAR(measured / predicted, 1.0, 0.05)
+      << "measured " << measured << " m^2, pipe sum " << predicted << " m^2";
+}
+
+TEST(Fluid, MassIsConservedThroughFracturingAndRebuilds) {
+  fe::SpecimenSpec s;
+  s.width = s.height = 0.04;
+  s.radius_min = 0.5e-3;
+  s.seed = 2;
+  fe::Specimen sp = fe::make_specimen(lab().micro, s);
+  fe::WorldSettings ws;
+  auto w = fe::make_world(sp, ws);
+  double cx = 0.02, cy = 0.02;
+  fe::cut_borehole(*w, cx, cy, 3e-3);
+  for (std::size_t k = 0; k < 4; ++k) {
+    w->walls.mode[k] = fe::WallMode::servo;
+    w->walls.target[k] = k < 2 ? 2e6 : 1e6;
+  }
+  fe::run_to_equilibrium(*w, 1e-3, 0.05, 30000, 100);
+  fe::FluidNetwork net;
+  net.params.viscosity = 0.01;
+  net.params.bulk_modulus = 2e9;
+  net.params.rate = 2e-3;
+  net.params.borehole_x = cx;
+  net.params.borehole_y = cy;
+  build_fluid_network(*w, 1e-15, net);
+  ASSERT_GE(net.borehole, 0);
+  w->fluid = &net;
+  w->clear_topology_changed();
+  w->compute_timestep();
+  w->settings.damping = 0.1;
+  // Fast injection (a breakdown within ~1e4 steps): run until the
+  // fracture has grown and the network has been rebuilt several times.
+  for (int i = 0; i < 60 && (w->cracks.size() < 10 || net.rebuilds < 3); ++i) w->run(500);
+  ASSERT_TRUE(w->health.ok()) << fe::to_string(w->health.status) << " at step "
+                              << w->health.failed_step << " value " << w->health.failed_value;
+  EXPECT_GE(w->cracks.size(), 10u);
+  EXPECT_GE(net.rebuilds, 3u);
+  EXPECT_GT(net.injected, 0.0);
+  EXPECT_LT(net.mass_balance_error(), 1e-9);
+  for (double p : net.pressure) EXPECT_TRUE(std::isfinite(p));
+}

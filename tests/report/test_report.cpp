@@ -1,0 +1,524 @@
+// The report module: snapshot payload round trip, analytic criteria, the
+// HTML report of a small study (well-formed, figures present, one map
+// symbol per run), headless Chromium rendering, and the VTK export.
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "report/criteria.h"
+#include "report/report.h"
+#include "report/vtk.h"
+#include "tests/report/report_fixtures.h"
+
+namespace fracmap::report::test {
+namespace {
+
+namespace fs = std::filesystem;
+using db::test::read_bytes;
+using db::test::TempDir;
+
+std::size_t count_of(const std::string& hay, const std::string& needle) {
+  std::size_t n = 0;
+  for (std::size_t p = hay.find(needle); p != std::string::npos; p = hay.find(needle, p + 1)) ++n;
+  return n;
+}
+
+// Well-formedness of XHTML-style markup: every element closed in order,
+// attributes quoted, entities valid. Returns the problems found.
+std::vector<std::string> markup_problems(const std::string& s) {
+  std::vector<std::string> problems;
+  std::vector<std::string> stack;
+  std::size_t i = 0;
+  auto line_of = [&](std::size_t pos) {
+    return 1 + std::count(s.begin(), s.begin() + static_cast<std::ptrdiff_t>(pos), '\n');
+  };
+  while (i < s.size() && problems.size() < 10) {
+    char c = s[i];
+    if (c == '&') {
+      static const std::regex entity("^&([a-zA-Z]+|#[0-9]+|#x[0-9a-fA-F]+);");
+      std::smatch m;
+      std::string rest = s.substr(i, 12);
+      if (!std::regex_search(rest, m, entity)) {
+        problems.push_back(fmt::format("line {}: bare '&'", line_of(i)));
+      }
+      ++i;
+      continue;
+    }
+    if (c != '<') {
+      if (c == '>') problems.push_back(fmt::format("line {}: bare '>'", line_of(i)));
+      ++i;
+      continue;
+    }
+    if (s.compare(i, 4, "<!--") == 0) {
+      auto e = s.find("-->", i);
+      if (e == std::string::npos) problems.push_back("unterminated comment");
+      i = e == std::string::npos ? s.size() : e + 3;
+      continue;
+    }
+    if (s.compare(i, 2, "<!") == 0) {
+      i = s.find('>', i) + 1;
+      continue;
+    }
+    bool closing = s.compare(i, 2, "</") == 0;
+    std::size_t j = i + (closing ? 2 : 1);
+    std::size_t name_end = j;
+    while (name_end < s.size() && (std::isalnum(static_cast<unsigned char>(s[name_end])) ||
+                                   s[name_end] == '-' || s[name_end] == ':')) {
+      ++name_end;
+    }
+    std::string name = s.substr(j, name_end - j);
+    if (name.empty()) {
+      problems.push_back(fmt::format("line {}: '<' not starting a tag", line_of(i)));
+      ++i;
+      continue;
+    }
+    // Scan to the tag end, skipping quoted attribute values.
+    std::size_t k = name_end;
+    char quote = 0;
+    for (; k < s.size(); ++k) {
+      if (quote) {
+        if (s[k] == quote) quote = 0;
+        if (s[k] == '<') problems.push_back(fmt::format("line {}: '<' in attribute", line_of(k)));
+      } else if (s[k] == '"' || s[k] == '\'') {
+        quote = s[k];
+      } else if (s[k] == '=') {
+        if (k + 1 < s.size() && s[k + 1] != '"' && s[k + 1] != '\'') {
+          problems.push_back(fmt::format("line {}: unquoted attribute in <{}>", line_of(k), name));
+        }
+      } else if (s[k] == '>') {
+        break;
+      }
+    }
+    if (k >= s.size()) {
+      problems.push_back(fmt::format("unterminated tag <{}>", name));
+      break;
+    }
+    bool self_closing = s[k - 1] == '/';
+    if (closing) {
+      if (stack.empty() || stack.back() != name) {
+        problems.push_back(fmt::format("line {}: </{}> closes <{}>", line_of(i), name,
+                                       stack.empty() ? "nothing" : stack.back()));
+      } else {
+        stack.pop_back();
+      }
+    } else if (!self_closing) {
+      stack.push_back(name);
+      if (name == "style" || name == "script") {  // raw text up to the closing tag
+        auto e = s.find("</" + name, k);
+        if (e == std::string::npos) problems.push_back("unterminated " + name);
+        i = e == std::string::npos ? s.size() : e;
+        continue;
+      }
+    }
+    i = k + 1;
+  }
+  for (const auto& open : stack) problems.push_back(fmt::format("<{}> never closed", open));
+  return problems;
+}
+
+int run_shell(const std::string& cmd) {
+  int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+bool have(const char* tool) {
+  return run_shell(fmt::format("command -v {} >/dev/null 2>&1", tool)) == 0;
+}
+
+// --- snapshot payload -----------------------------------------------------
+
+TEST(SnapshotPayload, RoundTripsEverySection) {
+  engine::Snapshot s = make_snapshot(0.8, 0.5, 1.3e7);
+  db::SnapshotExtras ex = make_extras(s, true);
+  db::SnapshotRecord rec = db::snapshot_record(s, ex);
+  EXPECT_EQ(rec.kind, "state");
+  EXPECT_TRUE(rec.binary);
+  db::StateSnapshot d = db::decode_snapshot(rec.payload);
+  EXPECT_EQ(d.state.time, s.time);
+  EXPECT_EQ(d.state.cracks, s.cracks);
+  EXPECT_EQ(d.state.x, s.x);
+  EXPECT_EQ(d.state.y, s.y);
+  EXPECT_EQ(d.state.radius, s.radius);
+  EXPECT_EQ(d.state.vx, s.vx);
+  EXPECT_EQ(d.state.vy, s.vy);
+  EXPECT_EQ(d.state.pressure, s.pressure);
+  EXPECT_EQ(d.state.in_band, s.in_band);
+  EXPECT_TRUE(d.extras.has_centre);
+  EXPECT_EQ(d.extras.centre_x, 0.075);
+  EXPECT_EQ(d.extras.bonds, ex.bonds);
+  ASSERT_EQ(d.extras.domains.size(), ex.domains.size());
+  EXPECT_EQ(d.extras.domains[1].pressure, ex.domains[1].pressure);
+  // Without extras: no sections, no centre.
+  db::StateSnapshot plain = db::decode_snapshot(db::encode_snapshot(s));
+  EXPECT_FALSE(plain.extras.has_centre);
+  EXPECT_TRUE(plain.extras.bonds.empty());
+  EXPECT_EQ(plain.state.x.size(), s.x.size());
+}
+
+TEST(SnapshotPayload, RejectsMalformedBytes) {
+  engine::Snapshot s = make_snapshot(0.1, 0.5, 1e7);
+  std::string bytes = db::encode_snapshot(s, make_extras(s, true));
+  EXPECT_THROW(db::decode_snapshot(bytes.substr(0, bytes.size() - 1)), db::SnapshotError);
+  EXPECT_THROW(db::decode_snapshot(bytes + "x"), db::SnapshotError);
+  std::string bad = bytes;
+  bad[0] = 'X';
+  EXPECT_THROW(db::decode_snapshot(bad), db::SnapshotError);
+  EXPECT_THROW(db::decode_snapshot(""), db::SnapshotError);
+  engine::Snapshot uneven = s;
+  uneven.pressure.pop_back();
+  EXPECT_THROW(db::encode_snapshot(uneven), db::SnapshotError);
+  db::SnapshotExtras wild;
+  wild.bonds.push_back({0, static_cast<std::uint32_t>(s.x.size())});
+  EXPECT_THROW(db::encode_snapshot(s, wild), db::SnapshotError);
+}
+
+// --- criteria ---------------------------------------------------------------
+
+TEST(Criteria, MatchPhysicsSection6) {
+  SceneParams scene;
+  scene.friction = 0.5;
+  scene.bond_tensile_mean = 2.3332e7;  // the lab/fast calibrated set
+  scene.bond_shear_mean = 2.3332e7;
+  scene.contact_modulus = 8.0255e9;
+  CriteriaInputs in = criteria_inputs(scene, 0.5, {});
+  EXPECT_DOUBLE_EQ(in.T0, 6.42);
+  EXPECT_NE(in.T0_source.find("lab/fast"), std::string::npos);
+  EXPECT_DOUBLE_EQ(in.cohesion, 0.5 * 6.42);
+  EXPECT_DOUBLE_EQ(in.blanton_b, 1.0);
+  // Renshaw-Pollard: sigma_H/(T0 + sigma_h) equals the threshold on the line.
+  double sh = 3.0, ds = renshaw_pollard_dsigma(in, sh);
+  EXPECT_NEAR((sh + ds) / (in.T0 + sh), (0.35 + 0.35 / 0.5) / 1.06, 1e-12);
+  // Blanton at 90 deg: dsigma > T0; none where the denominator is >= 0.
+  EXPECT_NEAR(*blanton_dsigma(in, 90.0), in.T0, 1e-9);
+  EXPECT_FALSE(blanton_dsigma(in, 10.0).has_value());
+  // Warpinski-Teufel: on the lines, p = sigma_n (opening) and |tau| = c + mu (sigma_n - p).
+  for (double th : {20.0, 45.0, 60.0}) {
+    double t = th * kPi / 180.0;
+    double d_open = *wt_opening_dsigma(in, th);
+    EXPECT_NEAR(d_open * std::sin(t) * std::sin(t), in.net_pressure, 1e-9);
+  }
+  CriteriaOptions o;
+  o.net_pressure_MPa = 0.5;
+  CriteriaInputs in2 = criteria_inputs(scene, 1.0, o);
+  double d_slip = *wt_slip_dsigma(in2, 30.0);
+  double t = 30.0 * kPi / 180.0;
+  double sigma_n_minus_p = d_slip * std::sin(t) * std::sin(t) - in2.net_pressure;
+  EXPECT_NEAR(0.5 * d_slip * std::sin(2 * t), in2.cohesion + in2.mu_f * sigma_n_minus_p, 1e-9);
+  EXPECT_FALSE(wt_slip_dsigma(in2, 70.0).has_value());  // beyond atan(1/mu_f)
+}
+
+// --- the report ---------------------------------------------------------------
+
+struct Built {
+  std::string html;
+  fs::path dir;
+  std::size_t runs;
+  ReportSummary summary;
+};
+
+Built build(const TempDir& tmp) {
+  Built b;
+  std::string db_path = tmp.file("study.db");
+  b.runs = write_study(db_path);
+  ReportOptions o;
+  o.db_path = db_path;
+  o.study = "mini";
+  o.out_dir = tmp.file("out");
+  o.png_scale = 1.0;
+  b.summary = build_report(o);
+  b.dir = tmp.file("out");
+  b.html = read_bytes(b.summary.index_html);
+  return b;
+}
+
+TEST(Report, HtmlIsWellFormedWithEveryFigureAndOneSymbolPerRun) {
+  TempDir tmp;
+  Built b = build(tmp);
+  ASSERT_FALSE(b.html.empty());
+  auto problems = markup_problems(b.html);
+  EXPECT_TRUE(problems.empty()) << fmt::format("{}", fmt::join(problems, "\n"));
+
+  // Every referenced file exists and is a PNG.
+  std::regex ref(R"re((?:href|src)="([^"#][^"]*)")re");
+  std::size_t refs = 0;
+  for (auto it = std::sregex_iterator(b.html.begin(), b.html.end(), ref);
+       it != std::sregex_iterator(); ++it) {
+    fs::path f = b.dir / (*it)[1].str();
+    ++refs;
+    ASSERT_TRUE(fs::is_regular_file(f)) << f;
+    EXPECT_EQ(read_bytes(f.string()).substr(1, 3), "PNG") << f;
+  }
+  EXPECT_EQ(refs, b.summary.figures);
+  // map panels (2: alpha 0.5 and 1) + per-run figures of 8 runs with data.
+  EXPECT_GE(b.summary.figures, 2u + 8u * 5u);
+
+  // One symbol per stored run, each class marked, failed and pending distinct.
+  EXPECT_EQ(count_of(b.html, "class=\"map-symbol\""), b.runs);
+  EXPECT_EQ(b.summary.map_symbols, b.runs);
+  std::map<std::string, std::size_t> want = {{"cross", 4}, {"dilate", 2}, {"arrest", 1},
+                                             {"not_reached", 1}, {"failed", 1}, {"pending", 2}};
+  for (const auto& [cls, n] : want) {
+    std::regex sym(fmt::format(R"(class="map-symbol" data-run="[^"]+" data-class="{}")", cls));
+    auto found = static_cast<std::size_t>(
+        std::distance(std::sregex_iterator(b.html.begin(), b.html.end(), sym),
+                      std::sregex_iterator()));
+    EXPECT_EQ(found, n) << cls;
+  }
+  for (std::size_t i = 0; i < b.runs; ++i) {
+    EXPECT_NE(b.html.find(fmt::format("data-run=\"{}\"", point_run_id(i))), std::string::npos);
+  }
+  // Subtype letters, the criteria, the tables, units on the axes.
+  for (const char* s : {">s</text>", ">m</text>", ">o</text>", "data-criterion=\"blanton\"",
+                        "data-criterion=\"renshaw-pollard\"", "data-criterion=\"wt-opening\"",
+                        "data-criterion=\"wt-slip\"", "Δσ = σH − σh (MPa)",
+                        "approach angle θ (deg)", "The map as a table", "Metrics per run",
+                        "Provenance", "breakdown_pressure_Pa", "4cc1181",
+                        "numerical: particle velocity above limit", "x (mm)", "time (s)",
+                        "injection pressure (MPa)", "measured T of calibrated set lab/fast"}) {
+    EXPECT_NE(b.html.find(s), std::string::npos) << s;
+  }
+  if (have("xmllint")) {
+    EXPECT_EQ(run_shell(fmt::format("xmllint --noout '{}'", b.summary.index_html)), 0)
+        << "xmllint (XML parser) rejects index.html";
+  }
+}
+
+TEST(Report, UnknownStudyIsAnInputError) {
+  TempDir tmp;
+  std::string db_path = tmp.file("study.db");
+  write_study(db_path);
+  ReportOptions o;
+  o.db_path = db_path;
+  o.study = "nope";
+  o.out_dir = tmp.file("out");
+  EXPECT_THROW(build_report(o), ReportError);
+  o.db_path = tmp.file("missing.db");
+  EXPECT_THROW(build_report(o), db::NotFound);
+  EXPECT_FALSE(fs::exists(tmp.file("missing.db")));
+}
+
+TEST(Report, LeavesTheDatabaseBytesAlone) {
+  TempDir tmp;
+  std::string db_path = tmp.file("study.db");
+  write_study(db_path);
+  std::string before = db::test::file_hash(db_path);
+  ReportOptions o;
+  o.db_path = db_path;
+  o.out_dir = tmp.file("out");  // every study
+  o.png_scale = 1.0;
+  ReportSummary s = build_report(o);
+  EXPECT_EQ(s.studies, std::vector<std::string>{"mini"});
+  EXPECT_EQ(db::test::file_hash(db_path), before);
+}
+
+// --- headless Chromium ----------------------------------------------------------
+
+TEST(ReportBrowser, RendersInHeadlessChromiumWithoutErrors) {
+  if (!have("chromium")) {
+    GTEST_SKIP() << "chromium is not installed (scripts/install_deps.sh --with-browser installs it)";
+  }
+  TempDir tmp;
+  Built b = build(tmp);
+  // A copy beside index.html with a probe that records script, resource and
+  // console errors and writes them into the DOM once the page has loaded.
+  const std::string probe = R"(<script>
+window.__errors = [];
+window.addEventListener('error', function (e) {
+  var t = e.target && (e.target.src || e.target.href);
+  window.__errors.push('error: ' + (e.message || t || 'resource'));
+}, true);
+(function () { var ce = console.error; console.error = function () {
+  window.__errors.push('console.error: ' + Array.prototype.join.call(arguments, ' '));
+  ce.apply(console, arguments); }; })();
+window.addEventListener('load', function () {
+  var p = document.createElement('pre'); p.id = 'fracmap-probe';
+  p.textContent = 'loaded errors=' + window.__errors.length + ' svgs=' +
+    document.querySelectorAll('svg').length + ' symbols=' +
+    document.querySelectorAll('g.map-symbol').length + ' ' + window.__errors.join(' | ');
+  document.body.appendChild(p); });
+</script>
+)";
+  std::string html = b.html;
+  auto at = html.find("<meta charset=\"utf-8\"/>\n");
+  ASSERT_NE(at, std::string::npos);
+  html.insert(at + 24, probe);
+  fs::path probe_html = b.dir / "probe.html";
+  std::ofstream(probe_html) << html;
+
+  const std::string flags = fmt::format(
+      "--headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
+      "--disable-background-networking --disable-component-update --disable-sync "
+      "--enable-logging=stderr --v=0 --window-size=1280,1600");
+  fs::path shot = b.dir / "shot.png", dom = b.dir / "dom.html", err1 = b.dir / "shot.log",
+           err2 = b.dir / "dom.log";
+  int rc = run_shell(fmt::format(
+      "timeout 90 chromium {} --user-data-dir='{}' --screenshot='{}' 'file://{}' >/dev/null 2>'{}'",
+      flags, tmp.file("profile1"), shot.string(), fs::absolute(b.summary.index_html).string(),
+      err1.string()));
+  EXPECT_EQ(rc, 0) << read_bytes(err1.string());
+  ASSERT_TRUE(fs::is_regular_file(shot)) << read_bytes(err1.string());
+  std::string png = read_bytes(shot.string());
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  EXPECT_GT(png.size(), 20000u) << "screenshot suspiciously small";
+
+  rc = run_shell(fmt::format(
+      "timeout 90 chromium {} --user-data-dir='{}' --virtual-time-budget=5000 --dump-dom "
+      "'file://{}' >'{}' 2>'{}'",
+      flags, tmp.file("profile2"), fs::absolute(probe_html).string(), dom.string(),
+      err2.string()));
+  EXPECT_EQ(rc, 0) << read_bytes(err2.string());
+  std::string out = read_bytes(dom.string());
+  std::smatch m;
+  std::regex result(R"(loaded errors=(\d+) svgs=(\d+) symbols=(\d+)([^<]*))");
+  ASSERT_TRUE(std::regex_search(out, m, result)) << "probe did not report; stderr:\n"
+                                                 << read_bytes(err2.string());
+  EXPECT_EQ(m[1].str(), "0") << "page errors:" << m[4].str();
+  EXPECT_EQ(std::stoul(m[2].str()), b.summary.figures);
+  EXPECT_EQ(std::stoul(m[3].str()), b.runs);
+  // Console messages from the page itself (not Chromium's own noise).
+  for (const fs::path& log : {err1, err2}) {
+    std::istringstream lines(read_bytes(log.string()));
+    for (std::string line; std::getline(lines, line);) {
+      if (line.find("CONSOLE") != std::string::npos || line.find("Uncaught") != std::string::npos) {
+        ADD_FAILURE() << log.filename() << ": " << line;
+      }
+    }
+  }
+}
+
+// --- VTK ----------------------------------------------------------------------------
+
+// Parses a legacy ASCII POLYDATA file and checks every count against its header.
+struct VtkCounts {
+  std::size_t points = 0, vertices = 0, lines = 0, point_arrays = 0, cell_arrays = 0;
+};
+
+VtkCounts parse_vtk(const std::string& path) {
+  std::istringstream in(read_bytes(path));
+  VtkCounts c;
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "# vtk DataFile Version 3.0") << path;
+  std::getline(in, line);  // title
+  std::getline(in, line);
+  EXPECT_EQ(line, "ASCII");
+  std::getline(in, line);
+  EXPECT_EQ(line, "DATASET POLYDATA");
+  std::string word;
+  std::size_t data_n = 0, cells = 0;
+  bool in_point_data = false;
+  auto numbers = [&](std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i) {
+      std::string tok;
+      if (!(in >> tok)) {
+        ADD_FAILURE() << path << ": ran out of values";
+        return;
+      }
+      char* end = nullptr;
+      std::strtod(tok.c_str(), &end);
+      if (*end != '\0') ADD_FAILURE() << path << ": not a number: " << tok;
+    }
+  };
+  while (in >> word) {
+    if (word == "POINTS") {
+      std::string type;
+      in >> c.points >> type;
+      EXPECT_EQ(type, "double");
+      numbers(3 * c.points);
+    } else if (word == "VERTICES" || word == "LINES") {
+      std::size_t n = 0, size = 0;
+      in >> n >> size;
+      std::size_t per = word == "VERTICES" ? 2 : 3;
+      EXPECT_EQ(size, per * n) << path;
+      for (std::size_t i = 0; i < n; ++i) {
+        std::size_t k = 0;
+        in >> k;
+        EXPECT_EQ(k, per - 1);
+        for (std::size_t j = 0; j < k; ++j) {
+          std::size_t idx = c.points;
+          in >> idx;
+          EXPECT_LT(idx, c.points) << path;
+        }
+      }
+      (word == "VERTICES" ? c.vertices : c.lines) = n;
+      cells += n;
+    } else if (word == "POINT_DATA" || word == "CELL_DATA") {
+      in >> data_n;
+      in_point_data = word == "POINT_DATA";
+      EXPECT_EQ(data_n, in_point_data ? c.points : cells) << path;
+    } else if (word == "SCALARS") {
+      std::string name, type, one, lut, def;
+      in >> name >> type >> one >> lut >> def;
+      EXPECT_EQ(lut, "LOOKUP_TABLE");
+      numbers(data_n);
+      ++(in_point_data ? c.point_arrays : c.cell_arrays);
+    } else if (word == "VECTORS") {
+      std::string name, type;
+      in >> name >> type;
+      numbers(3 * data_n);
+      ++(in_point_data ? c.point_arrays : c.cell_arrays);
+    } else {
+      ADD_FAILURE() << path << ": unexpected '" << word << "'";
+      break;
+    }
+  }
+  return c;
+}
+
+TEST(Vtk, ExportedFilesParseAndCountsMatch) {
+  TempDir tmp;
+  std::string db_path = tmp.file("study.db");
+  write_study(db_path);
+  // Run 3 has bonds and fluid domains in its snapshots; run 8 failed (cracks only).
+  auto files = export_vtk(db_path, point_run_id(3), tmp.file("vtk"));
+  std::set<std::string> names;
+  for (const auto& f : files) names.insert(fs::path(f).filename().string());
+  for (const char* n : {"particles_0000.vtk", "particles_0001.vtk", "bonds_0000.vtk",
+                        "bonds_0001.vtk", "fluid_0000.vtk", "fluid_0001.vtk", "cracks.vtk"}) {
+    EXPECT_TRUE(names.count(n)) << n;
+  }
+  engine::Snapshot s = make_snapshot(0.4, 60.0 * kPi / 180.0, 1.2e7);
+  db::SnapshotExtras ex = make_extras(s, true);
+  VtkCounts p = parse_vtk(tmp.file("vtk/particles_0000.vtk"));
+  EXPECT_EQ(p.points, s.x.size());
+  EXPECT_EQ(p.vertices, s.x.size());
+  EXPECT_EQ(p.point_arrays, 4u);  // radius, velocity, pressure, in_band
+  VtkCounts bo = parse_vtk(tmp.file("vtk/bonds_0001.vtk"));
+  EXPECT_EQ(bo.lines, ex.bonds.size());
+  VtkCounts fl = parse_vtk(tmp.file("vtk/fluid_0000.vtk"));
+  EXPECT_EQ(fl.points, ex.domains.size());
+  EXPECT_EQ(fl.point_arrays, 2u);
+  VtkCounts cr = parse_vtk(tmp.file("vtk/cracks.vtk"));
+  EXPECT_EQ(cr.lines, 40u);
+  EXPECT_EQ(cr.points, 80u);
+  EXPECT_EQ(cr.cell_arrays, 5u);
+
+  // A run without extras: fluid falls back to the pressurised particles.
+  export_vtk(db_path, point_run_id(0), tmp.file("vtk0"));
+  std::size_t pressurised = 0;
+  for (double v : s.pressure) pressurised += v > 0.0;
+  EXPECT_EQ(parse_vtk(tmp.file("vtk0/fluid_0000.vtk")).points, pressurised);
+  EXPECT_FALSE(fs::exists(tmp.file("vtk0/bonds_0000.vtk")));
+  // The failed run has cracks only; a pending run has nothing; unknown run.
+  auto failed = export_vtk(db_path, point_run_id(8), tmp.file("vtk8"));
+  EXPECT_EQ(failed.size(), 1u);
+  EXPECT_EQ(parse_vtk(tmp.file("vtk8/cracks.vtk")).lines, 6u);
+  EXPECT_THROW(export_vtk(db_path, point_run_id(9), tmp.file("vtk9")), ReportError);
+  EXPECT_THROW(export_vtk(db_path, "nope", tmp.file("vtkx")), ReportError);
+}
+
+}  // namespace
+}  // namespace fracmap::report::test

@@ -1,0 +1,261 @@
+// The specimen cache and the runner, in process, on tiny mechanical scenes
+// (30 mm box, ~140 disks, no fluid; about a second per genesis).
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "db/reader.h"
+#include "db/sqlite.h"
+#include "engine/genesis.h"
+#include "studies/runner.h"
+#include "studies/diagnostics.h"
+#include "studies/specimen_cache.h"
+#include "tests/db/db_fixtures.h"
+
+namespace fracmap::study {
+namespace {
+
+using db::test::TempDir;
+
+engine::SpecimenSpec tiny_spec(std::uint64_t seed = 1) {
+  engine::SpecimenSpec s;
+  s.width = 0.03;
+  s.height = 0.03;
+  s.radius_min = 0.8e-3;
+  s.seed = seed;
+  return s;
+}
+
+std::string study_text(const std::string& extra_overrides, const std::string& axes) {
+  return R"([study]
+name = "unit"
+scene = "zhou2008-lab"
+fidelity = "fast"
+seeds = [1]
+
+[overrides]
+specimen.width_mm = 30
+specimen.height_mm = 30
+specimen.radius_min_mm = 0.8
+borehole.radius_mm = 2
+prefracture.distance_mm = 7
+prefracture.half_length_mm = 5
+prefracture.thickness_mm = 2
+injection.enabled = false
+)" + extra_overrides +
+         "\n[axes]\n" + axes + "\n";
+}
+
+TEST(SpecimenCache, ConcurrentRequestsShareOneGenesis) {
+  TempDir dir;
+  const std::filesystem::path cache_dir = dir.file("specimens");
+  SpecimenCache cache(cache_dir);
+  const engine::Material m;
+  const engine::SpecimenSpec spec = tiny_spec();
+  constexpr int kThreads = 4;
+  std::vector<std::shared_ptr<const engine::Specimen>> got(kThreads);
+  std::vector<std::thread> threads;
+  for (int i = 0; i < kThreads; ++i) {
+    threads.emplace_back([&, i] { got[static_cast<std::size_t>(i)] = cache.get(m, spec); });
+  }
+  for (auto& t : threads) t.join();
+  const SpecimenCacheStats st = cache.stats();
+  EXPECT_EQ(st.generated, 1u);
+  EXPECT_EQ(st.memory_hits, static_cast<std::size_t>(kThreads - 1));
+  EXPECT_EQ(st.loaded, 0u);
+  for (const auto& s : got) {
+    ASSERT_NE(s, nullptr);
+    EXPECT_EQ(s.get(), got[0].get());  // one object, not copies
+  }
+  EXPECT_GT(got[0]->particle_count(), 50u);
+  const auto file = cache.file_for(engine::specimen_key(m, spec));
+  EXPECT_TRUE(std::filesystem::is_regular_file(file));
+  // No temporary file is left behind.
+  std::size_t entries = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(cache_dir)) ++entries;
+  EXPECT_EQ(entries, 1u);
+
+  // A second cache (another process, later) reads the file: same bytes.
+  SpecimenCache again(cache_dir);
+  auto loaded = again.get(m, spec);
+  EXPECT_EQ(again.stats().loaded, 1u);
+  EXPECT_EQ(again.stats().generated, 0u);
+  EXPECT_EQ(engine::to_bytes(*loaded), engine::to_bytes(*got[0]));
+}
+
+TEST(SpecimenCache, CorruptOrForeignFilesAreRegenerated) {
+  TempDir dir;
+  const std::filesystem::path cache_dir = dir.file("specimens");
+  const engine::Material m;
+  const engine::SpecimenSpec spec = tiny_spec();
+  const std::string key = engine::specimen_key(m, spec);
+  std::vector<std::uint8_t> good;
+  {
+    SpecimenCache cache(cache_dir);
+    good = engine::to_bytes(*cache.get(m, spec));
+  }
+  const auto file = SpecimenCache(cache_dir).file_for(key);
+  // Truncated: half the bytes.
+  {
+    std::ofstream out(file, std::ios::binary | std::ios::trunc);
+    out.write(reinterpret_cast<const char*>(good.data()),
+              static_cast<std::streamsize>(good.size() / 2));
+  }
+  {
+    SpecimenCache cache(cache_dir);
+    auto s = cache.get(m, spec);
+    EXPECT_EQ(cache.stats().corrupt, 1u);
+    EXPECT_EQ(cache.stats().generated, 1u);
+    EXPECT_EQ(engine::to_bytes(*s), good);
+  }
+  // A valid specimen under the wrong key (another seed's file).
+  {
+    SpecimenCache other(cache_dir);
+    const auto foreign = engine::to_bytes(*other.get(m, tiny_spec(2)));
+    std::ofstream out(file, std::ios::binary | std::ios::trunc);
+    out.write(reinterpret_cast<const char*>(foreign.data()),
+              static_cast<std::streamsize>(foreign.size()));
+  }
+  {
+    SpecimenCache cache(cache_dir);
+    auto s = cache.get(m, spec);
+    EXPECT_EQ(cache.stats().corrupt, 1u);
+    EXPECT_EQ(engine::to_bytes(*s), good);
+  }
+  // The regenerated file is whole again.
+  SpecimenCache last(cache_dir);
+  last.get(m, spec);
+  EXPECT_EQ(last.stats().loaded, 1u);
+}
+
+TEST(SpecimenCache, MemoryOnlyWithoutFolder) {
+  SpecimenCache cache({});
+  const engine::Material m;
+  auto a = cache.get(m, tiny_spec());
+  auto b = cache.get(m, tiny_spec());
+  EXPECT_EQ(a.get(), b.get());
+  EXPECT_EQ(cache.stats().generated, 1u);
+  EXPECT_EQ(cache.stats().memory_hits, 1u);
+}
+
+TEST(Runner, EstimatesGrowWithParticlesAndInjectedTime) {
+  engine::Scene small;
+  small.specimen = tiny_spec();
+  small.inject = false;
+  engine::Scene big = small;
+  big.specimen.radius_min = 0.4e-3;
+  EXPECT_GT(estimated_particle_steps(big), 3.0 * estimated_particle_steps(small));
+  engine::Scene injecting = small;
+  injecting.inject = true;
+  injecting.injection.duration = 1.0;
+  EXPECT_GT(estimated_particle_steps(injecting), 10.0 * estimated_particle_steps(small));
+}
+
+TEST(Runner, RegisteredNameNamesAnOverriddenFidelity) {
+  Study s;
+  s.name = "zhou2008";
+  s.fidelity = "standard";
+  EXPECT_EQ(registered_name(s, "standard"), "zhou2008");
+  EXPECT_EQ(registered_name(s, "fast"), "zhou2008@standard");
+}
+
+TEST(Runner, FidelityOverrideChangesTheRunsAndUnknownNamesAreRefused) {
+  const std::string text = R"([study]
+name = "f"
+scene = "zhou2008-lab"
+fidelity = "fast"
+[axes]
+theta_deg = [30, 60]
+)";
+  const Study fast = load_study_text(text, "f.toml", ".");
+  const Study standard = load_study_text(text, "f.toml", ".", "standard");
+  EXPECT_EQ(fast.fidelity, "fast");
+  EXPECT_EQ(standard.fidelity, "standard");
+  ASSERT_EQ(standard.points.size(), 2u);
+  EXPECT_LT(standard.points[0].scene.specimen.radius_min, fast.points[0].scene.specimen.radius_min);
+  EXPECT_NE(standard.points[0].run_id, fast.points[0].run_id);
+  EXPECT_EQ(registered_name(standard, fast.fidelity), "f@standard");
+  EXPECT_EQ(load_study_text(text, "f.toml", ".", "fast").points[0].run_id, fast.points[0].run_id);
+  EXPECT_THROW(load_study_text(text, "f.toml", ".", "nope"), InputError);
+}
+
+TEST(Runner, StopRequestEndsDispatchAndARerunFinishes) {
+  TempDir dir;
+  const Study study = load_study_text(study_text("", "theta_deg = [30, 60, 90]"), "unit.toml", ".");
+  RunnerOptions o;
+  o.db_path = dir.file("stop.db");
+  std::atomic<bool> stop{false};
+  RunnerCallbacks cb;
+  cb.stop_requested = [&] { return stop.load(); };
+  cb.finished = [&](const RunEvent&, const RunProgress& p) {
+    EXPECT_EQ(p.total, 3u);
+    stop = true;  // after the first run: nothing new may start
+  };
+  RunSummary r = run_study(study, o, cb);
+  EXPECT_TRUE(r.stopped);
+  EXPECT_EQ(r.done, 1u);
+  EXPECT_EQ(r.not_started, 2u);
+  EXPECT_FALSE(r.all_done());
+  {
+    db::Reader reader(o.db_path);
+    const db::StatusReport st = reader.status();
+    EXPECT_EQ(st.runs[static_cast<std::size_t>(db::RunStatus::done)], 1);
+    EXPECT_EQ(st.runs[static_cast<std::size_t>(db::RunStatus::pending)], 2);
+  }
+  stop = false;
+  cb.finished = {};
+  r = run_study(study, o, cb);
+  EXPECT_EQ(r.already_done, 1u);
+  EXPECT_EQ(r.done, 2u);
+  EXPECT_TRUE(r.all_done());
+  EXPECT_EQ(r.specimens.generated, 0u);  // the cache file from the first invocation
+  EXPECT_EQ(r.specimens.loaded, 1u);
+}
+
+TEST(Runner, NumericalFailureIsFailedWithTheReason) {
+  TempDir dir;
+  // A forced step far above the critical one: the engine stops the run.
+  const Study study = load_study_text(
+      study_text("numerics.fixed_timestep = \"1 ms\"\n", "theta_deg = [30]"), "unit.toml", ".");
+  RunnerOptions o;
+  o.db_path = dir.file("fail.db");
+  const RunSummary r = run_study(study, o);
+  EXPECT_EQ(r.failed, 1u);
+  ASSERT_EQ(r.failures.size(), 1u);
+  EXPECT_NE(r.failures[0].reason.find("timestep_above_critical"), std::string::npos)
+      << r.failures[0].reason;
+  db::Reader reader(o.db_path);
+  db::Statement q(reader.connection(), "SELECT status, reason, git_commit FROM runs");
+  ASSERT_TRUE(q.step());
+  EXPECT_EQ(q.column_text(0), "failed");
+  EXPECT_NE(q.column_text(1).find("timestep_above_critical"), std::string::npos);
+  EXPECT_FALSE(q.column_text(2).empty());  // provenance also for failed runs
+}
+
+TEST(Runner, SecondRunnerOnTheSameDatabaseIsRefused) {
+  TempDir dir;
+  const Study study = load_study_text(study_text("", "theta_deg = [30]"), "unit.toml", ".");
+  RunnerOptions o;
+  o.db_path = dir.file("lock.db");
+  std::atomic<bool> inner_refused{false};
+  RunnerCallbacks cb;
+  cb.finished = [&](const RunEvent&, const RunProgress&) {
+    try {
+      run_study(study, o);
+    } catch (const std::runtime_error& e) {
+      inner_refused = std::string(e.what()).find("another `fracmap run`") != std::string::npos;
+    }
+  };
+  run_study(study, o, cb);
+  EXPECT_TRUE(inner_refused);
+}
+
+}  // namespace
+}  // namespace fracmap::study
