@@ -323,6 +323,7 @@ void pair_state(const World& w, std::uint32_t a, std::uint32_t b, std::int64_t b
 void update_conductances(const World& w, FluidNetwork& net) {
   const double mu = net.params.viscosity;
   const double f0 = net.params.aperture_force;
+  const double min_len = 1e-3 * w.min_radius();
   for (std::size_t k = 0; k < net.pipe_p.size(); ++k) {
     double force = 0.0, gap = 0.0;
     bool tension = false;
@@ -340,7 +341,7 @@ void update_conductances(const World& w, FluidNetwork& net) {
       double my = 0.5 * (p.y[net.pipe_p[k]] + p.y[net.pipe_q[k]]);
       len = 2.0 * std::hypot(net.cx[a] - mx, net.cy[a] - my);
     }
-    len = std::max(len, 1e-3 * w.min_radius());
+    len = std::max(len, min_len);
     net.pipe_conductance[k] = aperture * aperture * aperture / (12.0 * mu * len);
   }
 }

@@ -167,6 +167,7 @@ TEST(Fluid, DarcyPermeabilityMatchesPipeSum) {
   double height = net.network_area() / (xmax - xmin);
   double measured = flux * net.params.viscosity / (gradient * height);
   double predicted = net.network_permeability(*w, true);
+  RecordProperty("measured_over_pipe_sum", std::to_string(measured / predicted));
   EXPECT_NEAR(measured / predicted, 1.0, 0.05)
       << "measured " << measured << " m^2, pipe sum " << predicted << " m^2";
 }

@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# `fracmap scene --json` on a tiny coupled scene: the run completes, breaks
+# bonds, conserves fluid mass and reports every documented field.
+set -u
+fracmap="${1:?usage: scene_cli.sh FRACMAP SCENE}"
+scene="${2:?}"
+out=$("$fracmap" scene "$scene" --json --profile)
+rc=$?
+fail=0
+if [[ $rc -ne 0 ]]; then echo "exit $rc: $out"; exit 1; fi
+for key in particles steps simulated_time_s wall_s breakdown_pressure_Pa max_pressure_Pa \
+           injected_volume_m3 mass_balance_error energy_balance_error cracks_tensile cracks_shear \
+           cracks_in_prefracture status class subtype metrics events_shear events_explosive \
+           events_implosive mw_min mw_max profile_s; do
+  if ! grep -q "\"$key\":" <<<"$out"; then echo "missing field $key"; fail=1; fi
+done
+python3 - "$out" <<'PY' || fail=1
+import json, sys
+r = json.loads(sys.argv[1])
+assert r["status"] == "ok", r["status"]
+assert r["cracks_tensile"] > 0, "the injection must break bonds"
+assert r["max_pressure_Pa"] > 1e6, r["max_pressure_Pa"]
+assert 0 < r["breakdown_pressure_Pa"] <= r["max_pressure_Pa"]
+assert r["mass_balance_error"] < 1e-9, r["mass_balance_error"]
+assert r["class"] in ("cross", "dilate", "arrest", "not_reached"), r["class"]
+assert r["injected_volume_m3"] > 0
+print("scene ok:", r["class"], r["cracks_tensile"], "tensile cracks,", r["particles"], "particles")
+PY
+# A missing scene file is an input error.
+"$fracmap" scene /nonexistent/scene.toml >/dev/null 2>&1
+[[ $? -eq 2 ]] || { echo "missing file: expected exit 2"; fail=1; }
+exit $fail
