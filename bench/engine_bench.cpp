@@ -1,13 +1,18 @@
 // Mechanical engine benchmark: particle-steps per second on a bonded
 // specimen of about 10,000 particles under biaxial servo load, at 1 and 2
 // threads, and peak memory per particle. Prints figures; never fails on time.
-//   engine_bench [particles=10000] [steps=3000]
+//   engine_bench [particles=10000] [steps=3000] [specimen-cache-file]
+// With a cache file the specimen is read from it when it holds the same
+// specimen, and written to it otherwise (genesis of 10,000 disks is minutes).
 #include <sys/resource.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
+#include <iterator>
+#include <string>
 
 #include "engine/genesis.h"
 #include "engine/materials.h"
@@ -27,12 +32,28 @@ int main(int argc, char** argv) {
   double side = std::sqrt(particles / static_cast<double>(fe::expected_particle_count(unit)));
   spec.width = spec.height = side;
   auto t0 = std::chrono::steady_clock::now();
-  fe::GenesisOptions g;
-  g.threads = 2;
-  fe::Specimen s = fe::make_specimen(c->micro, spec, g);
+  fe::Specimen s;
+  bool cached = false;
+  if (argc > 3) {
+    std::ifstream in(argv[3], std::ios::binary);
+    std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::string error;
+    cached = !bytes.empty() && fe::from_bytes(bytes, s, error) &&
+             fe::specimen_key(s.material, s.spec) == fe::specimen_key(c->micro, spec);
+  }
+  if (!cached) {
+    fe::GenesisOptions g;
+    g.threads = 2;
+    s = fe::make_specimen(c->micro, spec, g);
+    if (argc > 3) {
+      std::vector<std::uint8_t> bytes = fe::to_bytes(s);
+      std::ofstream out(argv[3], std::ios::binary);
+      out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    }
+  }
   double genesis = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("specimen particles=%zu bonds=%zu genesis_s=%.1f genesis_steps=%llu\n",
-              s.particle_count(), s.bond_a.size(), genesis,
+  std::printf("specimen particles=%zu bonds=%zu %s_s=%.1f genesis_steps=%llu\n",
+              s.particle_count(), s.bond_a.size(), cached ? "load" : "genesis", genesis,
               static_cast<unsigned long long>(s.genesis_steps));
   for (int threads : {1, 2}) {
     fe::WorldSettings ws;

@@ -709,9 +709,6 @@ bool fluid_step(World& w, FluidNetwork& net, double dt_mech) {
     rebuild_fluid_network(w, net);
     w.clear_topology_changed();
     w.compute_timestep();
-  } else if (net.fluid_steps % 16 == 0) {
-    // Pores shrink and stiffen between rebuilds: keep dt below critical.
-    w.compute_timestep();
   }
   update_conductances(w, net);
   const double kf = net.params.bulk_modulus;
@@ -746,6 +743,7 @@ bool fluid_step(World& w, FluidNetwork& net, double dt_mech) {
     if (!std::isfinite(net.pressure[d])) finite = false;
   }
   pressure_forces(w, net);
+  w.update_fluid_timestep();
   return finite;
 }
 

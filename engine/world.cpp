@@ -281,12 +281,31 @@ void World::compute_timestep() {
   for (std::size_t e = 0; e < walls.near_particle.size(); ++e) {
     kt[walls.near_particle[e]] += walls.stiffness;
   }
+  double rot = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < n; ++i) {
+    // Margin: one more contact may form before the next rebuild.
+    kt[i] += ec * t * shear_factor;
+    double krot = kr[i] + ec * t / kap * p.radius[i] * p.radius[i];
+    rot = std::min(rot, std::sqrt(p.inertia[i] / krot));
+  }
+  stiffness_mech_ = std::move(kt);
+  rotation_critical_ = rot;
+  update_fluid_timestep();
+}
+
+void World::update_fluid_timestep() {
+  const Particles& p = particles;
+  std::size_t n = p.size();
+  if (stiffness_mech_.size() != n) return;  // before the first neighbour build
+  std::vector<double> kt = stiffness_mech_;
   // Pore fluid is a spring too: moving a boundary particle by dx changes the
   // domain volume by about t*(l_in + l_out)*dx, so its stiffness on that
-  // particle is K_f (t (l_in + l_out))^2 / V.
+  // particle is K_f (t (l_in + l_out))^2 / V. Pores shrink and stiffen
+  // between rebuilds, so this part is renewed at every fluid step.
   if (fluid) {
     const FluidNetwork& net = *fluid;
     const double kf = net.params.bulk_modulus;
+    const double t = settings.thickness;
     for (std::size_t d = 0; d < net.domain_count(); ++d) {
       std::uint32_t b0 = net.first[d], nv = net.first[d + 1] - b0;
       for (std::uint32_t k = 0; k < nv; ++k) {
@@ -299,14 +318,8 @@ void World::compute_timestep() {
       }
     }
   }
-  double crit = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < n; ++i) {
-    // Margin: one more contact may form before the next rebuild.
-    double ktot = kt[i] + ec * t * shear_factor;
-    double krot = kr[i] + ec * t / kap * p.radius[i] * p.radius[i];
-    crit = std::min(crit, std::sqrt(p.mass[i] / ktot));
-    crit = std::min(crit, std::sqrt(p.inertia[i] / krot));
-  }
+  double crit = rotation_critical_;
+  for (std::size_t i = 0; i < n; ++i) crit = std::min(crit, std::sqrt(p.mass[i] / kt[i]));
   critical_dt = crit;
   if (settings.fixed_timestep > 0.0) {
     dt = settings.fixed_timestep;

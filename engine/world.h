@@ -95,6 +95,8 @@ class World {
   // Recomputes the critical and current step (also done at every
   // neighbour rebuild); includes the stiffness of pore fluid when coupled.
   void compute_timestep();
+  // Renews the pore-fluid part of the critical step (cheap; every fluid step).
+  void update_fluid_timestep();
   // Sets every velocity to zero.
   void freeze();
   // Smallest radius in the world, m.
@@ -117,6 +119,8 @@ class World {
 
   bool needs_rebuild_ = true;
   bool topology_changed_ = false;
+  std::vector<double> stiffness_mech_;   // N/m per particle, contacts+bonds+walls+margin
+  double rotation_critical_ = 0.0;       // s, rotational critical step
   double skin_ = 0.0;
   double kinetic_now_ = 0.0;
   std::unique_ptr<tbb::task_arena> arena_;

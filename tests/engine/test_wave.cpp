@@ -89,6 +89,7 @@ TEST(Wave, PWaveSpeedMatchesMeasuredModulus) {
   ASSERT_GT(arrival[0], 0.0);
   ASSERT_GT(arrival[1], arrival[0]);
   const double measured = (sensors[1] - sensors[0]) / (arrival[1] - arrival[0]);
+  RecordProperty("measured_over_expected", std::to_string(measured / expected));
   EXPECT_NEAR(measured / expected, 1.0, 0.10)
       << "measured " << measured << " m/s, expected " << expected << " m/s (E " << u.youngs_modulus
       << ", nu " << u.poisson_ratio << ", dt " << dt << ")";
