@@ -622,6 +622,7 @@ void rebuild_fluid_network(const World& w, FluidNetwork& net) {
   // Old domains, their boundary half-edges, masses and centroids.
   std::vector<std::uint32_t> old_first = net.first, old_vertex = net.vertex;
   std::vector<double> old_mass = net.mass, old_base = net.base, old_cx = net.cx, old_cy = net.cy;
+  std::vector<double> old_volume = net.volume;
   std::int64_t old_borehole = net.borehole;
   std::vector<std::pair<std::uint64_t, std::int64_t>> map = assemble(w, net);
   std::size_t nd = net.domain_count();
@@ -665,9 +666,18 @@ void rebuild_fluid_network(const World& w, FluidNetwork& net) {
     }
     double vol = 0.0;
     for (std::int64_t f : cand) vol += net.volume[static_cast<std::size_t>(f)];
+    // Where the new faces hold less pore space than the old domain had, the
+    // rest of it joined the outer region (a fracture opened to the
+    // boundary): that share of the fluid leaves as outflow. Without this a
+    // sliver face could receive a whole pore's fluid at a huge pressure.
+    double keep = std::min(1.0, vol / old_volume[d]);
+    if (keep < 1.0) {
+      lost += old_mass[d] * (1.0 - keep);
+      lost_base += old_base[d] * (1.0 - keep);
+    }
     for (std::int64_t f : cand) {
       auto fi = static_cast<std::size_t>(f);
-      double frac = net.volume[fi] / vol;
+      double frac = keep * net.volume[fi] / vol;
       double share = old_mass[d] * frac;
       new_mass[fi] += share;
       new_base[fi] += old_base[d] * frac;
