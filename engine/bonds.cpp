@@ -13,11 +13,21 @@ std::size_t Bonds::intact_count() const {
 void Bonds::resize(std::size_t n) {
   for (auto* v : {&a, &b}) v->resize(n, 0);
   for (auto* v : {&radius, &kn, &ks, &tensile_strength, &shear_strength, &fn, &fs, &m,
-                  &failure_ratio, &force_x, &force_y, &moment_a, &moment_b}) {
+                  &failure_ratio, &force_x, &force_y, &moment_a, &moment_b, &stiff_n, &stiff_s,
+                  &stiff_m, &area, &inertia}) {
     v->resize(n, 0.0);
   }
   intact.resize(n, 0);
   in_band.resize(n, 0);
+}
+
+void Bonds::update_constants(std::size_t k, double thickness) {
+  double r = radius[k];
+  area[k] = 2.0 * r * thickness;
+  inertia[k] = (2.0 / 3.0) * thickness * r * r * r;
+  stiff_n[k] = kn[k] * area[k];
+  stiff_s[k] = ks[k] * area[k];
+  stiff_m[k] = kn[k] * inertia[k];
 }
 
 void Bonds::build_incidence(std::size_t n_particles) {

@@ -23,6 +23,12 @@ struct Bonds {
   std::vector<double> failure_ratio; // -, max(sigma/sigma_c, tau/tau_c) this step
   std::vector<double> force_x, force_y;    // N, force on b this step (on a: minus)
   std::vector<double> moment_a, moment_b;  // N*m, moments on a and b this step
+  // Constants of each bond from radius, kn, ks and thickness
+  // (update_constants), so the step does not recompute them.
+  std::vector<double> stiff_n, stiff_s;  // N/m, kn*A and ks*A
+  std::vector<double> stiff_m;           // N*m/rad, kn*I
+  std::vector<double> area;              // m^2, A = 2 R t
+  std::vector<double> inertia;           // m^4, I = (2/3) t R^3
   std::vector<std::uint8_t> intact;  // 1 until broken
   std::vector<std::uint8_t> in_band; // 1 if the bond touches a pre-fracture band
 
@@ -32,6 +38,8 @@ struct Bonds {
   std::size_t size() const { return a.size(); }
   std::size_t intact_count() const;
   void resize(std::size_t n);
+  // Recomputes the constants of bond k (after its radius or stiffness changed).
+  void update_constants(std::size_t k, double thickness);
   // Rebuilds the per-particle incidence arrays for n particles.
   void build_incidence(std::size_t n_particles);
 };

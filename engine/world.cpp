@@ -92,6 +92,7 @@ void World::add_bond(std::uint32_t a, std::uint32_t b, double tensile_strength,
   bonds.tensile_strength[k] = tensile_strength;
   bonds.shear_strength[k] = shear_strength;
   bonds.intact[k] = 1;
+  bonds.update_constants(k, settings.thickness);
   needs_rebuild_ = true;
 }
 
@@ -114,6 +115,7 @@ void World::remove_particles(const std::vector<std::uint8_t>& keep) {
     kept.m[n] = bonds.m[k];
     kept.intact[n] = bonds.intact[k];
     kept.in_band[n] = bonds.in_band[k];
+    kept.update_constants(n, settings.thickness);
     ++n;
   }
   bonds = std::move(kept);
@@ -422,20 +424,22 @@ void World::bond_forces() {
     double gap = d - ri - rj;
     double la = ri + 0.5 * gap, lb = rj + 0.5 * gap;
     RelativeMotion rm = relative_motion(p, i, j, nx, ny, la, lb);
-    double r = bd.radius[k];
-    double area = 2.0 * r * t;
-    double inert = (2.0 / 3.0) * t * r * r * r;
-    bd.fn[k] -= bd.kn[k] * area * rm.vn * h;
-    bd.fs[k] -= bd.ks[k] * area * rm.vt * h;
-    bd.m[k] -= bd.kn[k] * inert * (p.omega[j] - p.omega[i]) * h;
-    double fn = bd.fn[k], fs = bd.fs[k];
+    // Per-bond constants (area, inertia and their stiffnesses) are fixed at
+    // creation; the products are the same as computing them here.
+    bd.fn[k] -= bd.stiff_n[k] * rm.vn * h;
+    bd.fs[k] -= bd.stiff_s[k] * rm.vt * h;
+    bd.m[k] -= bd.stiff_m[k] * (p.omega[j] - p.omega[i]) * h;
+    double fn = bd.fn[k], fs = bd.fs[k], mk = bd.m[k];
     bd.force_x[k] = fn * nx - fs * ny;
     bd.force_y[k] = fn * ny + fs * nx;
-    bd.moment_a[k] = -bd.m[k] - la * fs;
-    bd.moment_b[k] = bd.m[k] - lb * fs;
-    BondStress s = bond_stress(fn, fs, bd.m[k], r, t);
-    bd.failure_ratio[k] = std::max(s.sigma / bd.tensile_strength[k], s.tau / bd.shear_strength[k]);
+    bd.moment_a[k] = -mk - la * fs;
+    bd.moment_b[k] = mk - lb * fs;
+    // Edge stresses, as bond_stress() computes them.
+    double sigma = -fn / bd.area[k] + std::fabs(mk) * bd.radius[k] / bd.inertia[k];
+    double tau = std::fabs(fs) / bd.area[k];
+    bd.failure_ratio[k] = std::max(sigma / bd.tensile_strength[k], tau / bd.shear_strength[k]);
   }, settings.grain);
+  (void)t;
 }
 
 void World::break_bonds() {
