@@ -735,7 +735,7 @@ bool fluid_step(World& w, FluidNetwork& net, double dt_mech) {
     explicit_flow(net, dt);
     inject(net, dt);
     net.explicit_substeps += 1;
-  } else if (dt <= 16.0 * h_max) {
+  } else if (dt <= 64.0 * h_max) {  // cheaper than a sparse solve up to ~64 substeps (measured)
     auto n = static_cast<int>(std::ceil(dt / h_max));
     double h = dt / n;
     for (int s = 0; s < n; ++s) {

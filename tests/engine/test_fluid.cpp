@@ -79,7 +79,7 @@ void diffusion_case(double dt_over_limit) {
     ASSERT_TRUE(fe::fluid_step(w, net, dt));
     t += dt;
   }
-  if (dt_over_limit > 16.0) {
+  if (dt_over_limit > 64.0) {
     EXPECT_GT(net.implicit_steps, 0u);
   } else {
     EXPECT_EQ(net.implicit_steps, 0u);
@@ -108,7 +108,7 @@ fe::Specimen specimen(double side, double rmin, std::uint64_t seed) {
 
 TEST(Fluid, OneDimensionalDiffusionMatchesErfcExplicit) { diffusion_case(0.5); }
 
-TEST(Fluid, OneDimensionalDiffusionMatchesErfcImplicit) { diffusion_case(40.0); }
+TEST(Fluid, OneDimensionalDiffusionMatchesErfcImplicit) { diffusion_case(200.0); }
 
 TEST(Fluid, DarcyPermeabilityMatchesPipeSum) {
   fe::Specimen sp = specimen(0.03, 0.5e-3, 5);
