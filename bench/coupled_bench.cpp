@@ -1,0 +1,45 @@
+// Coupled benchmark: particle-steps per second of the fast laboratory scene
+// (preset zhou2008-lab, fidelity fast) during injection, at 1 and 2
+// threads. Prints figures; never fails on time.
+//   coupled_bench [injected_ms=1] [cache_dir=/tmp/fracmap-bench-cache]
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "engine/simulation.h"
+#include "studies/scene_file.h"
+#include "studies/specimen_cache.h"
+
+namespace fe = fracmap::engine;
+
+int main(int argc, char** argv) {
+  const double injected_ms = argc > 1 ? std::atof(argv[1]) : 1.0;
+  const std::string cache_dir = argc > 2 ? argv[2] : "/tmp/fracmap-bench-cache";
+  // The preset as shipped, only shortened to a few ms of injection.
+  std::string text = fmt::format(
+      "preset = \"zhou2008-lab\"\nfidelity = \"fast\"\n[injection]\nduration_ms = {}\n"
+      "[outputs]\nsnapshot_times_ms = []\n",
+      injected_ms);
+  fe::Scene scene = fracmap::study::load_scene_text(text, "coupled_bench.toml");
+  fracmap::study::SpecimenCache cache{cache_dir};
+  auto specimen = cache.get(scene.material, scene.specimen, 2);
+  for (int threads : {1, 2}) {
+    scene.numerics.threads = threads;
+    fe::SimulationResult r = fe::simulate(scene, *specimen);
+    double fluid_s = r.stage_seconds[static_cast<std::size_t>(fe::Stage::fluid_step)];
+    double total = 0.0;
+    for (double v : r.stage_seconds) total += v;
+    std::printf("particle_steps_per_s threads=%d coupled=1 value=%.4g\n", threads,
+                static_cast<double>(r.particles) * static_cast<double>(r.steps) / r.wall_s);
+    std::printf("  particles=%zu steps=%llu wall_s=%.1f dt=%.3g status=%s fluid_share=%.2f "
+                "implicit=%llu explicit=%llu rebuilds=%llu\n",
+                r.particles, static_cast<unsigned long long>(r.steps), r.wall_s, r.dt,
+                std::string(fe::to_string(r.status)).c_str(), total > 0 ? fluid_s / total : 0.0,
+                static_cast<unsigned long long>(r.fluid_implicit_steps),
+                static_cast<unsigned long long>(r.fluid_explicit_steps),
+                static_cast<unsigned long long>(r.fluid_rebuilds));
+  }
+  return 0;
+}
