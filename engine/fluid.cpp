@@ -7,6 +7,7 @@
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
 
+#include "engine/prefracture.h"
 #include "engine/world.h"
 
 namespace fracmap::engine {
@@ -175,16 +176,6 @@ bool point_in_polygon(const Particles& p, const std::vector<std::uint32_t>& vert
   return in;
 }
 
-bool in_any_band(const FluidParams& fp, double x, double y) {
-  for (const PreFracture& pf : fp.bands) {
-    double ux = std::cos(pf.theta), uy = std::sin(pf.theta);
-    double rx = x - (fp.band_origin_x + pf.distance), ry = y - fp.band_origin_y;
-    double along = rx * ux + ry * uy, across = -rx * uy + ry * ux;
-    if (std::fabs(along) <= pf.half_length && std::fabs(across) <= 0.5 * pf.thickness) return true;
-  }
-  return false;
-}
-
 // Bond of pair (a < b) by binary search (bonds are sorted by (a, b)), or -1.
 std::int64_t find_bond(const Bonds& bd, std::uint32_t a, std::uint32_t b) {
   std::size_t l = 0, r = bd.size();
@@ -258,18 +249,10 @@ std::vector<std::pair<std::uint64_t, std::int64_t>> assemble(const World& w, Flu
     net.pipe_bond.push_back(find_bond(w.bonds, u, v));
     double mx = 0.5 * (p.x[u] + p.x[v]), my = 0.5 * (p.y[u] + p.y[v]);
     net.pipe_w0.push_back(net.params.residual_aperture);
-    if (in_any_band(net.params, mx, my)) {
-      // beta of the band that holds the pipe
-      for (const PreFracture& pf : net.params.bands) {
-        double ux = std::cos(pf.theta), uy = std::sin(pf.theta);
-        double rx = mx - (net.params.band_origin_x + pf.distance), ry = my - net.params.band_origin_y;
-        if (std::fabs(rx * ux + ry * uy) <= pf.half_length &&
-            std::fabs(-rx * uy + ry * ux) <= 0.5 * pf.thickness) {
-          net.pipe_w0.back() *= pf.aperture_ratio;
-          break;
-        }
-      }
-    }
+    // beta of the band that holds the pipe
+    std::ptrdiff_t band = band_of(net.params.bands, net.params.band_origin_x,
+                                  net.params.band_origin_y, mx, my);
+    if (band >= 0) net.pipe_w0.back() *= net.params.bands[static_cast<std::size_t>(band)].aperture_ratio;
   }
   net.pipe_conductance.assign(net.pipe_p.size(), 0.0);
   std::vector<std::pair<std::uint64_t, std::int64_t>> map;

@@ -1,6 +1,7 @@
 #include "engine/simulation.h"
 
 #include "engine/fluid.h"
+#include "engine/prefracture.h"
 
 #include <algorithm>
 #include <chrono>
@@ -56,13 +57,8 @@ Snapshot make_snapshot(const World& w, const FluidNetwork& net, const Scene& sce
 std::vector<std::uint8_t> particles_in_band(const World& w, const Scene& scene, double cx, double cy) {
   std::vector<std::uint8_t> in(w.particles.size(), 0);
   for (const PreFracture& pf : scene.prefractures) {
-    double ux = std::cos(pf.theta), uy = std::sin(pf.theta);
-    double px = cx + pf.distance, py = cy;
     for (std::size_t i = 0; i < in.size(); ++i) {
-      double dx = w.particles.x[i] - px, dy = w.particles.y[i] - py;
-      double along = dx * ux + dy * uy, across = -dx * uy + dy * ux;
-      double r = w.particles.radius[i];
-      if (std::fabs(along) <= pf.half_length && std::fabs(across) <= 0.5 * pf.thickness + r) in[i] = 1;
+      if (in_band(pf, cx, cy, w.particles.x[i], w.particles.y[i], w.particles.radius[i])) in[i] = 1;
     }
   }
   return in;
@@ -102,17 +98,13 @@ std::size_t mark_prefracture_bonds(World& w, const Scene& scene, double cx, doub
     double d = std::sqrt(dx * dx + dy * dy);
     double frac = d > 0.0 ? (p.radius[i] + 0.5 * (d - p.radius[i] - p.radius[j])) / d : 0.5;
     double qx = p.x[i] + frac * dx, qy = p.y[i] + frac * dy;  // contact point
-    for (const PreFracture& pf : scene.prefractures) {
-      double ux = std::cos(pf.theta), uy = std::sin(pf.theta);
-      double rx = qx - (cx + pf.distance), ry = qy - cy;
-      double along = rx * ux + ry * uy, across = -rx * uy + ry * ux;
-      if (std::fabs(along) <= pf.half_length && std::fabs(across) <= 0.5 * pf.thickness) {
-        w.bonds.in_band[k] = 1;
-        w.bonds.tensile_strength[k] *= pf.strength_ratio;
-        w.bonds.shear_strength[k] *= pf.strength_ratio;
-        ++marked;
-        break;
-      }
+    std::ptrdiff_t band = band_of(scene.prefractures, cx, cy, qx, qy);
+    if (band >= 0) {
+      double alpha = scene.prefractures[static_cast<std::size_t>(band)].strength_ratio;
+      w.bonds.in_band[k] = 1;
+      w.bonds.tensile_strength[k] *= alpha;
+      w.bonds.shear_strength[k] *= alpha;
+      ++marked;
     }
   }
   return marked;
