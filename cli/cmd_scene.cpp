@@ -1,6 +1,9 @@
 // `fracmap scene FILE`: one simulation of a scene file; prints a summary,
 // one JSON object with --json, and the time per step stage with --profile.
+#include <unistd.h>
+
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -36,7 +39,17 @@ int run_scene(const SceneArgs& a) {
   scene.numerics.threads = a.threads;
   study::SpecimenCache cache{a.cache.empty() ? std::filesystem::path{} : std::filesystem::path{a.cache}};
   auto specimen = cache.get(scene.material, scene.specimen, a.threads);
-  engine::SimulationResult r = engine::simulate(scene, *specimen);
+  // A live progress line on a terminal; nothing when stderr is a file or pipe.
+  engine::SimulationControl control;
+  const bool tty = isatty(fileno(stderr)) != 0;
+  if (tty) {
+    control.progress = [](double f) {
+      fmt::print(stderr, "\r{:5.1f} %", 100.0 * f);
+      std::fflush(stderr);
+    };
+  }
+  engine::SimulationResult r = engine::simulate(scene, *specimen, control);
+  if (tty) fmt::print(stderr, "\r        \r");
 
   std::size_t tensile = 0, shear = 0, in_band = 0;
   for (const engine::Crack& c : r.cracks) {
