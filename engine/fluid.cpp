@@ -148,23 +148,6 @@ std::vector<Face> trace_faces(const Particles& p, Graph& g) {
   return faces;
 }
 
-// Pore volume of a face: polygon area minus the disk sectors inside it.
-double face_volume(const Particles& p, const std::vector<std::uint32_t>& verts, double thickness,
-                   double floor) {
-  std::size_t n = verts.size();
-  double a = 0.0, sectors = 0.0;
-  for (std::size_t k = 0; k < n; ++k) {
-    std::uint32_t u = verts[(k + n - 1) % n], v = verts[k], w = verts[(k + 1) % n];
-    a += p.x[v] * p.y[w] - p.x[w] * p.y[v];
-    double ax = p.x[w] - p.x[v], ay = p.y[w] - p.y[v];
-    double bx = p.x[u] - p.x[v], by = p.y[u] - p.y[v];
-    double ang = std::atan2(ax * by - ay * bx, ax * bx + ay * by);
-    if (ang <= 0.0) ang += 2.0 * kPi;
-    sectors += 0.5 * ang * p.radius[v] * p.radius[v];
-  }
-  return std::max((0.5 * a - sectors) * thickness, floor);
-}
-
 bool point_in_polygon(const Particles& p, const std::vector<std::uint32_t>& verts, double x,
                       double y) {
   bool in = false;
@@ -195,12 +178,14 @@ inline std::uint64_t key(std::uint32_t u, std::uint32_t v) {
   return (static_cast<std::uint64_t>(u) << 32) | v;
 }
 
+// Volumes (polygon minus disk sectors, floored), areas and centroids.
+void update_geometry(const World& w, FluidNetwork& net);
+
 // Builds domains and pipes from the current graph into `net` (pressures
 // and masses are left to the caller). Returns the half-edge -> domain map
 // as sorted (key, domain) pairs.
 std::vector<std::pair<std::uint64_t, std::int64_t>> assemble(const World& w, FluidNetwork& net) {
   const Particles& p = w.particles;
-  const double t = w.settings.thickness;
   Graph g = build_graph(w);
   std::vector<Face> faces = trace_faces(p, g);
   std::vector<std::uint32_t> own = owners(g);
@@ -220,7 +205,7 @@ std::vector<std::pair<std::uint64_t, std::int64_t>> assemble(const World& w, Flu
     net.first.push_back(static_cast<std::uint32_t>(net.vertex.size()));
     net.cx.push_back(faces[f].cx);
     net.cy.push_back(faces[f].cy);
-    net.volume.push_back(face_volume(p, faces[f].verts, t, net.params.volume_floor));
+    net.volume.push_back(0.0);  // filled by update_geometry below
     net.area.push_back(faces[f].area);
     net.kind.push_back(DomainKind::interior);
   }
@@ -255,6 +240,7 @@ std::vector<std::pair<std::uint64_t, std::int64_t>> assemble(const World& w, Flu
     if (band >= 0) net.pipe_w0.back() *= net.params.bands[static_cast<std::size_t>(band)].aperture_ratio;
   }
   net.pipe_conductance.assign(net.pipe_p.size(), 0.0);
+  update_geometry(w, net);
   std::vector<std::pair<std::uint64_t, std::int64_t>> map;
   map.reserve(g.nbr.size());
   for (std::uint32_t h = 0; h < g.nbr.size(); ++h) {
@@ -706,7 +692,8 @@ bool fluid_step(World& w, FluidNetwork& net, double dt_mech) {
   update_conductances(w, net);
   const double kf = net.params.bulk_modulus;
   // Explicit limit: h K_f sum C / V <= 0.9 in every domain.
-  std::vector<double> csum(net.domain_count(), 0.0);
+  std::vector<double>& csum = net.scratch;  // reused: this runs every step
+  csum.assign(net.domain_count(), 0.0);
   for (std::size_t k = 0; k < net.pipe_p.size(); ++k) {
     csum[static_cast<std::size_t>(net.pipe_a[k])] += net.pipe_conductance[k];
     if (net.pipe_b[k] >= 0) csum[static_cast<std::size_t>(net.pipe_b[k])] += net.pipe_conductance[k];

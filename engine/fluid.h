@@ -78,6 +78,7 @@ struct FluidNetwork {
   std::uint32_t interval = 1;
   std::uint32_t since = 0;      // mechanical steps since the last fluid step
   std::uint64_t fluid_steps = 0;
+  std::vector<double> scratch;  // per-domain work array of fluid_step
   double total_mass() const;    // base + excess, m^3
   // (injected - outflow) against the change of stored mass, relative.
   double mass_balance_error() const;

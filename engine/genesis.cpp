@@ -144,10 +144,12 @@ std::size_t expected_particle_count(const SpecimenSpec& spec) {
 }
 
 std::uint64_t run_to_equilibrium(World& w, double ratio, double stress_tol,
-                                 std::uint64_t max_steps, std::uint64_t every) {
+                                 std::uint64_t max_steps, std::uint64_t every,
+                                 const std::function<bool(std::uint64_t)>& keep_going) {
   std::uint64_t done = 0;
   while (done < max_steps && w.health.ok()) {
     done += w.run(std::min(every, max_steps - done));
+    if (keep_going && !keep_going(done)) break;
     bool walls_ok = true;
     for (std::size_t k = 0; k < 4; ++k) {
       if (!w.walls.active[k] || w.walls.mode[k] != WallMode::servo) continue;

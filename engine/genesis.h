@@ -6,6 +6,7 @@
 // installed. The result depends only on (material, spec).
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -62,9 +63,12 @@ std::size_t cut_borehole(World& w, double cx, double cy, double radius);
 
 // Cycles until the unbalanced force ratio is below `ratio` and every servo
 // wall is within `stress_tol` of its target (checked every `every` steps),
-// or `max_steps` pass. Returns the steps taken.
+// or `max_steps` pass. `keep_going`, when set, is asked after every chunk
+// (with the steps taken so far) and stops the loop by returning false.
+// Returns the steps taken.
 std::uint64_t run_to_equilibrium(World& w, double ratio, double stress_tol,
-                                 std::uint64_t max_steps, std::uint64_t every = 100);
+                                 std::uint64_t max_steps, std::uint64_t every = 100,
+                                 const std::function<bool(std::uint64_t)>& keep_going = {});
 
 // Bytes of a specimen (little-endian, versioned) and back. The same
 // specimen gives the same bytes. `from_bytes` returns false on bad input.

@@ -148,21 +148,14 @@ SimulationResult simulate(const Scene& scene, const Specimen& specimen,
   }
   bool stopped = false;
   const std::uint64_t budget = 400000;
-  std::uint64_t done = 0;
-  while (done < budget && w->health.ok()) {
-    done += w->run(std::min<std::uint64_t>(control.poll_every, budget - done));
+  run_to_equilibrium(*w, 1e-3, 0.02, budget, control.poll_every, [&](std::uint64_t done) {
     if (control.should_stop && control.should_stop()) {
       stopped = true;
-      break;
+      return false;
     }
     if (control.progress) control.progress(static_cast<double>(done) / static_cast<double>(budget));
-    bool walls_ok = true;
-    for (std::size_t k = 0; k < 4; ++k) {
-      double err = std::fabs(w->walls.stress(k, w->settings.thickness) - w->walls.target[k]);
-      if (err > 0.02 * std::max(w->walls.target[k], 1.0)) walls_ok = false;
-    }
-    if (walls_ok && w->unbalanced_force_ratio() < 1e-3) break;
-  }
+    return true;
+  });
   r.confinement_time = w->time;
   w->reset_energy();
 

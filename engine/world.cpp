@@ -299,7 +299,8 @@ void World::update_fluid_timestep() {
   const Particles& p = particles;
   std::size_t n = p.size();
   if (stiffness_mech_.size() != n) return;  // before the first neighbour build
-  std::vector<double> kt = stiffness_mech_;
+  std::vector<double>& kt = stiffness_scratch_;  // reused: this runs every fluid step
+  kt = stiffness_mech_;
   // Pore fluid is a spring too: moving a boundary particle by dx changes the
   // domain volume by about t*(l_in + l_out)*dx, so its stiffness on that
   // particle is K_f (t (l_in + l_out))^2 / V. Pores shrink and stiffen
@@ -411,7 +412,6 @@ void World::bond_forces() {
   StageTimer timer(profile, Stage::bond_forces);
   const Particles& p = particles;
   Bonds& bd = bonds;
-  const double t = settings.thickness;
   const double h = dt;
   parallel_for_each(bd.size(), settings.threads, [&](std::size_t k) {
     if (!bd.intact[k]) return;
@@ -439,7 +439,6 @@ void World::bond_forces() {
     double tau = std::fabs(fs) / bd.area[k];
     bd.failure_ratio[k] = std::max(sigma / bd.tensile_strength[k], tau / bd.shear_strength[k]);
   }, settings.grain);
-  (void)t;
 }
 
 void World::break_bonds() {
