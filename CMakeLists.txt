@@ -16,7 +16,7 @@ option(FRACMAP_BUILD_TESTS "Build the test suite" ON)
 option(FRACMAP_BUILD_BENCH "Build the benchmarks" ON)
 
 # Model version: bump when the physics changes; it is part of every run id.
-set(FRACMAP_MODEL_VERSION "fracmap-model-1")
+set(FRACMAP_MODEL_VERSION "fracmap-model-2")
 
 include(cmake/warnings.cmake)
 include(cmake/sanitizers.cmake)

@@ -1,5 +1,6 @@
 // `fracmap scene FILE`: one simulation of a scene file; prints a summary,
-// one JSON object with --json, and the time per step stage with --profile.
+// one JSON object with --json, the time per step stage with --profile, and
+// the time series as CSV with --timeseries FILE.
 #include <unistd.h>
 
 #include <algorithm>
@@ -7,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <stdexcept>
 #include <string>
 
 #include <fmt/format.h>
@@ -27,7 +29,22 @@ struct SceneArgs {
   int threads = 1;
   bool json = false;
   bool profile = false;
+  std::string timeseries;  // CSV path, empty: none
 };
+
+// The time series as CSV (SI units, injected time).
+void write_timeseries(const std::string& path, const engine::SimulationResult& r) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (f == nullptr) throw std::runtime_error("cannot write " + path);
+  fmt::print(f, "t_s,injection_pressure_Pa,injected_volume_m3,cracks_tensile,cracks_shear,events,"
+                "kinetic_J,strain_J,damping_J,friction_J,boundary_work_J,fluid_work_J,released_J\n");
+  for (const engine::TimeSample& t : r.timeseries) {
+    fmt::print(f, "{},{},{},{},{},{},{},{},{},{},{},{},{}\n", t.time, t.injection_pressure,
+               t.injected_volume, t.cracks_tensile, t.cracks_shear, t.events, t.kinetic, t.strain,
+               t.damping, t.friction, t.boundary_work, t.fluid_work, t.released);
+  }
+  if (std::fclose(f) != 0) throw std::runtime_error("cannot write " + path);
+}
 
 // JSON number: finite values only (NaN never leaves the engine as a number).
 std::string num(double v) {
@@ -50,6 +67,7 @@ int run_scene(const SceneArgs& a) {
   }
   engine::SimulationResult r = engine::simulate(scene, *specimen, control);
   if (tty) fmt::print(stderr, "\r        \r");
+  if (!a.timeseries.empty()) write_timeseries(a.timeseries, r);
 
   std::size_t tensile = 0, shear = 0, in_band = 0;
   for (const engine::Crack& c : r.cracks) {
@@ -70,17 +88,18 @@ int run_scene(const SceneArgs& a) {
   const engine::PrefractureOutcome* o = r.outcomes.empty() ? nullptr : &r.outcomes.front();
   std::string cls = o ? std::string(engine::to_string(o->cls)) : "none";
   std::string sub = o && o->subtype != engine::CrossSubtype::none ? std::string(engine::to_string(o->subtype)) : "";
+  const double injected = (r.simulated_time - r.injection_start) * r.time_scale;
   if (a.json) {
     std::string out = fmt::format(
         "{{\"scene\":\"{}\",\"particles\":{},\"bonds\":{},\"steps\":{},\"simulated_time_s\":{},"
-        "\"injected_time_s\":{},\"wall_s\":{},\"dt_s\":{},\"breakdown_pressure_Pa\":{},"
+        "\"injected_time_s\":{},\"time_scale\":{},\"wall_s\":{},\"dt_s\":{},\"breakdown_pressure_Pa\":{},"
         "\"max_pressure_Pa\":{},\"injected_volume_m3\":{},\"mass_balance_error\":{},"
         "\"energy_balance_error\":{},\"fluid_rebuilds\":{},\"fluid_implicit_steps\":{},\"cracks_tensile\":{},\"cracks_shear\":{},"
         "\"cracks_in_prefracture\":{},\"events\":{},\"events_shear\":{},\"events_explosive\":{},"
         "\"events_implosive\":{},\"mw_min\":{},\"mw_max\":{},\"moment_units\":\"N*m per metre of "
         "thickness (2D)\",\"class\":\"{}\",\"subtype\":{},\"status\":\"{}\",\"reason\":\"{}\"",
         a.file, r.particles, r.bonds, r.steps, num(r.simulated_time),
-        num(r.simulated_time - r.injection_start), num(r.wall_s), num(r.dt),
+        num(injected), num(r.time_scale), num(r.wall_s), num(r.dt),
         num(r.breakdown_pressure), num(r.max_pressure), num(r.injected_volume),
         num(r.mass_balance_error), num(r.energy_balance_error), r.fluid_rebuilds,
         r.fluid_implicit_steps, tensile, shear, in_band,
@@ -113,7 +132,7 @@ int run_scene(const SceneArgs& a) {
     fmt::print("scene {}: {} particles, {} bonds, {} steps, {:.4g} s simulated ({:.4g} s injected), "
                "{:.1f} s wall\n",
                a.file, r.particles, r.bonds, r.steps, r.simulated_time,
-               r.simulated_time - r.injection_start, r.wall_s);
+               injected, r.wall_s);
     fmt::print("borehole: breakdown {:.3f} MPa, max {:.3f} MPa, injected {:.4g} m^3/m, mass "
                "balance {:.2e}\n",
                r.breakdown_pressure / 1e6, r.max_pressure / 1e6, r.injected_volume,
@@ -152,6 +171,7 @@ void add_scene(CLI::App& app, Outcome& outcome) {
       ->capture_default_str();
   sub->add_flag("--json", a.json, "Print one JSON object");
   sub->add_flag("--profile", a.profile, "Print the time spent per step stage");
+  sub->add_option("--timeseries", a.timeseries, "Write the time series to this CSV file");
   sub->callback([&outcome] { outcome.exit_code = run_scene(a); });
 }
 

@@ -174,7 +174,7 @@ PrefractureOutcome classify(const ClassifyInput& in, const ClassifyThresholds& t
   if (arrival == n) arrival = arrival_band;
   if (arrival < n) {
     m.reached = true;
-    m.time_reached = in.cracks[idx[arrival]].time;
+    m.time_reached = in.cracks[idx[arrival]].time - in.injection_start;
     m.arrival_along = along[arrival];
   }
 

@@ -101,7 +101,7 @@ struct PrefractureMetrics {
   std::optional<double> reinitiation_along;  // m, root of the first crossing strand
   // Arrival.
   bool reached = false;              // the hydraulic fracture touches the band
-  std::optional<double> time_reached;// s, see classify()
+  std::optional<double> time_reached;// s since injection start, see classify()
   // Fluid.
   double normal_stress = 0.0;        // Pa, sigma_n = sigma_h + dsigma*sin^2(theta)
   double shear_stress = 0.0;         // Pa, (dsigma/2)*sin(2 theta)

@@ -271,20 +271,24 @@ inline double pressure_of(double base, double excess, double volume, double k) {
   return std::max(0.0, k * ((base - volume + excess) / volume));
 }
 
-// Normal force (compression > 0) and gap of the pair (a, b) with bond `bond`.
+// Normal force (compression > 0) of the pair (a, b) with bond `bond`, and
+// the opening of an intact bond in tension: its extension since it formed,
+// -fn/k_n (bonds may form across a small gap, so the surface gap itself
+// would make the aperture jump by that gap when the force changes sign).
 void pair_state(const World& w, std::uint32_t a, std::uint32_t b, std::int64_t bond, double& force,
-                double& gap, bool& bonded_tension) {
+                double& opening) {
   const Particles& p = w.particles;
   double dx = p.x[b] - p.x[a], dy = p.y[b] - p.y[a];
   double d = std::sqrt(dx * dx + dy * dy);
   double ra = p.radius[a], rb = p.radius[b];
-  gap = d - ra - rb;
+  double gap = d - ra - rb;
   double kn = 2.0 * std::min(ra, rb) * w.settings.thickness * w.material.contact_modulus / (ra + rb);
   force = gap < 0.0 ? -gap * kn : 0.0;
-  bonded_tension = false;
+  opening = 0.0;
   if (bond >= 0 && w.bonds.intact[static_cast<std::size_t>(bond)]) {
-    double fb = w.bonds.fn[static_cast<std::size_t>(bond)];
-    if (fb < 0.0 && gap > 0.0) bonded_tension = true;
+    auto k = static_cast<std::size_t>(bond);
+    double fb = w.bonds.fn[k];
+    if (fb < 0.0) opening = -fb / w.bonds.stiff_n[k];
     force += std::max(0.0, fb);
   }
 }
@@ -294,11 +298,10 @@ void update_conductances(const World& w, FluidNetwork& net) {
   const double f0 = net.params.aperture_force;
   const double min_len = 1e-3 * w.min_radius();
   for (std::size_t k = 0; k < net.pipe_p.size(); ++k) {
-    double force = 0.0, gap = 0.0;
-    bool tension = false;
-    pair_state(w, net.pipe_p[k], net.pipe_q[k], net.pipe_bond[k], force, gap, tension);
+    double force = 0.0, opening = 0.0;
+    pair_state(w, net.pipe_p[k], net.pipe_q[k], net.pipe_bond[k], force, opening);
     double w0 = net.pipe_w0[k];
-    double aperture = tension ? w0 + gap : (f0 > 0.0 ? w0 * f0 / (force + f0) : w0);
+    double aperture = opening > 0.0 ? w0 + opening : (f0 > 0.0 ? w0 * f0 / (force + f0) : w0);
     std::size_t a = static_cast<std::size_t>(net.pipe_a[k]);
     double len;
     if (net.pipe_b[k] >= 0) {

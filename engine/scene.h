@@ -72,6 +72,13 @@ struct Numerics {
   double timestep_safety = 0.8;         // -, dt = safety*critical
   double fixed_timestep = 0.0;          // s, >0 forces dt (health checks still apply)
   double mass_scaling = 1.0;            // -, factor s >= 1 on m and I
+  // -, time scaling s >= 1 of the injection phase: rate x s, viscosity / s,
+  // simulated for duration / s. Exact for the fluid equations and the
+  // fracture regime (injected volume, KGD length and net pressure, leak-off
+  // length are unchanged); approximate only in the grains' inertia
+  // (loading is s times faster). Outputs are reported in injected time
+  // (simulated time x s) except event durations, which stay mechanical.
+  double time_scale = 1.0;
   double damping_preparation = 0.7;     // -, local damping while equilibrating
   double damping_injection = 0.05;      // -, local damping during injection
   int threads = 1;                      // intra-run threads (results do not depend on it)

@@ -34,9 +34,9 @@ std::string describe(const Health& h) {
   return s;
 }
 
-TimeSample sample(World& w, double t0) {
+TimeSample sample(World& w, double t0, double scale) {
   TimeSample s;
-  s.time = w.time - t0;
+  s.time = (w.time - t0) * scale;
   for (const Crack& c : w.cracks) (c.type == CrackType::tensile ? s.cracks_tensile : s.cracks_shear) += 1;
   if (w.settings.track_energy) {
     w.evaluate_energy();
@@ -52,7 +52,7 @@ TimeSample sample(World& w, double t0) {
 }
 
 Snapshot make_snapshot(const World& w, const FluidNetwork& net, const Scene& scene, double cx,
-                       double cy);
+                       double cy, double injected_time);
 
 std::vector<std::uint8_t> particles_in_band(const World& w, const Scene& scene, double cx, double cy) {
   std::vector<std::uint8_t> in(w.particles.size(), 0);
@@ -65,10 +65,10 @@ std::vector<std::uint8_t> particles_in_band(const World& w, const Scene& scene, 
 }
 
 Snapshot make_snapshot(const World& w, const FluidNetwork& net, const Scene& scene, double cx,
-                       double cy) {
+                       double cy, double injected_time) {
   Snapshot s;
   const Particles& p = w.particles;
-  s.time = w.time;
+  s.time = injected_time;
   s.x = p.x;
   s.y = p.y;
   s.radius = p.radius;
@@ -136,6 +136,7 @@ SimulationResult simulate(const Scene& scene, const Specimen& specimen,
   auto wall0 = std::chrono::steady_clock::now();
   SimulationResult r;
   auto w = make_world(specimen, settings_for(scene));
+  const double scale = std::max(1.0, scene.numerics.time_scale);
   const double cx = 0.5 * (specimen.walls[kLeft] + specimen.walls[kRight]);
   const double cy = 0.5 * (specimen.walls[kBottom] + specimen.walls[kTop]);
   if (scene.borehole_radius > 0.0) cut_borehole(*w, cx, cy, scene.borehole_radius);
@@ -162,12 +163,13 @@ SimulationResult simulate(const Scene& scene, const Specimen& specimen,
   // Injection: fluid network on the confined specimen, low damping.
   FluidNetwork net;
   if (scene.inject && w->health.ok() && !stopped) {
-    net.params.viscosity = scene.fluid.viscosity;
+    // Time scaling (Numerics::time_scale): the same fluid problem s times faster.
+    net.params.viscosity = scene.fluid.viscosity / scale;
     net.params.bulk_modulus = scene.fluid.bulk_modulus;
     net.params.aperture_force = scene.fluid.aperture_force;
     net.params.drained = scene.fluid.drained_boundary;
     net.params.mode = scene.injection.mode;
-    net.params.rate = scene.injection.rate;
+    net.params.rate = scene.injection.rate * scale;
     net.params.pressure = scene.injection.pressure;
     net.params.borehole_x = cx;
     net.params.borehole_y = cy;
@@ -191,7 +193,7 @@ SimulationResult simulate(const Scene& scene, const Specimen& specimen,
     return net.borehole >= 0 ? net.pressure[static_cast<std::size_t>(net.borehole)] : 0.0;
   };
   auto record = [&] {
-    TimeSample ts = sample(*w, t0);
+    TimeSample ts = sample(*w, t0, scale);
     ts.injection_pressure = borehole_pressure();
     ts.injected_volume = net.injected;
     ts.events = static_cast<std::uint32_t>(tracker.event_count());
@@ -199,7 +201,7 @@ SimulationResult simulate(const Scene& scene, const Specimen& specimen,
   };
   record();
   if (w->fluid) {
-    const double duration = scene.injection.duration;
+    const double duration = scene.injection.duration;  // injected (physical) time
     const double cadence = scene.outputs.timeseries_interval > 0.0 ? scene.outputs.timeseries_interval
                                                                     : duration / 100.0;
     double next_sample = cadence;
@@ -207,28 +209,34 @@ SimulationResult simulate(const Scene& scene, const Specimen& specimen,
     std::vector<double> snaps = scene.outputs.snapshot_times;
     std::sort(snaps.begin(), snaps.end());
     double running_max = 0.0;
+    std::size_t cracks_at_max = 0;
     bool broke_down = false;
-    while (w->time - t0 < duration && w->health.ok()) {
-      for (std::uint64_t k = 0; k < control.poll_every && w->time - t0 < duration && w->health.ok(); ++k) {
+    auto injected_time = [&] { return (w->time - t0) * scale; };
+    while (injected_time() < duration && w->health.ok()) {
+      for (std::uint64_t k = 0; k < control.poll_every && injected_time() < duration && w->health.ok(); ++k) {
         w->step();
         if (seismic) tracker.observe(*w);
         double pb = borehole_pressure();
         r.max_pressure = std::max(r.max_pressure, pb);
         if (!broke_down) {
-          running_max = std::max(running_max, pb);
-          // Breakdown: the first fall of the borehole pressure by 10% from its peak.
-          if (running_max > 0.0 && pb < 0.9 * running_max) {
+          if (pb > running_max) {
+            running_max = pb;
+            cracks_at_max = w->cracks.size();
+          }
+          // Breakdown: the first fall of the borehole pressure by 10% from its
+          // peak that comes with new cracks (early pressure noise is not one).
+          if (running_max > 0.0 && pb < 0.9 * running_max && w->cracks.size() > cracks_at_max) {
             broke_down = true;
             r.breakdown_pressure = running_max;
           }
         }
-        double now = w->time - t0;
+        double now = injected_time();
         if (now >= next_sample) {
           record();
           next_sample += cadence;
         }
         while (next_snapshot < snaps.size() && now >= snaps[next_snapshot]) {
-          r.snapshots.push_back(make_snapshot(*w, net, scene, cx, cy));
+          r.snapshots.push_back(make_snapshot(*w, net, scene, cx, cy, now));
           ++next_snapshot;
         }
       }
@@ -236,7 +244,7 @@ SimulationResult simulate(const Scene& scene, const Specimen& specimen,
         stopped = true;
         break;
       }
-      if (control.progress) control.progress(std::min(1.0, (w->time - t0) / duration));
+      if (control.progress) control.progress(std::min(1.0, injected_time() / duration));
     }
     if (!broke_down) r.breakdown_pressure = running_max;
     record();
@@ -261,12 +269,20 @@ SimulationResult simulate(const Scene& scene, const Specimen& specimen,
   r.bonds = w->bonds.size();
   r.steps = w->steps;
   r.simulated_time = w->time;
+  r.time_scale = scale;
   r.dt = w->dt;
   r.cracks = w->cracks;
+  // Injected time on every output clock (event durations stay mechanical).
+  auto to_injected = [&](double t) { return t > t0 ? t0 + (t - t0) * scale : t; };
+  for (Crack& c : r.cracks) c.time = to_injected(c.time);
   r.energy_balance_error = w->settings.track_energy ? w->energy.relative_error() : 0.0;
   r.stage_seconds = w->profile.seconds;
   r.particle_in_band = particles_in_band(*w, scene, cx, cy);
   if (seismic) r.events = tracker.finish();
+  for (SeismicEvent& e : r.events) {
+    e.time = to_injected(e.time);
+    e.peak_time = to_injected(e.peak_time);
+  }
   double mean_r = 0.0;
   for (double rad : w->particles.radius) mean_r += rad;
   r.particle_diameter = w->particles.size() ? 2.0 * mean_r / static_cast<double>(w->particles.size()) : 0.0;

@@ -41,7 +41,7 @@ struct TimeSample {
 
 // Particle state at one time, for figures and VTK export.
 struct Snapshot {
-  double time = 0.0;                      // s
+  double time = 0.0;                      // s of injected time
   std::vector<double> x, y, radius;       // m
   std::vector<double> vx, vy;             // m/s
   std::vector<double> pressure;           // Pa, fluid pressure next to each particle (0 without fluid)
@@ -56,7 +56,8 @@ struct SimulationResult {
   std::size_t particles = 0;
   std::size_t bonds = 0;
   std::uint64_t steps = 0;                // all steps, confinement included
-  double simulated_time = 0.0;            // s, all phases
+  double simulated_time = 0.0;            // s, all phases (not time-scaled)
+  double time_scale = 1.0;                // -, Numerics::time_scale the run used
   double confinement_time = 0.0;          // s, spent reaching (sigma_H, sigma_h)
   double wall_s = 0.0;                    // s of wall clock
   double dt = 0.0;                        // s, step at the end
@@ -69,7 +70,8 @@ struct SimulationResult {
   std::uint64_t fluid_implicit_steps = 0; // fluid steps solved implicitly
   std::uint64_t fluid_explicit_steps = 0; // explicit (sub)steps
   double energy_balance_error = 0.0;      // -, relative
-  std::vector<Crack> cracks;              // every break, time-ordered
+  std::vector<Crack> cracks;              // every break, time-ordered; times after
+                                          // injection_start in injected time
   std::vector<TimeSample> timeseries;
   std::vector<Snapshot> snapshots;
   std::array<double, static_cast<std::size_t>(Stage::count)> stage_seconds{};

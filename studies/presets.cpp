@@ -96,18 +96,17 @@ constexpr std::array<Preset, 2> kPresets{{
     {"bonner-field", "tight-gas sand slice at ~3974 m, 500 m, one fault", &bonner_field},
 }};
 
-// Mass scaling is one of the DESIGN.md levers; it stays off (1) until its
-// cost in accuracy is measured (issue 8), so fidelities differ in
-// resolution, injection damping and output cadence only.
+// Mass scaling stays off (1): time scaling is the cheaper lever with the
+// same effect on inertia (docs/decisions/0009-time-scaling.md).
 constexpr std::array<Fidelity, 3> kFidelities{{
-    {"fast", "~3,000 disks", 3000, 1, 0.1, 60},
-    {"standard", "~10,000 disks", 10000, 1, 0.05, 300},
-    {"paper", "the preset's published resolution, no mass scaling", 0, 1, 0.05, 600},
+    {"fast", "~3,000 disks", 3000, 1, 100, 0.1, 60},
+    {"standard", "~10,000 disks", 10000, 1, 10, 0.05, 300},
+    {"paper", "the preset's published resolution, no mass scaling", 0, 1, 1, 0.05, 600},
 }};
 
-constexpr std::array<std::string_view, 4> kFidelityKeys{
-    "specimen.radius_min", "numerics.mass_scaling", "numerics.damping_injection",
-    "outputs.timeseries_interval"};
+constexpr std::array<std::string_view, 5> kFidelityKeys{
+    "specimen.radius_min", "numerics.mass_scaling", "numerics.time_scale",
+    "numerics.damping_injection", "outputs.timeseries_interval"};
 
 }  // namespace
 
@@ -141,6 +140,7 @@ void apply_fidelity(const Fidelity& f, engine::Scene& s, std::span<const std::st
     s.specimen.radius_min = radius_min_for_count(s.specimen, f.particles);
   }
   if (free("numerics.mass_scaling")) s.numerics.mass_scaling = f.mass_scaling;
+  if (free("numerics.time_scale")) s.numerics.time_scale = f.time_scale;
   if (free("numerics.damping_injection")) s.numerics.damping_injection = f.damping_injection;
   if (free("outputs.timeseries_interval")) {
     s.outputs.timeseries_interval = s.injection.duration / f.samples;

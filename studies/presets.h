@@ -1,9 +1,9 @@
 #pragma once
 // Named scenes (PHYSICS.md section 5) and named fidelity levels.
 //
-// A fidelity fills the fields it controls (resolution, mass scaling,
-// injection damping, time-series cadence) in every field that neither the
-// scene file nor the study sets; the rest of the scene is untouched.
+// A fidelity fills the fields it controls (resolution, mass and time
+// scaling, injection damping, time-series cadence) in every field that
+// neither the scene file nor the study sets; the rest is untouched.
 #include <span>
 #include <string_view>
 
@@ -25,6 +25,7 @@ struct Fidelity {
   std::string_view description;
   double particles;            // target disk count; 0 keeps the preset's own resolution
   double mass_scaling;         // numerics.mass_scaling
+  double time_scale;           // numerics.time_scale
   double damping_injection;    // numerics.damping_injection
   double samples;              // time-series samples over the injection (sets the cadence)
 };

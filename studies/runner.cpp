@@ -604,7 +604,8 @@ double estimated_particle_steps(const engine::Scene& scene) {
       const double k = 4.0 * scene.material.contact_modulus;
       dt = scene.numerics.timestep_safety * std::sqrt(m / k);
     }
-    if (dt > 0.0 && std::isfinite(dt)) steps += scene.injection.duration / dt;
+    const double scale = std::max(scene.numerics.time_scale, 1.0);
+    if (dt > 0.0 && std::isfinite(dt)) steps += scene.injection.duration / (scale * dt);
   }
   return n * steps;
 }

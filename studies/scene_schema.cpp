@@ -243,6 +243,9 @@ std::vector<FieldSpec> build_fields() {
   f.push_back(scene_field<&Scene::numerics, &Numerics::mass_scaling>(
       {"numerics.mass_scaling", "numerics.mass_scaling", K::number, U::none, closed(1, 1e12),
        "factor s >= 1 on particle mass and inertia"}));
+  f.push_back(scene_field<&Scene::numerics, &Numerics::time_scale>(
+      {"numerics.time_scale", "numerics.time_scale", K::number, U::none, closed(1, 1e6),
+       "injection s times faster at viscosity / s (same fluid problem, less inertia-free)"}));
   f.push_back(scene_field<&Scene::numerics, &Numerics::damping_preparation>(
       {"numerics.damping_preparation", "numerics.damping_preparation", K::number, U::none,
        closed(0, 1), "local damping while equilibrating"}));
@@ -275,7 +278,7 @@ constexpr std::array<std::string_view, 9> kSections{
     "material", "specimen", "confinement", "borehole", "prefracture",
     "fluid",    "injection", "numerics",   "outputs"};
 
-constexpr std::array<Alias, 21> kAliases{{
+constexpr std::array<Alias, 22> kAliases{{
     {"theta", "prefracture.theta"},
     {"alpha", "prefracture.strength_ratio"},
     {"beta", "prefracture.aperture_ratio"},
@@ -295,6 +298,7 @@ constexpr std::array<Alias, 21> kAliases{{
     {"q_i", "injection.rate"},
     {"duration", "injection.duration"},
     {"mass_scaling", "numerics.mass_scaling"},
+    {"time_scale", "numerics.time_scale"},
     {"damping", "numerics.damping_injection"},
     {"threads", "numerics.threads"},
 }};
