@@ -1,7 +1,8 @@
 // Coupled benchmark: particle-steps per second of the fast laboratory scene
 // (preset zhou2008-lab, fidelity fast) during injection, at 1 and 2
-// threads. Prints figures; never fails on time.
-//   coupled_bench [injected_ms=1] [cache_dir=/tmp/fracmap-bench-cache]
+// threads. Prints figures; never fails on time. Injected time is the
+// fidelity's (time scale 1000: 1 s injected is 1 ms simulated, ~7,000 steps).
+//   coupled_bench [injected_s=1] [cache_dir=/tmp/fracmap-bench-cache]
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -15,13 +16,13 @@
 namespace fe = fracmap::engine;
 
 int main(int argc, char** argv) {
-  const double injected_ms = argc > 1 ? std::atof(argv[1]) : 1.0;
+  const double injected_s = argc > 1 ? std::atof(argv[1]) : 1.0;
   const std::string cache_dir = argc > 2 ? argv[2] : "/tmp/fracmap-bench-cache";
-  // The preset as shipped, only shortened to a few ms of injection.
+  // The preset as shipped, only shortened.
   std::string text = fmt::format(
-      "preset = \"zhou2008-lab\"\nfidelity = \"fast\"\n[injection]\nduration_ms = {}\n"
-      "[outputs]\nsnapshot_times_ms = []\n",
-      injected_ms);
+      "preset = \"zhou2008-lab\"\nfidelity = \"fast\"\n[injection]\nduration_s = {}\n"
+      "[outputs]\nsnapshot_times_s = []\n",
+      injected_s);
   fe::Scene scene = fracmap::study::load_scene_text(text, "coupled_bench.toml");
   fracmap::study::SpecimenCache cache{cache_dir};
   auto specimen = cache.get(scene.material, scene.specimen, 2);

@@ -1,5 +1,6 @@
-// `fracmap run FILE [--db PATH] [-j J] [-t T] [--fidelity NAME]`: runs what
-// is missing of a study (studies/runner.h) with a live progress line.
+// `fracmap run FILE [--db PATH] [-j J] [-t T] [--fidelity NAME] [--no-report]`:
+// runs what is missing of a study (studies/runner.h) with a live progress
+// line, then rewrites the study's report beside the database.
 //
 // Ctrl-C once: no new runs start, running runs stop at their next check and
 // are recorded `interrupted` (exit 130). Ctrl-C twice: exit at once; the runs
@@ -19,6 +20,7 @@
 
 #include "cli/commands.h"
 #include "cli/db_errors.h"
+#include "report/report.h"
 #include "studies/runner.h"
 #include "studies/study.h"
 
@@ -143,7 +145,22 @@ struct RunArgs {
   int jobs = 1;
   int threads = 1;
   std::string fidelity;
+  bool no_report = false;
 };
+
+// Rewrites the study's report beside the database; a failure is reported and
+// leaves the run's exit code alone (the results are in the database).
+void rewrite_report(const std::string& db, const std::string& study) {
+  report::ReportOptions o;
+  o.db_path = db;
+  o.study = study;
+  try {
+    report::ReportSummary rs = report::build_report(o);
+    fmt::print("report: {}\n", rs.index_html);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "report: not written: {}\n", e.what());
+  }
+}
 
 int run_command(const RunArgs& a) {
   study::Study s = study::load_study(a.file, a.fidelity);
@@ -189,6 +206,7 @@ int run_command(const RunArgs& a) {
     fmt::print(stderr, "failed: run {} (point {}): {}\n", e.run_id, e.point, e.reason);
   }
   for (const std::string& e : r.db_errors) fmt::print(stderr, "database: {}\n", e);
+  if (!a.no_report && r.db_errors.empty()) rewrite_report(a.db, r.study);
 
   if (r.failed > 0 || !r.db_errors.empty()) return kExitRuntime;
   if (r.all_done()) return kExitOk;
@@ -210,8 +228,10 @@ void add_run(CLI::App& app, Outcome& outcome) {
       ->check(CLI::Range(1, 1024))
       ->capture_default_str();
   cmd->add_option("--fidelity", args->fidelity,
-                  "Fidelity instead of the study's (fast, standard, paper); the study is then "
+                  "Fidelity instead of the study's (draft, fast, standard, paper); the study is then "
                   "recorded as NAME@FIDELITY");
+  cmd->add_flag("--no-report", args->no_report,
+                "Do not rewrite the study's report (default: <db folder>/<db name>-report/<study>)");
   cmd->callback([args, &outcome] { outcome.exit_code = run_command(*args); });
 }
 

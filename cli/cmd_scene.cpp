@@ -165,7 +165,7 @@ void add_scene(CLI::App& app, Outcome& outcome) {
   static SceneArgs a;
   CLI::App* sub = app.add_subcommand("scene", "Run one simulation of a scene file and print a summary");
   sub->add_option("FILE", a.file, "Scene file (TOML)")->required();
-  sub->add_option("--fidelity", a.fidelity, "Fidelity level: fast, standard or paper");
+  sub->add_option("--fidelity", a.fidelity, "Fidelity level: draft, fast, standard or paper");
   sub->add_option("--cache", a.cache, "Folder for cached specimens (default: none, in memory)");
   sub->add_option("-t,--threads", a.threads, "Threads for the run")->check(CLI::Range(1, 256))
       ->capture_default_str();

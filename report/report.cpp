@@ -1,6 +1,8 @@
 #include "report/report.h"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -255,6 +257,111 @@ void study_section(Builder& b, ReportData& data, const std::string& study,
   h += "</section>\n";
 }
 
+// Fidelity order, coarse to fine; unknown names sort last.
+int fidelity_rank(const std::string& f) {
+  static const std::array<const char*, 4> order{"draft", "fast", "standard", "paper"};
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    if (f == order[i]) return static_cast<int>(i);
+  }
+  return static_cast<int>(order.size());
+}
+
+struct CellResult {
+  std::string cls;
+  double breakdown = 0.0, cracks = 0.0, wall = 0.0;
+  std::optional<double> mw_min, mw_max;
+};
+
+// "Speed and accuracy": studies stored at several fidelities (NAME and
+// NAME@FIDELITY, as `fracmap run --fidelity` registers them) compared with
+// the finest one stored, cell by cell (same point, seed and pre-fracture).
+void speed_accuracy_section(Builder& b, ReportData& data, const std::vector<std::string>& studies) {
+  std::map<std::string, std::vector<std::string>> groups;
+  for (const auto& s : studies) groups[s.substr(0, s.find('@'))].push_back(s);
+  std::string out;
+  for (const auto& [base, names] : groups) {
+    // fidelity -> cell key -> result
+    std::map<std::string, std::map<std::string, CellResult>> by_fid;
+    for (const auto& name : names) {
+      db::QueryResult q = db::run_query(
+          data.connection(),
+          fmt::format("SELECT m.point, m.seed, m.prefracture, m.fidelity, m.class, "
+                      "o.breakdown_pressure_Pa, o.cracks_tensile + o.cracks_shear, r.wall_s, "
+                      "(SELECT min(mw) FROM events e WHERE e.run_id = m.run_id), "
+                      "(SELECT max(mw) FROM events e WHERE e.run_id = m.run_id) "
+                      "FROM interaction_map m JOIN runs r ON r.run_id = m.run_id "
+                      "LEFT JOIN outcomes o ON o.run_id = m.run_id AND o.prefracture = m.prefracture "
+                      "WHERE m.study = {} AND r.status = 'done'",
+                      sql_quote(name)));
+      for (const auto& row : q.rows) {
+        std::string key = fmt::format("{}/{}/{}", value_int(row[0]), value_int(row[1]), value_int(row[2]));
+        CellResult c;
+        c.cls = value_text(row[4]);
+        c.breakdown = value_double(row[5]);
+        c.cracks = value_double(row[6]);
+        c.wall = value_double(row[7]);
+        if (!std::holds_alternative<std::monostate>(row[8])) c.mw_min = value_double(row[8]);
+        if (!std::holds_alternative<std::monostate>(row[9])) c.mw_max = value_double(row[9]);
+        by_fid[value_text(row[3])][key] = c;
+      }
+    }
+    if (by_fid.size() < 2) continue;
+    std::vector<std::string> fids;
+    for (const auto& [f, cells] : by_fid) fids.push_back(f);
+    std::sort(fids.begin(), fids.end(), [](const std::string& x, const std::string& y) {
+      return fidelity_rank(x) != fidelity_rank(y) ? fidelity_rank(x) < fidelity_rank(y) : x < y;
+    });
+    const std::string& ref = fids.back();
+    const auto& ref_cells = by_fid[ref];
+    out += fmt::format("<h3>{}</h3>\n<p>Reference: fidelity {} ({} cells done). Deviations are "
+                       "means over the cells done at both fidelities: |x − x_ref| / x_ref for "
+                       "breakdown pressure and crack count, |Mw − Mw_ref| for the magnitude "
+                       "range ends (M0 per metre of thickness, 2D).</p>\n",
+                       esc(base), esc(ref), ref_cells.size());
+    out += "<div class=\"scroll\"><table>\n<tr>";
+    for (const char* c : {"fidelity", "runs done", "wall per run (s)", "wall, study (s, serial)",
+                          "cells compared", "same class", "breakdown dev.", "crack count dev.",
+                          "Mw min dev.", "Mw max dev."}) {
+      out += fmt::format("<th>{}</th>", esc(c));
+    }
+    out += "</tr>\n";
+    for (const auto& f : fids) {
+      const auto& cells = by_fid[f];
+      double wall = 0.0;
+      for (const auto& [k, c] : cells) wall += c.wall;
+      int compared = 0, same = 0, nb = 0, nc = 0, nmin = 0, nmax = 0;
+      double db_ = 0.0, dc = 0.0, dmin = 0.0, dmax = 0.0;
+      for (const auto& [k, c] : cells) {
+        auto it = ref_cells.find(k);
+        if (it == ref_cells.end()) continue;
+        const CellResult& r = it->second;
+        ++compared;
+        same += c.cls == r.cls;
+        if (r.breakdown > 0.0) { db_ += std::fabs(c.breakdown - r.breakdown) / r.breakdown; ++nb; }
+        if (r.cracks > 0.0) { dc += std::fabs(c.cracks - r.cracks) / r.cracks; ++nc; }
+        if (c.mw_min && r.mw_min) { dmin += std::fabs(*c.mw_min - *r.mw_min); ++nmin; }
+        if (c.mw_max && r.mw_max) { dmax += std::fabs(*c.mw_max - *r.mw_max); ++nmax; }
+      }
+      auto pct = [](double v, int n) { return n ? fmt::format("{:.1f} %", 100.0 * v / n) : std::string("—"); };
+      auto mag = [](double v, int n) { return n ? fmt::format("{:.2f}", v / n) : std::string("—"); };
+      out += "<tr>" + cell(f, true) + cell(std::to_string(cells.size()), false) +
+             cell(cells.empty() ? "—" : fmt::format("{:.1f}", wall / static_cast<double>(cells.size())), false) +
+             cell(fmt::format("{:.0f}", wall), false) + cell(std::to_string(compared), false) +
+             cell(compared ? fmt::format("{} ({:.0f} %)", same, 100.0 * same / compared) : "—", false) +
+             cell(pct(db_, nb), false) + cell(pct(dc, nc), false) + cell(mag(dmin, nmin), false) +
+             cell(mag(dmax, nmax), false) + "</tr>\n";
+    }
+    out += "</table></div>\n";
+  }
+  if (out.empty()) return;
+  b.html += "<section id=\"speed-accuracy\">\n<h2>Speed and accuracy</h2>\n<p>Studies stored at "
+            "several fidelities (<code>fracmap run FILE --fidelity NAME</code> records NAME@FIDELITY), "
+            "each against the finest fidelity stored. Wall times are per run as measured by the "
+            "runner; the study figure is their sum (divide by -j for concurrent runs).</p>\n";
+  b.html += out;
+  b.html += "</section>\n";
+}
+
 }  // namespace
 
 std::string default_out_dir(const std::string& db_path, const std::optional<std::string>& study) {
@@ -305,6 +412,13 @@ ReportSummary build_report(const ReportOptions& options) {
   }
   h += "</ul></nav>\n";
   for (const auto& s : studies) study_section(b, data, s, options);
+  // With --study, its fidelity siblings (same name before '@') join the comparison.
+  std::vector<std::string> related;
+  for (const auto& s : all) {
+    auto base = [](const std::string& n) { return n.substr(0, n.find('@')); };
+    if (!options.study || base(s) == base(*options.study)) related.push_back(s);
+  }
+  speed_accuracy_section(b, data, related);
   h += "</body>\n</html>\n";
 
   fs::path index = out / "index.html";

@@ -621,7 +621,8 @@ engine::Scene resolve_scene(const SceneSource& src, const Fidelity& fidelity,
   };
   apply(src.layer);
   for (const SceneLayer* layer : extra) apply(*layer);
-  apply_fidelity(fidelity, s, given);
+  apply_fidelity(fidelity, s, given, src.preset.empty() ? std::string_view{}
+                                                       : find_preset(src.preset)->material);
 
   // Cross-field checks, located at the key that set one of the fields, or
   // at the scene's origin.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <numbers>
 
 #include "engine/materials.h"
@@ -19,8 +20,8 @@ engine::Scene zhou2008_lab() {
   engine::Scene s;
   s.name = "zhou2008-lab";
   // Calibrated micro-parameters (targets E 8.3 GPa, nu 0.23, T 6.4 MPa;
-  // engine/materials.cpp). Calibrated at the fast resolution; sets for the
-  // other fidelities replace it as they land.
+  // engine/materials.cpp); apply_fidelity picks the set calibrated at the
+  // scene's resolution.
   s.material = engine::find_calibrated("lab", "fast")->micro;
   s.specimen.width = 0.3;
   s.specimen.height = 0.3;
@@ -32,8 +33,10 @@ engine::Scene zhou2008_lab() {
   s.thickness = 1.0;
   s.sigma_H = 10.0e6;
   s.sigma_h = 5.0e6;
-  // ~5 mm: a lab borehole a few grains across at paper resolution.
-  s.borehole_radius = 5.0e-3;
+  // 10 mm (a 20 mm lab borehole): ~5 grains across at paper resolution,
+  // ~2 at fast; a hole of one or two grains breaks down at the bond
+  // strength, not the rock's (docs/fidelity.md).
+  s.borehole_radius = 10.0e-3;
   engine::PreFracture pf;
   pf.theta = 60 * kDeg;  // the matrix moves it (30, 60, 90 deg)
   pf.distance = 40.0e-3;
@@ -92,16 +95,19 @@ engine::Scene bonner_field() {
 
 constexpr std::array<Preset, 2> kPresets{{
     {"zhou2008-lab", "laboratory block test, 300 mm cement-sand, one pre-fracture (Zhou 2008)",
-     &zhou2008_lab},
-    {"bonner-field", "tight-gas sand slice at ~3974 m, 500 m, one fault", &bonner_field},
+     &zhou2008_lab, "lab"},
+    {"bonner-field", "tight-gas sand slice at ~3974 m, 500 m, one fault", &bonner_field, "field"},
 }};
 
 // Mass scaling stays off (1): time scaling is the cheaper lever with the
-// same effect on inertia (docs/decisions/0009-time-scaling.md).
-constexpr std::array<Fidelity, 3> kFidelities{{
-    {"fast", "~3,000 disks", 3000, 1, 100, 0.1, 60},
-    {"standard", "~10,000 disks", 10000, 1, 10, 0.05, 300},
-    {"paper", "the preset's published resolution, no mass scaling", 0, 1, 1, 0.05, 600},
+// same effect on inertia (docs/decisions/0009-time-scaling.md); its cost is
+// measured in docs/fidelity.md.
+constexpr std::array<Fidelity, 4> kFidelities{{
+    {"draft", "~1,000 disks: pipeline checks and quick looks, outcomes not resolved", 1000, 1,
+     3000, 0.1, 40},
+    {"fast", "~3,000 disks", 3000, 1, 1000, 0.1, 60},
+    {"standard", "~10,000 disks", 10000, 1, 1000, 0.05, 300},
+    {"paper", "the preset's published resolution", 0, 1, 100, 0.05, 600},
 }};
 
 constexpr std::array<std::string_view, 5> kFidelityKeys{
@@ -130,14 +136,29 @@ const Fidelity* find_fidelity(std::string_view name) {
 
 std::span<const std::string_view> fidelity_keys() { return kFidelityKeys; }
 
-void apply_fidelity(const Fidelity& f, engine::Scene& s, std::span<const std::string_view> given) {
+void apply_fidelity(const Fidelity& f, engine::Scene& s, std::span<const std::string_view> given,
+                    std::string_view material_family) {
   auto free = [&](std::string_view key) {
     return std::find(given.begin(), given.end(), key) == given.end();
   };
+  auto material_free = std::none_of(given.begin(), given.end(), [](std::string_view k) {
+    return k.substr(0, 9) == "material.";
+  });
   // Resolution last-computed from the final box, porosity and r_g, so a
   // study that changes the box keeps the fidelity's particle count.
   if (f.particles > 0 && free("specimen.radius_min")) {
     s.specimen.radius_min = radius_min_for_count(s.specimen, f.particles);
+  }
+  if (!material_family.empty() && material_free) {
+    const engine::CalibratedMaterial* best = nullptr;
+    for (const engine::CalibratedMaterial& c : engine::calibrated_materials()) {
+      if (c.material != material_family) continue;
+      auto miss = [&](const engine::CalibratedMaterial& m) {
+        return std::fabs(std::log(m.radius_min / s.specimen.radius_min));
+      };
+      if (best == nullptr || miss(c) < miss(*best)) best = &c;
+    }
+    if (best != nullptr) s.material = best->micro;
   }
   if (free("numerics.mass_scaling")) s.numerics.mass_scaling = f.mass_scaling;
   if (free("numerics.time_scale")) s.numerics.time_scale = f.time_scale;

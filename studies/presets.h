@@ -15,6 +15,7 @@ struct Preset {
   std::string_view name;
   std::string_view description;
   engine::Scene (*make)();
+  std::string_view material;   // calibrated family (engine/materials.h), "" for none
 };
 
 std::span<const Preset> presets();
@@ -38,7 +39,11 @@ inline constexpr std::string_view kDefaultFidelity = "standard";
 std::span<const std::string_view> fidelity_keys();
 
 // Fills the fidelity's fields in s, except those named in `given`
-// (schema keys already set by a scene file or study).
-void apply_fidelity(const Fidelity& f, engine::Scene& s, std::span<const std::string_view> given);
+// (schema keys already set by a scene file or study). With a material
+// family and no material.* key given, the material becomes the family's
+// calibrated set whose calibration resolution is nearest to the scene's
+// r_min (micro-parameters are resolution dependent).
+void apply_fidelity(const Fidelity& f, engine::Scene& s, std::span<const std::string_view> given,
+                    std::string_view material_family = {});
 
 }  // namespace fracmap::study

@@ -33,3 +33,15 @@ add_test(NAME scene_cli_rate100 COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scenes/
 set_tests_properties(scene_cli_rate100 PROPERTIES TIMEOUT 300)
 add_test(NAME scene_cli_water COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scenes/scene_cli.sh $<TARGET_FILE:fracmap> ${CMAKE_CURRENT_SOURCE_DIR}/scenes/tiny_water.toml)
 set_tests_properties(scene_cli_water PROPERTIES TIMEOUT 600)
+
+# End-to-end runs of the laboratory scene (issue 5). scenes/lab_dilate.toml
+# (beta 4, theta 30, (8, 5) MPa) does not dilate yet: arrest at 10 s, cross
+# at 16 s; it is kept as the reproduction of that open point.
+foreach(case IN ITEMS "cross;cross" "weak;!cross")
+  list(GET case 0 name)
+  list(GET case 1 expect)
+  add_test(NAME lab_outcome_${name}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scenes/lab_outcome.sh $<TARGET_FILE:fracmap>
+            ${CMAKE_CURRENT_SOURCE_DIR}/scenes/lab_${name}.toml ${expect})
+  set_tests_properties(lab_outcome_${name} PROPERTIES TIMEOUT 1800)
+endforeach()

@@ -5,3 +5,9 @@ fracmap_test(test_runner test_runner.cpp LIBS fracmap::runner fracmap::study fra
 add_test(NAME runner_cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/runner_cli.sh $<TARGET_FILE:fracmap>)
 set_tests_properties(runner_cli PROPERTIES TIMEOUT 180)
+
+# The shipped Zhou study at the draft fidelity: 12 outcomes, idempotent, kill -9.
+add_test(NAME zhou_study_draft
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/zhou_study.sh $<TARGET_FILE:fracmap>
+          ${PROJECT_SOURCE_DIR}/studies/zhou2008.toml)
+set_tests_properties(zhou_study_draft PROPERTIES TIMEOUT 1200)

@@ -11,3 +11,9 @@ add_test(NAME study_broken_corpus
 add_test(NAME study_good_files
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/good_files.sh $<TARGET_FILE:fracmap>
           ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/studies)
+
+# The extremes study (issue 8) at its small base size.
+add_test(NAME study_extremes
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/extremes.sh $<TARGET_FILE:fracmap>
+          ${PROJECT_SOURCE_DIR}/studies/extremes.toml)
+set_tests_properties(study_extremes PROPERTIES TIMEOUT 900)

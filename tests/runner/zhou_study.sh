@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# The shipped Zhou study (studies/zhou2008.toml) at the fastest fidelity
+# (draft), through the real binary (issue 6):
+#   12 runs, 12 outcomes in interaction_map; running it again computes
+#   nothing; kill -9 mid-study, run again: the rest complete, no run
+#   duplicated or lost, PRAGMA integrity_check ok; the report is rewritten.
+set -u
+fracmap="${1:?usage: zhou_study.sh FRACMAP STUDY}"
+study="${2:?}"
+work=$(mktemp -d)
+trap 'kill -9 $(jobs -p) 2>/dev/null; rm -rf "$work"' EXIT
+cd "$work" || exit 1
+fail=0
+check() {  # check DESCRIPTION ACTUAL EXPECTED
+  if [[ "$2" != "$3" ]]; then echo "FAIL: $1: got '$2', expected '$3'"; fail=1; else echo "ok: $1"; fi
+}
+q() { "$fracmap" query --db z.db --format csv "$1" | tail -n +2 | tr -d '\r'; }
+
+# First pass, killed once two runs are done.
+"$fracmap" run "$study" --fidelity draft --db z.db -j 2 -t 1 > run1.out 2> run1.err &
+pid=$!
+for _ in $(seq 1 6000); do
+  d=$(q "SELECT count(*) FROM runs WHERE status = 'done'" 2>/dev/null)
+  [[ ${d:-0} -ge 2 ]] && break
+  kill -0 $pid 2>/dev/null || break
+  sleep 0.1
+done
+if kill -0 $pid 2>/dev/null; then
+  kill -9 $pid
+  wait $pid 2>/dev/null
+  echo "killed with $(q "SELECT count(*) FROM runs WHERE status = 'done'") done"
+else
+  echo "FAIL: the study finished before it could be killed"; fail=1
+fi
+check "integrity after kill -9" "$(q "PRAGMA integrity_check")" ok
+
+"$fracmap" run "$study" --fidelity draft --db z.db -j 2 -t 1 > run2.out 2> run2.err
+check "second pass exit code" "$?" 0
+check "12 runs, all done" "$(q "SELECT count(*) FROM runs WHERE status = 'done'")" 12
+check "no run twice" "$(q "SELECT count(*) - count(DISTINCT run_id) FROM runs")" 0
+check "12 rows in interaction_map" \
+  "$(q "SELECT count(*) FROM interaction_map WHERE study = 'zhou2008@draft'")" 12
+check "every row classified" \
+  "$(q "SELECT count(*) FROM interaction_map WHERE class IN ('cross','dilate','arrest','not_reached')")" 12
+check "3 x 4 cells" "$(q "SELECT count(DISTINCT theta_deg || '/' || sigma_H_MPa || '/' || sigma_h_MPa) FROM interaction_map")" 12
+check "report rewritten" "$(grep -c '^report: ' run2.out)" 1
+ls z-report/*/index.html > /dev/null 2>&1 || { echo "FAIL: no report under z-report"; fail=1; }
+
+stamps="SELECT run_id || ' ' || finished_utc FROM runs ORDER BY run_id"
+q "$stamps" > before.txt
+"$fracmap" run "$study" --fidelity draft --db z.db -j 2 -t 1 --no-report > run3.out 2> run3.err
+check "third pass exit code" "$?" 0
+check "third pass computes nothing" "$(grep -c ' 12 already done, 0 done now' run3.out)" 1
+q "$stamps" > after.txt
+check "rows unchanged" "$(cmp -s before.txt after.txt && echo same)" same
+q "SELECT theta_deg, sigma_H_MPa, sigma_h_MPa, class, subtype FROM interaction_map ORDER BY theta_deg, sigma_H_MPa DESC, sigma_h_MPa"
+exit $fail
