@@ -1,8 +1,8 @@
 // Coupled benchmark: particle-steps per second of the fast laboratory scene
 // (preset zhou2008-lab, fidelity fast) during injection, at 1 and 2
 // threads. Prints figures; never fails on time. Injected time is the
-// fidelity's (time scale 1000: 1 s injected is 1 ms simulated, ~7,000 steps).
-//   coupled_bench [injected_s=1] [cache_dir=/tmp/fracmap-bench-cache]
+// fidelity's (time scale 3000: 3 s injected is 1 ms simulated, ~7,000 steps).
+//   coupled_bench [injected_s=3] [cache_dir=/tmp/fracmap-bench-cache]
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -16,7 +16,7 @@
 namespace fe = fracmap::engine;
 
 int main(int argc, char** argv) {
-  const double injected_s = argc > 1 ? std::atof(argv[1]) : 1.0;
+  const double injected_s = argc > 1 ? std::atof(argv[1]) : 3.0;
   const std::string cache_dir = argc > 2 ? argv[2] : "/tmp/fracmap-bench-cache";
   // The preset as shipped, only shortened.
   std::string text = fmt::format(

@@ -105,9 +105,9 @@ constexpr std::array<Preset, 2> kPresets{{
 constexpr std::array<Fidelity, 4> kFidelities{{
     {"draft", "~1,000 disks: pipeline checks and quick looks, outcomes not resolved", 1000, 1,
      3000, 0.1, 40},
-    {"fast", "~3,000 disks", 3000, 1, 1000, 0.1, 60},
-    {"standard", "~10,000 disks", 10000, 1, 1000, 0.05, 300},
-    {"paper", "the preset's published resolution", 0, 1, 100, 0.05, 600},
+    {"fast", "~3,000 disks", 3000, 1, 3000, 0.1, 60},
+    {"standard", "~10,000 disks", 10000, 1, 3000, 0.05, 300},
+    {"paper", "the preset's published resolution", 0, 1, 300, 0.05, 600},
 }};
 
 constexpr std::array<std::string_view, 5> kFidelityKeys{

@@ -42,7 +42,7 @@ check "12 rows in interaction_map" \
   "$(q "SELECT count(*) FROM interaction_map WHERE study = 'zhou2008@draft'")" 12
 check "every row classified" \
   "$(q "SELECT count(*) FROM interaction_map WHERE class IN ('cross','dilate','arrest','not_reached')")" 12
-check "3 x 4 cells" "$(q "SELECT count(DISTINCT theta_deg || '/' || sigma_H_MPa || '/' || sigma_h_MPa) FROM interaction_map")" 12
+check "3 x 4 cells" "$(q "SELECT count(DISTINCT theta_deg || '/' || sigma_Hmax_MPa || '/' || sigma_hmin_MPa) FROM interaction_map")" 12
 check "report rewritten" "$(grep -c '^report: ' run2.out)" 1
 ls z-report/*/index.html > /dev/null 2>&1 || { echo "FAIL: no report under z-report"; fail=1; }
 
@@ -53,5 +53,5 @@ check "third pass exit code" "$?" 0
 check "third pass computes nothing" "$(grep -c ' 12 already done, 0 done now' run3.out)" 1
 q "$stamps" > after.txt
 check "rows unchanged" "$(cmp -s before.txt after.txt && echo same)" same
-q "SELECT theta_deg, sigma_H_MPa, sigma_h_MPa, class, subtype FROM interaction_map ORDER BY theta_deg, sigma_H_MPa DESC, sigma_h_MPa"
+q "SELECT theta_deg, sigma_Hmax_MPa, sigma_hmin_MPa, class, subtype FROM interaction_map ORDER BY theta_deg, sigma_Hmax_MPa DESC, sigma_hmin_MPa"
 exit $fail

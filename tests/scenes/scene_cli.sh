@@ -4,7 +4,9 @@
 set -u
 fracmap="${1:?usage: scene_cli.sh FRACMAP SCENE}"
 scene="${2:?}"
-out=$("$fracmap" scene "$scene" --json --profile)
+ts=$(mktemp)
+trap 'rm -f "$ts"' EXIT
+out=$("$fracmap" scene "$scene" --json --profile --timeseries "$ts")
 rc=$?
 fail=0
 if [[ $rc -ne 0 ]]; then echo "exit $rc: $out"; exit 1; fi
@@ -25,6 +27,16 @@ assert r["mass_balance_error"] < 1e-9, r["mass_balance_error"]
 assert r["class"] in ("cross", "dilate", "arrest", "not_reached"), r["class"]
 assert r["injected_volume_m3"] > 0
 print("scene ok:", r["class"], r["cracks_tensile"], "tensile cracks,", r["particles"], "particles")
+PY
+# The time series CSV: header, rows, injected time increasing to the duration.
+python3 - "$ts" <<'PY' || fail=1
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert len(rows) > 2, len(rows)
+t = [float(r["t_s"]) for r in rows]
+assert t == sorted(t) and t[0] == 0.0, t[:3]
+assert all(float(r["injection_pressure_Pa"]) >= 0.0 for r in rows)
+print("timeseries ok:", len(rows), "rows to", t[-1], "s")
 PY
 # A missing scene file is an input error.
 "$fracmap" scene /nonexistent/scene.toml >/dev/null 2>&1
