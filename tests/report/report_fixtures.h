@@ -60,14 +60,15 @@ inline db::SnapshotExtras make_extras(const engine::Snapshot& s, bool with_secti
 
 // Resolved scene JSON (canonical shape, SI) with the lab/fast calibrated
 // micro-parameters, a borehole and one pre-fracture.
-inline std::string scene(double theta_deg, double sH_MPa, double sh_MPa, double alpha, int seed) {
+inline std::string scene(double theta_deg, double sH_MPa, double sh_MPa, double alpha, int seed,
+                         const std::string& fidelity = "fast") {
   return fmt::format(
-      R"({{"borehole_radius":0.008,"fidelity":"fast","material":{{"bond_shear_mean":23332000,)"
+      R"({{"borehole_radius":0.008,"fidelity":"{}","material":{{"bond_shear_mean":23332000,)"
       R"("bond_tensile_mean":23332000,"contact_modulus":8025500000,"friction":0.5}},)"
       R"("prefractures":[{{"aperture_ratio":2,"distance":0.04,"half_length":0.04,)"
       R"("strength_ratio":{},"theta":{},"thickness":0.005}}],"sigma_H":{},"sigma_h":{},)"
       R"("specimen":{{"height":0.15,"radius_min":0.00185,"seed":{},"width":0.15}}}})",
-      alpha, theta_deg * kPi / 180.0, sH_MPa * 1e6, sh_MPa * 1e6, seed);
+      fidelity, alpha, theta_deg * kPi / 180.0, sH_MPa * 1e6, sh_MPa * 1e6, seed);
 }
 
 struct Cell {
@@ -89,11 +90,13 @@ inline const std::vector<Cell>& cells() {
   return c;
 }
 
-inline std::string point_run_id(std::size_t i) { return fmt::format("run{:04d}abcdef", i); }
+inline std::string point_run_id(std::size_t i, const std::string& prefix = "run") {
+  return fmt::format("{}{:04d}abcdef", prefix, i);
+}
 
-inline db::RunRecord make_run_record(std::size_t i, const Cell& c) {
+inline db::RunRecord make_run_record(std::size_t i, const Cell& c, const std::string& prefix = "run") {
   db::RunRecord r;
-  r.run_id = point_run_id(i);
+  r.run_id = point_run_id(i, prefix);
   const std::string res = c.result;
   r.status = res == "failed" ? db::RunStatus::failed : db::RunStatus::done;
   if (res == "failed") r.reason = "numerical: particle velocity above limit at step 41230";
@@ -183,25 +186,31 @@ inline db::RunRecord make_run_record(std::size_t i, const Cell& c) {
   return r;
 }
 
-// Writes the study; returns the number of points (= runs).
-inline std::size_t write_study(const std::string& db_path, const std::string& name = "mini") {
+// Writes the study; returns the number of points (= runs). A fidelity other
+// than "fast" gets its own run ids (prefix = the fidelity) and the cells of
+// `changed` (point indices) become arrests there.
+inline std::size_t write_study(const std::string& db_path, const std::string& name = "mini",
+                               const std::string& fidelity = "fast",
+                               const std::vector<std::size_t>& changed = {}) {
   db::StudyRecord st{name, "[study]\nname = \"mini\"\n", {}};
-  const auto& cs = cells();
+  std::vector<Cell> cs = cells();
+  for (std::size_t i : changed) cs[i].result = "arrest", cs[i].subtype = "";
+  const std::string prefix = fidelity == "fast" ? "run" : fidelity;
   for (std::size_t i = 0; i < cs.size(); ++i) {
     double alpha = i == 7 ? 1.0 : 0.5;
     st.points.push_back({static_cast<std::int64_t>(i),
                          fmt::format(R"({{"theta_deg":{},"sigma_H":{}}})", cs[i].theta_deg,
                                      cs[i].sigma_H),
-                         point_run_id(i),
+                         point_run_id(i, prefix),
                          scene(cs[i].theta_deg, cs[i].sigma_H, cs[i].sigma_h, alpha,
-                               static_cast<int>(i % 2) + 1)});
+                               static_cast<int>(i % 2) + 1, fidelity)});
   }
   db::Writer w(db_path);
   w.register_study(st).get();
   for (std::size_t i = 0; i < cs.size(); ++i) {
     if (std::string(cs[i].result) == "pending") continue;
-    w.mark_running(point_run_id(i), name, 2).get();
-    w.write_run(make_run_record(i, cs[i])).get();
+    w.mark_running(point_run_id(i, prefix), name, 2).get();
+    w.write_run(make_run_record(i, cs[i], prefix)).get();
   }
   w.close();
   return cs.size();

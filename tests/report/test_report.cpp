@@ -296,6 +296,31 @@ TEST(Report, HtmlIsWellFormedWithEveryFigureAndOneSymbolPerRun) {
   }
 }
 
+// The same study at two fidelities: the "speed and accuracy" section compares
+// the coarser one with the finer cell by cell.
+TEST(Report, SpeedAndAccuracyComparesFidelities) {
+  TempDir tmp;
+  std::string db_path = tmp.file("study.db");
+  write_study(db_path, "mini");                            // fast, the reference
+  write_study(db_path, "mini@draft", "draft", {3, 4});     // two crossings become arrests
+  ReportOptions o;
+  o.db_path = db_path;
+  o.study = "mini@draft";
+  o.out_dir = tmp.file("out");
+  o.png_scale = 1.0;
+  ReportSummary s = build_report(o);
+  std::string html = read_bytes(s.index_html);
+  EXPECT_TRUE(markup_problems(html).empty());
+  auto at = html.find("<section id=\"speed-accuracy\">");
+  ASSERT_NE(at, std::string::npos);
+  std::string sec = html.substr(at, html.find("</section>", at) - at);
+  EXPECT_NE(sec.find("Reference: fidelity fast"), std::string::npos);
+  // 8 done cells (failed and pending are left out), 6 with the same class.
+  EXPECT_NE(sec.find("<td class=\"t\">draft</td><td>8</td>"), std::string::npos) << sec;
+  EXPECT_NE(sec.find("<td>8</td><td>6 (75 %)</td>"), std::string::npos) << sec;
+  EXPECT_NE(sec.find("<td>8</td><td>8 (100 %)</td>"), std::string::npos) << sec;  // fast itself
+}
+
 TEST(Report, UnknownStudyIsAnInputError) {
   TempDir tmp;
   std::string db_path = tmp.file("study.db");
