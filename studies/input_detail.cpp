@@ -593,7 +593,8 @@ void parse_scene_table(const toml::table& root, std::string_view file, SceneSour
 
 engine::Scene resolve_scene(const SceneSource& src, const Fidelity& fidelity,
                             std::span<const SceneLayer* const> extra, Diagnostics& d) {
-  engine::Scene s = src.preset.empty() ? engine::Scene{} : find_preset(src.preset)->make();
+  const Preset* preset = src.preset.empty() ? nullptr : find_preset(src.preset);
+  engine::Scene s = preset ? preset->make() : engine::Scene{};
   s.name = src.name;
   std::map<std::string, Location> set_at;
   std::vector<std::string_view> given;
@@ -621,8 +622,7 @@ engine::Scene resolve_scene(const SceneSource& src, const Fidelity& fidelity,
   };
   apply(src.layer);
   for (const SceneLayer* layer : extra) apply(*layer);
-  apply_fidelity(fidelity, s, given, src.preset.empty() ? std::string_view{}
-                                                       : find_preset(src.preset)->material);
+  apply_fidelity(fidelity, s, given, preset ? preset->material : std::string_view{});
 
   // Cross-field checks, located at the key that set one of the fields, or
   // at the scene's origin.

@@ -150,13 +150,13 @@ void apply_fidelity(const Fidelity& f, engine::Scene& s, std::span<const std::st
     s.specimen.radius_min = radius_min_for_count(s.specimen, f.particles);
   }
   if (!material_family.empty() && material_free) {
+    // Nearest calibration resolution, in log distance.
+    auto miss = [&](const engine::CalibratedMaterial& m) {
+      return std::fabs(std::log(m.radius_min / s.specimen.radius_min));
+    };
     const engine::CalibratedMaterial* best = nullptr;
     for (const engine::CalibratedMaterial& c : engine::calibrated_materials()) {
-      if (c.material != material_family) continue;
-      auto miss = [&](const engine::CalibratedMaterial& m) {
-        return std::fabs(std::log(m.radius_min / s.specimen.radius_min));
-      };
-      if (best == nullptr || miss(c) < miss(*best)) best = &c;
+      if (c.material == material_family && (best == nullptr || miss(c) < miss(*best))) best = &c;
     }
     if (best != nullptr) s.material = best->micro;
   }
