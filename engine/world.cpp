@@ -309,13 +309,20 @@ void World::update_fluid_timestep() {
     const FluidNetwork& net = *fluid;
     const double kf = net.params.bulk_modulus;
     const double t = settings.thickness;
+    std::vector<double>& edge = edge_scratch_;
     for (std::size_t d = 0; d < net.domain_count(); ++d) {
       std::uint32_t b0 = net.first[d], nv = net.first[d + 1] - b0;
+      // Edge k joins vertices k and k+1; each length is computed once and
+      // serves both of its ends.
+      edge.resize(nv);
       for (std::uint32_t k = 0; k < nv; ++k) {
-        std::uint32_t u = net.vertex[b0 + (k + nv - 1) % nv], v = net.vertex[b0 + k];
-        std::uint32_t x = net.vertex[b0 + (k + 1) % nv];
-        double lin = std::min(p.radius[v], std::hypot(p.x[v] - p.x[u], p.y[v] - p.y[u]));
-        double lout = std::min(p.radius[v], std::hypot(p.x[x] - p.x[v], p.y[x] - p.y[v]));
+        std::uint32_t v = net.vertex[b0 + k], x = net.vertex[b0 + (k + 1) % nv];
+        edge[k] = std::hypot(p.x[x] - p.x[v], p.y[x] - p.y[v]);
+      }
+      for (std::uint32_t k = 0; k < nv; ++k) {
+        std::uint32_t v = net.vertex[b0 + k];
+        double lin = std::min(p.radius[v], edge[(k + nv - 1) % nv]);
+        double lout = std::min(p.radius[v], edge[k]);
         double arm = t * (lin + lout);
         kt[v] += kf * arm * arm / net.volume[d];
       }

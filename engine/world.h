@@ -121,6 +121,7 @@ class World {
   bool topology_changed_ = false;
   std::vector<double> stiffness_mech_;   // N/m per particle, contacts+bonds+walls+margin
   std::vector<double> stiffness_scratch_;// N/m per particle, with pore fluid
+  std::vector<double> edge_scratch_;     // m, edge lengths of one fluid domain
   double rotation_critical_ = 0.0;       // s, rotational critical step
   double skin_ = 0.0;
   double kinetic_now_ = 0.0;
