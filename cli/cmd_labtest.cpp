@@ -2,8 +2,10 @@
 // specimen of a shipped calibrated material, and the calibration search.
 #include <chrono>
 #include <string>
+#include <vector>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "cli/commands.h"
 #include "engine/calibrate.h"
@@ -19,6 +21,8 @@ struct LabArgs {
   std::string test = "all";
   double width = 0.0;   // m, 0: the calibration specimen
   double height = 0.0;  // m
+  double notch = 0.2;    // notch half-length over specimen width (toughness test)
+  double lateral = 0.0;  // MPa, lateral confinement of the tension tests
   std::uint64_t seed = 1;
   int threads = 1;
   bool json = false;
@@ -59,7 +63,6 @@ void add_common(CLI::App* sub, LabArgs& a) {
   sub->add_option("--width", a.width, "Specimen width in m (default: the calibration specimen)")
       ->check(CLI::PositiveNumber);
   sub->add_option("--height", a.height, "Specimen height in m")->check(CLI::PositiveNumber);
-  sub->add_option("--seed", a.seed, "Genesis seed")->capture_default_str();
   sub->add_option("-t,--threads", a.threads, "Threads per run")->check(CLI::Range(1, 256))
       ->capture_default_str();
   sub->add_flag("--json", a.json, "Print one JSON object instead of a table");
@@ -74,11 +77,14 @@ int run_labtest(const LabArgs& a) {
   double genesis_s = seconds_since(t0);
   engine::LabOptions o;
   o.threads = a.threads;
+  engine::LabOptions tension_options = o;
+  tension_options.lateral_stress = a.lateral * 1e6;
   bool ucs = a.test == "all" || a.test == "ucs";
   bool tension = a.test == "all" || a.test == "tension";
+  bool toughness = a.test == "all" || a.test == "toughness";
   engine::UniaxialResult u;
   engine::UniaxialResult e;
-  engine::TensileResult t;
+  engine::TensileResult t, k;
   auto t1 = std::chrono::steady_clock::now();
   if (ucs) {
     engine::LabOptions elastic = o;
@@ -86,10 +92,15 @@ int run_labtest(const LabArgs& a) {
     e = engine::uniaxial_test(s, elastic);
     u = engine::uniaxial_test(s, o);
   }
-  if (tension) t = engine::direct_tension_test(s, o);
+  if (tension) t = engine::direct_tension_test(s, tension_options);
+  if (toughness) {
+    engine::LabOptions notched = tension_options;
+    notched.notch_half_length = a.notch * lab_spec(c, a).width;
+    k = engine::direct_tension_test(s, notched);
+  }
   double tests_s = seconds_since(t1);
   bool ok = u.status == engine::RunStatus::ok && t.status == engine::RunStatus::ok &&
-            e.status == engine::RunStatus::ok;
+            e.status == engine::RunStatus::ok && k.status == engine::RunStatus::ok;
   if (a.json) {
     fmt::print("{{\"material\":\"{}\",\"fidelity\":\"{}\",\"particles\":{},\"bonds\":{},"
                "\"porosity\":{},\"width_m\":{},\"height_m\":{},\"seed\":{}",
@@ -105,6 +116,11 @@ int run_labtest(const LabArgs& a) {
       fmt::print(",\"tensile_strength_Pa\":{},\"tension_cracks_tensile\":{},"
                  "\"tension_cracks_shear\":{}",
                  t.tensile_strength, t.cracks_tensile, t.cracks_shear);
+    }
+    if (toughness) {
+      fmt::print(",\"fracture_toughness_Pa_m05\":{},\"notch_half_length_m\":{},"
+                 "\"notched_peak_stress_Pa\":{}",
+                 k.fracture_toughness, k.notch_half_length, k.tensile_strength);
     }
     fmt::print(",\"targets\":{{\"youngs_modulus_Pa\":{},\"poisson_ratio\":{},"
                "\"tensile_strength_Pa\":{}}},\"genesis_s\":{:.3f},\"tests_s\":{:.3f},"
@@ -126,6 +142,10 @@ int run_labtest(const LabArgs& a) {
       fmt::print("{:<22} {:>12.3f} {:>12.3f}\n", "tensile (MPa)", t.tensile_strength / 1e6,
                  c.target_T / 1e6);
     }
+    if (toughness) {
+      fmt::print("{:<22} {:>12.3f} {:>12}\n", "K_IC (MPa m^1/2)", k.fracture_toughness / 1e6, "-");
+      fmt::print("{:<22} {:>12.1f} {:>12}\n", "  notch a (mm)", k.notch_half_length * 1e3, "-");
+    }
     fmt::print("genesis {:.1f} s, tests {:.1f} s, status {}\n", genesis_s, tests_s,
                ok ? "ok" : "failed");
   }
@@ -135,7 +155,15 @@ int run_labtest(const LabArgs& a) {
 struct CalArgs : LabArgs {
   double target_e = 0.0, target_nu = -1.0, target_t = 0.0;
   int iterations = 8;
+  std::vector<std::uint64_t> seeds{1, 2, 3};
 };
+
+// "a b c" of a per-seed column, in the given unit.
+std::string seed_list(const std::vector<double>& v, double unit, int digits) {
+  std::string out;
+  for (double x : v) out += fmt::format("{}{:.{}f}", out.empty() ? "" : " ", x / unit, digits);
+  return out;
+}
 
 int run_calibrate(const CalArgs& a) {
   const engine::CalibratedMaterial& c = lookup(a);
@@ -144,6 +172,7 @@ int run_calibrate(const CalArgs& a) {
                                      a.target_t > 0 ? a.target_t * 1e6 : c.target_T};
   engine::CalibrationOptions o;
   o.specimen = lab_spec(c, a);
+  o.seeds = a.seeds;
   o.lab.threads = a.threads;
   o.max_iterations = a.iterations;
   auto t0 = std::chrono::steady_clock::now();
@@ -162,11 +191,16 @@ int run_calibrate(const CalArgs& a) {
                "\"bond_modulus_Pa\":{},\"stiffness_ratio\":{},\"bond_stiffness_ratio\":{},"
                "\"bond_tensile_mean_Pa\":{},\"bond_tensile_std_Pa\":{},\"bond_shear_mean_Pa\":{},"
                "\"bond_shear_std_Pa\":{},\"youngs_modulus_Pa\":{},\"poisson_ratio\":{},"
-               "\"tensile_strength_Pa\":{},\"ucs_Pa\":{},\"wall_s\":{:.2f}}}\n",
+               "\"tensile_strength_Pa\":{},\"ucs_Pa\":{},\"seeds\":[{}],"
+               "\"seed_youngs_modulus_Pa\":[{}],\"seed_poisson_ratio\":[{}],"
+               "\"seed_tensile_strength_Pa\":[{}],\"wall_s\":{:.2f}}}\n",
                r.converged, r.history.size(), m.contact_modulus, m.bond_modulus,
                m.stiffness_ratio, m.bond_stiffness_ratio, m.bond_tensile_mean,
                m.bond_tensile_std, m.bond_shear_mean, m.bond_shear_std, r.youngs_modulus,
-               r.poisson_ratio, r.tensile_strength, r.ucs, seconds_since(t0));
+               r.poisson_ratio, r.tensile_strength, r.ucs, fmt::join(a.seeds, ","),
+               fmt::join(r.final_step.seed_youngs_modulus, ","),
+               fmt::join(r.final_step.seed_poisson_ratio, ","),
+               fmt::join(r.final_step.seed_tensile_strength, ","), seconds_since(t0));
   } else {
     fmt::print("{} after {} iterations ({:.0f} s)\n", r.converged ? "converged" : "NOT converged",
                r.history.size(), seconds_since(t0));
@@ -174,8 +208,13 @@ int run_calibrate(const CalArgs& a) {
                m.stiffness_ratio);
     fmt::print("       sigma_c = tau_c = {:.17g} Pa (sd {:.17g} Pa)\n", m.bond_tensile_mean,
                m.bond_tensile_std);
-    fmt::print("achieved: E {:.4g} GPa, nu {:.4f}, T {:.4g} MPa, UCS {:.4g} MPa\n",
-               r.youngs_modulus / 1e9, r.poisson_ratio, r.tensile_strength / 1e6, r.ucs / 1e6);
+    fmt::print("achieved (mean of seeds {}): E {:.4g} GPa, nu {:.4f}, T {:.4g} MPa, UCS {:.4g} MPa\n",
+               fmt::join(a.seeds, ","), r.youngs_modulus / 1e9, r.poisson_ratio,
+               r.tensile_strength / 1e6, r.ucs / 1e6);
+    fmt::print("per seed: E (GPa) {}\n          nu       {}\n          T (MPa)  {}\n",
+               seed_list(r.final_step.seed_youngs_modulus, 1e9, 3),
+               seed_list(r.final_step.seed_poisson_ratio, 1.0, 3),
+               seed_list(r.final_step.seed_tensile_strength, 1e6, 3));
   }
   return r.converged ? kExitOk : kExitRuntime;
 }
@@ -187,8 +226,19 @@ void add_labtest(CLI::App& app, Outcome& outcome) {
   CLI::App* sub = app.add_subcommand(
       "labtest", "Virtual lab tests (uniaxial compression, direct tension) on a fresh specimen");
   add_common(sub, a);
-  sub->add_option("--test", a.test, "Which test: ucs, tension or all")
-      ->check(CLI::IsMember({"ucs", "tension", "all"}))
+  sub->add_option("--test", a.test,
+                  "Which test: ucs, tension, toughness (notched direct tension) or all")
+      ->check(CLI::IsMember({"ucs", "tension", "toughness", "all"}))
+      ->capture_default_str();
+  sub->add_option("--seed", a.seed, "Genesis seed")->capture_default_str();
+  sub->add_option("--notch", a.notch,
+                  "Toughness test: notch half-length as a fraction of the specimen width")
+      ->check(CLI::Range(0.05, 0.4))
+      ->capture_default_str();
+  sub->add_option("--lateral", a.lateral,
+                  "Tension and toughness tests: lateral compressive stress in MPa, held by servo "
+                  "walls on the faces parallel to the load")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   sub->callback([&outcome] { outcome.exit_code = run_labtest(a); });
 }
@@ -202,6 +252,10 @@ void add_calibrate(CLI::App& app, Outcome& outcome) {
   sub->add_option("--nu", a.target_nu, "Target Poisson ratio");
   sub->add_option("--T", a.target_t, "Target tensile strength in MPa");
   sub->add_option("--iterations", a.iterations, "Most iterations")->check(CLI::Range(1, 50))
+      ->capture_default_str();
+  sub->add_option("--seeds", a.seeds,
+                  "Genesis seeds of the packings whose mean meets the targets (comma list)")
+      ->delimiter(',')
       ->capture_default_str();
   sub->callback([&outcome] { outcome.exit_code = run_calibrate(a); });
 }

@@ -14,12 +14,28 @@ double hex_modulus_factor(double kappa) {
   return 2.0 * std::sqrt(3.0) * (1.0 + ks) / (3.0 + ks);
 }
 
-CalibrationStep evaluate(const Specimen& s, const Material& m, const CalibrationOptions& o) {
+CalibrationStep evaluate(const std::vector<Specimen>& packings, const Material& m,
+                         const CalibrationOptions& o) {
   LabOptions elastic = o.lab;
   elastic.elastic_strain = o.elastic_strain;
-  UniaxialResult u = uniaxial_test(s, elastic);
-  TensileResult t = direct_tension_test(s, o.lab);
-  return {m, u.youngs_modulus, u.poisson_ratio, t.tensile_strength};
+  CalibrationStep step{m, 0.0, 0.0, 0.0, {}, {}, {}};
+  for (const Specimen& p : packings) {
+    Specimen s = with_material(p, m);
+    UniaxialResult u = uniaxial_test(s, elastic);
+    TensileResult t = direct_tension_test(s, o.lab);
+    step.seed_youngs_modulus.push_back(u.youngs_modulus);
+    step.seed_poisson_ratio.push_back(u.poisson_ratio);
+    step.seed_tensile_strength.push_back(t.tensile_strength);
+  }
+  auto mean = [](const std::vector<double>& v) {
+    double sum = 0.0;
+    for (double x : v) sum += x;
+    return v.empty() ? 0.0 : sum / static_cast<double>(v.size());
+  };
+  step.youngs_modulus = mean(step.seed_youngs_modulus);
+  step.poisson_ratio = mean(step.seed_poisson_ratio);
+  step.tensile_strength = mean(step.seed_tensile_strength);
+  return step;
 }
 
 }  // namespace
@@ -31,31 +47,31 @@ CalibrationResult calibrate(const Material& start, const CalibrationTargets& tar
   Material m = start;
   m.bond_modulus = m.contact_modulus;
   m.bond_stiffness_ratio = m.stiffness_ratio;
-  // The search runs on one packing (made with the start material) so that
-  // the response is smooth in the levers; a fresh genesis with the found
-  // set then gives the reported values, and the search continues on that
-  // packing if they miss.
+  // The search runs on fixed packings so that the response is smooth in
+  // the levers. Genesis makes the geometry in a fixed reference material
+  // (decision 0003), so a fresh genesis with the found set gives the same
+  // packings; only the bond strengths are rescaled (with_material).
   GenesisOptions g;
   g.threads = o.lab.threads;
-  Specimen packing = make_specimen(m, o.specimen, g);
-  bool fresh = false;
+  std::vector<std::uint64_t> seeds = o.seeds;
+  if (seeds.empty()) seeds.push_back(o.specimen.seed);
+  std::vector<Specimen> packings;
+  for (std::uint64_t seed : seeds) {
+    SpecimenSpec spec = o.specimen;
+    spec.seed = seed;
+    packings.push_back(make_specimen(m, spec, g));
+  }
   for (int it = 0; it < o.max_iterations; ++it) {
-    CalibrationStep step = evaluate(with_material(packing, m), m, o);
+    CalibrationStep step = evaluate(packings, m, o);
     r.history.push_back(step);
     if (progress) progress(step);
     bool ok_e = std::fabs(step.youngs_modulus / targets.youngs_modulus - 1.0) <= o.tolerance_modulus;
     bool ok_nu = std::fabs(step.poisson_ratio - targets.poisson_ratio) <= o.tolerance_poisson;
     bool ok_t = std::fabs(step.tensile_strength / targets.tensile_strength - 1.0) <= o.tolerance_tensile;
     if (ok_e && ok_nu && ok_t) {
-      if (fresh) {
-        r.converged = true;
-        break;
-      }
-      packing = make_specimen(m, o.specimen, g);
-      fresh = true;
-      continue;
+      r.converged = true;
+      break;
     }
-    fresh = false;
     // Stiffness ratio: secant on the last two (kappa, nu), else the hexagonal slope.
     double kappa = m.stiffness_ratio;
     double slope = 4.0 / ((3.0 * kappa + 1.0) * (3.0 * kappa + 1.0));
@@ -83,8 +99,10 @@ CalibrationResult calibrate(const Material& start, const CalibrationTargets& tar
   r.youngs_modulus = best.youngs_modulus;
   r.poisson_ratio = best.poisson_ratio;
   r.tensile_strength = best.tensile_strength;
-  Specimen s = make_specimen(r.material, o.specimen, g);
-  r.ucs = uniaxial_test(s, o.lab).ucs;
+  r.final_step = best;
+  double ucs = 0.0;
+  for (const Specimen& p : packings) ucs += uniaxial_test(with_material(p, r.material), o.lab).ucs;
+  r.ucs = ucs / static_cast<double>(packings.size());
   return r;
 }
 

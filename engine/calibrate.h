@@ -3,7 +3,11 @@
 // stiffness ratio, bond strengths) so that virtual lab tests meet macro
 // targets. E scales with E_c = E_b, nu grows with kappa = kappa_b, and the
 // tensile strength scales with the bond strengths: each iteration runs the
-// tests on a fresh specimen and corrects the three levers (secant steps).
+// tests and corrects the three levers (secant steps). The tests run on an
+// ensemble of packings (one per seed) and the targets are met by the
+// ensemble mean: one ~1,500-particle packing scatters by ~0.01-0.03 in nu
+// and ~5-9 % in E and T (docs/decisions/0011-calibration-ensemble.md).
+#include <cstdint>
 #include <functional>
 #include <vector>
 
@@ -18,7 +22,8 @@ struct CalibrationTargets {
 };
 
 struct CalibrationOptions {
-  SpecimenSpec specimen;            // lab specimen (resolution, shape, seed)
+  SpecimenSpec specimen;            // lab specimen (resolution, shape; seed unless `seeds`)
+  std::vector<std::uint64_t> seeds; // genesis seeds of the ensemble (empty: specimen.seed)
   LabOptions lab;
   int max_iterations = 8;
   double tolerance_modulus = 0.03;  // -, relative
@@ -27,15 +32,18 @@ struct CalibrationOptions {
   double elastic_strain = 4e-4;     // -, strain of the elastic test
 };
 
+// Ensemble means of one iteration, and the per-seed values behind them.
 struct CalibrationStep {
   Material material;
   double youngs_modulus = 0.0, poisson_ratio = 0.0, tensile_strength = 0.0;
+  std::vector<double> seed_youngs_modulus, seed_poisson_ratio, seed_tensile_strength;
 };
 
 struct CalibrationResult {
   Material material;                // the found set
   double youngs_modulus = 0.0, poisson_ratio = 0.0, tensile_strength = 0.0;
-  double ucs = 0.0;                 // from a full compression test of the found set
+  double ucs = 0.0;                 // mean of full compression tests of the found set
+  CalibrationStep final_step;       // the found set's ensemble, per seed
   bool converged = false;
   std::vector<CalibrationStep> history;
 };

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 namespace fracmap::engine {
 
@@ -26,6 +27,22 @@ void make_unbreakable(World& w) {
   for (std::size_t k = 0; k < w.bonds.size(); ++k) {
     w.bonds.tensile_strength[k] = std::numeric_limits<double>::infinity();
     w.bonds.shear_strength[k] = std::numeric_limits<double>::infinity();
+  }
+}
+
+// Removes (without recording a crack) the bonds whose line of centres
+// crosses the segment y = yc, |x - xc| < a.
+void cut_notch(World& w, double xc, double yc, double a) {
+  const Particles& p = w.particles;
+  Bonds& bd = w.bonds;
+  for (std::size_t k = 0; k < bd.size(); ++k) {
+    std::uint32_t i = bd.a[k], j = bd.b[k];
+    double da = p.y[i] - yc, db = p.y[j] - yc;
+    if ((da > 0.0) == (db > 0.0) || da == db) continue;
+    double x = p.x[i] + (p.x[j] - p.x[i]) * da / (da - db);
+    if (std::fabs(x - xc) >= a) continue;
+    bd.intact[k] = 0;
+    bd.fn[k] = bd.fs[k] = bd.m[k] = 0.0;
   }
 }
 
@@ -158,10 +175,21 @@ TensileResult direct_tension_test(const Specimen& specimen, const LabOptions& o)
   }
   for (std::uint32_t i : top) p.fixed[i] = 1;
   for (std::uint32_t i : bottom) p.fixed[i] = 1;
+  if (o.notch_half_length > 0.0) {
+    cut_notch(*w, 0.5 * (xmin + xmax), 0.5 * (ymin + ymax), o.notch_half_length);
+  }
   w->walls.active = {0, 0, 0, 0};
+  if (o.lateral_stress > 0.0) {
+    for (std::size_t k : {std::size_t{kLeft}, std::size_t{kRight}}) {
+      w->walls.active[k] = 1;
+      w->walls.mode[k] = WallMode::servo;
+      w->walls.target[k] = o.lateral_stress;
+    }
+  }
   w->invalidate();
-  // Let the locked-in consolidation stress relax with the grips held.
-  r.steps += run_to_equilibrium(*w, 1e-3, 1.0, 100000, 100);
+  // Let the locked-in consolidation stress relax with the grips held (and
+  // the lateral walls reach their stress).
+  r.steps += run_to_equilibrium(*w, 1e-3, o.lateral_stress > 0.0 ? 0.02 : 1.0, 100000, 100);
   auto grip_force = [&] {
     double ft = 0.0, fb = 0.0;
     for (std::uint32_t i : top) ft -= p.fy[i];
@@ -190,6 +218,12 @@ TensileResult direct_tension_test(const Specimen& specimen, const LabOptions& o)
   r.width = xmax - xmin;
   r.peak_force = peak;
   r.tensile_strength = peak / (r.width * t);
+  if (o.notch_half_length > 0.0) {
+    const double a = o.notch_half_length;
+    r.notch_half_length = a;
+    const double pi = std::numbers::pi;
+    r.fracture_toughness = r.tensile_strength * std::sqrt(pi * a / std::cos(pi * a / r.width));
+  }
   r.particles = p.size();
   count_cracks(*w, r.cracks_tensile, r.cracks_shear);
   return r;

@@ -23,6 +23,12 @@ struct LabOptions {
   double post_peak_drop = 0.6;    // -, stop once stress falls below this fraction of peak
   double elastic_strain = 0.0;    // -, > 0: elastic test, bonds unbreakable, stop here
   std::uint64_t record_every = 50;// steps between curve points
+  // m, > 0: direct tension with a central notch of this half-length normal
+  // to the load (bonds across it removed before loading): fracture toughness.
+  double notch_half_length = 0.0;
+  // Pa, > 0: direct tension with the lateral faces held at this compressive
+  // stress by servo walls (the stress parallel to a hydraulic fracture).
+  double lateral_stress = 0.0;
 };
 
 struct CurvePoint {
@@ -48,6 +54,10 @@ struct TensileResult {
   double peak_force = 0.0;        // N per metre of thickness
   double peak_strain = 0.0;       // -, axial strain at peak
   double width = 0.0;             // m
+  double notch_half_length = 0.0; // m, a (0: plain direct tension)
+  // Pa*m^1/2, notched test only: K_IC = sigma_peak sqrt(pi a sec(pi a / W))
+  // (central crack in a strip of width W, Feddersen's width correction).
+  double fracture_toughness = 0.0;
   std::size_t particles = 0;
   std::size_t cracks_tensile = 0, cracks_shear = 0;
   std::uint64_t steps = 0;
@@ -58,7 +68,9 @@ struct TensileResult {
 UniaxialResult uniaxial_test(const Specimen& specimen, const LabOptions& options);
 
 // Direct tension: grips are the particles within two r_max of the top and
-// bottom faces; lateral faces are free.
+// bottom faces; lateral faces are free. With options.notch_half_length > 0
+// the bonds crossing the central segment |x - x_c| < a, y = y_c are removed
+// first, and the result carries K_IC.
 TensileResult direct_tension_test(const Specimen& specimen, const LabOptions& options);
 
 // Least-squares slope of y against x.
