@@ -1,6 +1,8 @@
 // `fracmap labtest` and `fracmap calibrate`: virtual lab tests on a fresh
 // specimen of a shipped calibrated material, and the calibration search.
 #include <chrono>
+#include <cstdio>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -26,6 +28,7 @@ struct LabArgs {
   std::uint64_t seed = 1;
   int threads = 1;
   bool json = false;
+  std::string curve;     // CSV path for the compression curve, empty: none
 };
 
 const engine::CalibratedMaterial& lookup(const LabArgs& a) {
@@ -49,6 +52,17 @@ engine::SpecimenSpec lab_spec(const engine::CalibratedMaterial& c, const LabArgs
   s.radius_ratio = c.radius_ratio;
   s.seed = a.seed;
   return s;
+}
+
+// The stress-strain curve of the compression test to failure, as CSV.
+void write_curve(const std::string& path, const engine::UniaxialResult& u) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (f == nullptr) throw std::runtime_error("cannot write " + path);
+  fmt::print(f, "axial_strain,lateral_strain,axial_stress_Pa\n");
+  for (const engine::CurvePoint& c : u.curve) {
+    fmt::print(f, "{},{},{}\n", c.axial_strain, c.lateral_strain, c.axial_stress);
+  }
+  if (std::fclose(f) != 0) throw std::runtime_error("cannot write " + path);
 }
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -91,6 +105,7 @@ int run_labtest(const LabArgs& a) {
     elastic.elastic_strain = 4e-4;
     e = engine::uniaxial_test(s, elastic);
     u = engine::uniaxial_test(s, o);
+    if (!a.curve.empty()) write_curve(a.curve, u);
   }
   if (tension) t = engine::direct_tension_test(s, tension_options);
   if (toughness) {
@@ -231,6 +246,8 @@ void add_labtest(CLI::App& app, Outcome& outcome) {
       ->check(CLI::IsMember({"ucs", "tension", "toughness", "all"}))
       ->capture_default_str();
   sub->add_option("--seed", a.seed, "Genesis seed")->capture_default_str();
+  sub->add_option("--curve", a.curve,
+                  "Write the compression test's stress-strain curve to this CSV file");
   sub->add_option("--notch", a.notch,
                   "Toughness test: notch half-length as a fraction of the specimen width")
       ->check(CLI::Range(0.05, 0.4))

@@ -18,7 +18,8 @@ struct CalibratedMaterial {
   double radius_min;           // m, resolution of the fidelity
   double radius_ratio;         // -, r_g
   double lab_width, lab_height;// m, calibration specimen
-  // Targets and achieved macro properties on the calibration specimen.
+  // Targets and achieved macro properties on the calibration specimen
+  // (the mean over its calibration seeds).
   double target_E, target_nu, target_T;  // Pa, -, Pa
   double E, nu, T, ucs;                  // Pa, -, Pa, Pa
 };

@@ -29,9 +29,10 @@ const engine::CalibratedMaterial* match_calibrated(const SceneParams& s) {
 }  // namespace
 
 // Defaults when the scene's material is not a shipped calibrated set: the
-// macro tensile strength is taken as 0.28 x the mean bond tensile strength,
-// the ratio the lab/fast calibration measured (6.42 MPa / 23.3 MPa).
-inline constexpr double kMacroOverMicroTensile = 0.275;
+// macro tensile strength is taken as 0.33 x the mean bond tensile strength,
+// the ratio the lab/fast calibration measured on the 0.3 m box
+// (6.49 MPa / 19.65 MPa).
+inline constexpr double kMacroOverMicroTensile = 0.33;
 
 CriteriaInputs criteria_inputs(const SceneParams& scene, double alpha, const CriteriaOptions& o) {
   CriteriaInputs in;
@@ -44,7 +45,7 @@ CriteriaInputs criteria_inputs(const SceneParams& scene, double alpha, const Cri
     in.T0_source = fmt::format("measured T of calibrated set {}/{}", c->material, c->fidelity);
   } else if (std::isfinite(scene.bond_tensile_mean) && scene.bond_tensile_mean > 0.0) {
     in.T0 = kMacroOverMicroTensile * scene.bond_tensile_mean / 1e6;
-    in.T0_source = "estimated as 0.275 x mean bond tensile strength";
+    in.T0_source = "estimated as 0.33 x mean bond tensile strength";
   } else {
     in.T0 = 6.4;
     in.T0_source = "default (no material in the scene)";

@@ -21,6 +21,8 @@ add_test(NAME cli_help COMMAND $<TARGET_FILE:fracmap> --help)
 add_test(NAME cli_bad_option COMMAND $<TARGET_FILE:fracmap> --no-such-option)
 set_tests_properties(cli_bad_option PROPERTIES WILL_FAIL ON)
 add_test(NAME cli_exit_codes COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_exit_codes.sh $<TARGET_FILE:fracmap>)
+add_test(NAME labtest_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/labtest_cli.sh $<TARGET_FILE:fracmap>)
+set_tests_properties(labtest_cli PROPERTIES TIMEOUT 300)
 
 add_subdirectory(engine)
 add_subdirectory(db)
@@ -35,8 +37,8 @@ add_test(NAME scene_cli_water COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scenes/sc
 set_tests_properties(scene_cli_water PROPERTIES TIMEOUT 600)
 
 # End-to-end runs of the laboratory scene (issue 5). scenes/lab_dilate.toml
-# (beta 4, theta 30, (8, 5) MPa) does not dilate yet: arrest at 10 s, cross
-# at 16 s; it is kept as the reproduction of that open point.
+# (beta 4, theta 30, (8, 5) MPa) does not dilate yet (it crosses by 16 s);
+# it is kept as the reproduction of that open point.
 foreach(case IN ITEMS "cross;cross" "weak;!cross")
   list(GET case 0 name)
   list(GET case 1 expect)
@@ -45,3 +47,8 @@ foreach(case IN ITEMS "cross;cross" "weak;!cross")
             ${CMAKE_CURRENT_SOURCE_DIR}/scenes/lab_${name}.toml ${expect})
   set_tests_properties(lab_outcome_${name} PROPERTIES TIMEOUT 1800)
 endforeach()
+
+# KGD (issue 4): half-length against time in the fast laboratory block.
+fracmap_test(test_kgd scenes/test_kgd.cpp LIBS fracmap::engine fracmap::study TIMEOUT 1200)
+target_compile_definitions(test_kgd PRIVATE
+  FRACMAP_KGD_SCENE="${CMAKE_CURRENT_SOURCE_DIR}/scenes/kgd.toml")

@@ -1,6 +1,9 @@
 // The shipped calibrated sets reach their targets in fresh virtual lab
-// tests on their calibration specimens (E and T within 10%, nu within 0.03).
+// tests on their calibration specimens (E and T within 10%, nu within 0.03),
+// also on packings (seeds) the calibration did not use.
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 
@@ -11,15 +14,21 @@ namespace fe = fracmap::engine;
 
 namespace {
 
+// The calibration specimen of set c, genesis seed `seed`.
+fe::SpecimenSpec calibration_spec(const fe::CalibratedMaterial& c, std::uint64_t seed = 1) {
+  fe::SpecimenSpec spec;
+  spec.width = c.lab_width;
+  spec.height = c.lab_height;
+  spec.radius_min = c.radius_min;
+  spec.radius_ratio = c.radius_ratio;
+  spec.seed = seed;
+  return spec;
+}
+
 void check_set(std::string_view material, std::string_view fidelity) {
   const fe::CalibratedMaterial* c = fe::find_calibrated(material, fidelity);
   ASSERT_NE(c, nullptr);
-  fe::SpecimenSpec spec;
-  spec.width = c->lab_width;
-  spec.height = c->lab_height;
-  spec.radius_min = c->radius_min;
-  spec.radius_ratio = c->radius_ratio;
-  fe::Specimen s = fe::make_specimen(c->micro, spec);
+  fe::Specimen s = fe::make_specimen(c->micro, calibration_spec(*c));
   fe::LabOptions elastic;
   elastic.elastic_strain = 4e-4;
   fe::UniaxialResult u = fe::uniaxial_test(s, elastic);
@@ -44,6 +53,58 @@ void check_set(std::string_view material, std::string_view fidelity) {
 }  // namespace
 
 TEST(LabTest, LabMaterialFastReachesTargets) { check_set("lab", "fast"); }
+// The calibration meets the targets with the mean over packings (seeds 1-3);
+// the mean over three packings it did not see meets them too. Single
+// packings of the fast box scatter (seed 4: E -6 %, nu -0.03, T +9 %, and a
+// UCS of 12 MPa against 20 MPa), so the check is on the ensemble.
+TEST(LabTest, LabMaterialFastReachesTargetsOnUnseenPackings) {
+  const fe::CalibratedMaterial* c = fe::find_calibrated("lab", "fast");
+  ASSERT_NE(c, nullptr);
+  double e = 0.0, nu = 0.0, t = 0.0;
+  const std::uint64_t seeds[] = {4, 5, 6};
+  for (std::uint64_t seed : seeds) {
+    fe::Specimen s = fe::make_specimen(c->micro, calibration_spec(*c, seed));
+    fe::LabOptions elastic;
+    elastic.elastic_strain = 4e-4;
+    fe::UniaxialResult u = fe::uniaxial_test(s, elastic);
+    fe::TensileResult ten = fe::direct_tension_test(s, fe::LabOptions{});
+    ASSERT_EQ(u.status, fe::RunStatus::ok);
+    ASSERT_EQ(ten.status, fe::RunStatus::ok);
+    std::printf("seed %llu: E %.3f GPa, nu %.3f, T %.3f MPa\n",
+                static_cast<unsigned long long>(seed), u.youngs_modulus / 1e9, u.poisson_ratio,
+                ten.tensile_strength / 1e6);
+    e += u.youngs_modulus / 3.0;
+    nu += u.poisson_ratio / 3.0;
+    t += ten.tensile_strength / 3.0;
+  }
+  EXPECT_NEAR(e / c->target_E, 1.0, 0.10) << "mean E " << e;
+  EXPECT_NEAR(nu, c->target_nu, 0.03) << "mean nu";
+  EXPECT_NEAR(t / c->target_T, 1.0, 0.10) << "mean T " << t;
+}
 
 TEST(LabTest, FieldMaterialFastReachesTargets) { check_set("field", "fast"); }
 TEST(LabTest, LabMaterialPaperReachesTargets) { check_set("lab", "paper"); }
+
+// Notched direct tension gives a toughness that does not depend on the
+// notch length (LEFM: sigma sqrt(pi a sec(pi a / W)) constant), and the
+// notch weakens the specimen.
+TEST(LabTest, NotchedTensionGivesALengthIndependentToughness) {
+  const fe::CalibratedMaterial* c = fe::find_calibrated("lab", "fast");
+  ASSERT_NE(c, nullptr);
+  fe::SpecimenSpec spec = calibration_spec(*c);
+  fe::Specimen s = fe::make_specimen(c->micro, spec);
+  fe::TensileResult plain = fe::direct_tension_test(s, fe::LabOptions{});
+  fe::LabOptions o;
+  o.notch_half_length = 0.2 * spec.width;
+  fe::TensileResult shorter = fe::direct_tension_test(s, o);
+  o.notch_half_length = 0.3 * spec.width;
+  fe::TensileResult longer = fe::direct_tension_test(s, o);
+  ASSERT_EQ(shorter.status, fe::RunStatus::ok);
+  ASSERT_EQ(longer.status, fe::RunStatus::ok);
+  EXPECT_LT(shorter.tensile_strength, plain.tensile_strength);
+  EXPECT_LT(longer.tensile_strength, shorter.tensile_strength);
+  EXPECT_GT(shorter.fracture_toughness, 0.0);
+  EXPECT_NEAR(longer.fracture_toughness / shorter.fracture_toughness, 1.0, 0.10)
+      << shorter.fracture_toughness << " " << longer.fracture_toughness;
+  EXPECT_EQ(plain.fracture_toughness, 0.0);
+}
