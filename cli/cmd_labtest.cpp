@@ -249,7 +249,8 @@ void add_labtest(CLI::App& app, Outcome& outcome) {
   sub->add_option("--curve", a.curve,
                   "Write the compression test's stress-strain curve to this CSV file");
   sub->add_option("--notch", a.notch,
-                  "Toughness test: notch half-length as a fraction of the specimen width")
+                  "Toughness test: notch half-length as a fraction of the specimen width (the width "
+                  "correction assumes a strip taller than wide; keep 0.2 on a square specimen)")
       ->check(CLI::Range(0.05, 0.4))
       ->capture_default_str();
   sub->add_option("--lateral", a.lateral,

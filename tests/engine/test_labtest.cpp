@@ -91,7 +91,10 @@ TEST(LabTest, LabMaterialPaperReachesTargets) { check_set("lab", "paper"); }
 TEST(LabTest, NotchedTensionGivesALengthIndependentToughness) {
   const fe::CalibratedMaterial* c = fe::find_calibrated("lab", "fast");
   ASSERT_NE(c, nullptr);
+  // A strip twice as tall as wide: the width correction is for long strips
+  // (on the square box a/W = 0.3 reads 10 % above a/W = 0.2).
   fe::SpecimenSpec spec = calibration_spec(*c);
+  spec.width = 0.5 * spec.height;
   fe::Specimen s = fe::make_specimen(c->micro, spec);
   fe::TensileResult plain = fe::direct_tension_test(s, fe::LabOptions{});
   fe::LabOptions o;
