@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "db/snapshot_payload.h"
+#include "engine/materials.h"
 #include "db/writer.h"
 #include "tests/db/db_fixtures.h"
 
@@ -62,13 +63,15 @@ inline db::SnapshotExtras make_extras(const engine::Snapshot& s, bool with_secti
 // micro-parameters, a borehole and one pre-fracture.
 inline std::string scene(double theta_deg, double sH_MPa, double sh_MPa, double alpha, int seed,
                          const std::string& fidelity = "fast") {
+  const engine::Material& m = engine::find_calibrated("lab", "fast")->micro;
   return fmt::format(
-      R"({{"borehole_radius":0.008,"fidelity":"{}","material":{{"bond_shear_mean":23332000,)"
-      R"("bond_tensile_mean":23332000,"contact_modulus":8025500000,"friction":0.5}},)"
+      R"({{"borehole_radius":0.008,"fidelity":"{}","material":{{"bond_shear_mean":{},)"
+      R"("bond_tensile_mean":{},"contact_modulus":{},"friction":0.5}},)"
       R"("prefractures":[{{"aperture_ratio":2,"distance":0.04,"half_length":0.04,)"
       R"("strength_ratio":{},"theta":{},"thickness":0.005}}],"sigma_H":{},"sigma_h":{},)"
       R"("specimen":{{"height":0.15,"radius_min":0.00185,"seed":{},"width":0.15}}}})",
-      fidelity, alpha, theta_deg * kPi / 180.0, sH_MPa * 1e6, sh_MPa * 1e6, seed);
+      fidelity, m.bond_shear_mean, m.bond_tensile_mean, m.contact_modulus, alpha,
+      theta_deg * kPi / 180.0, sH_MPa * 1e6, sh_MPa * 1e6, seed);
 }
 
 struct Cell {
