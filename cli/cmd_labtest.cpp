@@ -102,7 +102,7 @@ int run_labtest(const LabArgs& a) {
   auto t1 = std::chrono::steady_clock::now();
   if (ucs) {
     engine::LabOptions elastic = o;
-    elastic.elastic_strain = 4e-4;
+    elastic.elastic_strain = engine::kElasticStrain;
     e = engine::uniaxial_test(s, elastic);
     u = engine::uniaxial_test(s, o);
     if (!a.curve.empty()) write_curve(a.curve, u);

@@ -16,16 +16,12 @@ double hex_modulus_factor(double kappa) {
 
 CalibrationStep evaluate(const std::vector<Specimen>& packings, const Material& m,
                          const CalibrationOptions& o) {
-  LabOptions elastic = o.lab;
-  elastic.elastic_strain = o.elastic_strain;
   CalibrationStep step{m, 0.0, 0.0, 0.0, {}, {}, {}};
   for (const Specimen& p : packings) {
-    Specimen s = with_material(p, m);
-    UniaxialResult u = uniaxial_test(s, elastic);
-    TensileResult t = direct_tension_test(s, o.lab);
-    step.seed_youngs_modulus.push_back(u.youngs_modulus);
-    step.seed_poisson_ratio.push_back(u.poisson_ratio);
-    step.seed_tensile_strength.push_back(t.tensile_strength);
+    ElasticTensile r = elastic_and_tension(with_material(p, m), o.lab, o.elastic_strain);
+    step.seed_youngs_modulus.push_back(r.elastic.youngs_modulus);
+    step.seed_poisson_ratio.push_back(r.elastic.poisson_ratio);
+    step.seed_tensile_strength.push_back(r.tension.tensile_strength);
   }
   auto mean = [](const std::vector<double>& v) {
     double sum = 0.0;

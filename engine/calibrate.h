@@ -29,7 +29,7 @@ struct CalibrationOptions {
   double tolerance_modulus = 0.03;  // -, relative
   double tolerance_poisson = 0.01;  // -, absolute
   double tolerance_tensile = 0.04;  // -, relative
-  double elastic_strain = 4e-4;     // -, strain of the elastic test
+  double elastic_strain = kElasticStrain;  // -, strain of the elastic test
 };
 
 // Ensemble means of one iteration, and the per-seed values behind them.

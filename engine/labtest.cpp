@@ -229,4 +229,11 @@ TensileResult direct_tension_test(const Specimen& specimen, const LabOptions& o)
   return r;
 }
 
+ElasticTensile elastic_and_tension(const Specimen& specimen, const LabOptions& options,
+                                   double elastic_strain) {
+  LabOptions elastic = options;
+  elastic.elastic_strain = elastic_strain;
+  return {uniaxial_test(specimen, elastic), direct_tension_test(specimen, options)};
+}
+
 }  // namespace fracmap::engine

@@ -73,6 +73,16 @@ UniaxialResult uniaxial_test(const Specimen& specimen, const LabOptions& options
 // first, and the result carries K_IC.
 TensileResult direct_tension_test(const Specimen& specimen, const LabOptions& options);
 
+// The calibration's pair: elastic compression to kElasticStrain with bonds
+// unbreakable (E, nu) and direct tension (T), both with `options`.
+inline constexpr double kElasticStrain = 4e-4;  // -, strain of the elastic test
+struct ElasticTensile {
+  UniaxialResult elastic;
+  TensileResult tension;
+};
+ElasticTensile elastic_and_tension(const Specimen& specimen, const LabOptions& options,
+                                   double elastic_strain = kElasticStrain);
+
 // Least-squares slope of y against x.
 double fit_slope(const std::vector<double>& x, const std::vector<double>& y);
 

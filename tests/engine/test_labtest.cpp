@@ -29,10 +29,7 @@ void check_set(std::string_view material, std::string_view fidelity) {
   const fe::CalibratedMaterial* c = fe::find_calibrated(material, fidelity);
   ASSERT_NE(c, nullptr);
   fe::Specimen s = fe::make_specimen(c->micro, calibration_spec(*c));
-  fe::LabOptions elastic;
-  elastic.elastic_strain = 4e-4;
-  fe::UniaxialResult u = fe::uniaxial_test(s, elastic);
-  fe::TensileResult t = fe::direct_tension_test(s, fe::LabOptions{});
+  auto [u, t] = fe::elastic_and_tension(s, fe::LabOptions{});
   EXPECT_EQ(u.status, fe::RunStatus::ok);
   EXPECT_EQ(t.status, fe::RunStatus::ok);
   EXPECT_NEAR(u.youngs_modulus / c->target_E, 1.0, 0.10) << "E " << u.youngs_modulus;
@@ -64,10 +61,7 @@ TEST(LabTest, LabMaterialFastReachesTargetsOnUnseenPackings) {
   const std::uint64_t seeds[] = {4, 5, 6};
   for (std::uint64_t seed : seeds) {
     fe::Specimen s = fe::make_specimen(c->micro, calibration_spec(*c, seed));
-    fe::LabOptions elastic;
-    elastic.elastic_strain = 4e-4;
-    fe::UniaxialResult u = fe::uniaxial_test(s, elastic);
-    fe::TensileResult ten = fe::direct_tension_test(s, fe::LabOptions{});
+    auto [u, ten] = fe::elastic_and_tension(s, fe::LabOptions{});
     ASSERT_EQ(u.status, fe::RunStatus::ok);
     ASSERT_EQ(ten.status, fe::RunStatus::ok);
     std::printf("seed %llu: E %.3f GPa, nu %.3f, T %.3f MPa\n",

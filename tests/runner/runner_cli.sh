@@ -11,19 +11,11 @@
 #   g) -j1 -t1 and -j2 -t2 give the same rows per run id
 set -u
 fracmap="${1:?usage: runner_cli.sh FRACMAP}"
+source "$(dirname "${BASH_SOURCE[0]}")/../check.sh"
 work=$(mktemp -d)
 trap 'kill -9 $(jobs -p) 2>/dev/null; rm -rf "$work"' EXIT
 cd "$work" || exit 1
-fail=0
-check() {  # check DESCRIPTION ACTUAL EXPECTED
-  if [[ "$2" != "$3" ]]; then
-    echo "FAIL: $1: got '$2', expected '$3'"
-    fail=1
-  else
-    echo "ok: $1"
-  fi
-}
-q() { "$fracmap" query --db "$1" --format csv "$2" | tail -n +2 | tr -d '\r'; }
+q() { query_db "$1" "$2"; }
 integrity() { q "$1" "PRAGMA integrity_check"; }
 
 scene_overrides='

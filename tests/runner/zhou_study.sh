@@ -7,14 +7,11 @@
 set -u
 fracmap="${1:?usage: zhou_study.sh FRACMAP STUDY}"
 study="${2:?}"
+source "$(dirname "${BASH_SOURCE[0]}")/../check.sh"
 work=$(mktemp -d)
 trap 'kill -9 $(jobs -p) 2>/dev/null; rm -rf "$work"' EXIT
 cd "$work" || exit 1
-fail=0
-check() {  # check DESCRIPTION ACTUAL EXPECTED
-  if [[ "$2" != "$3" ]]; then echo "FAIL: $1: got '$2', expected '$3'"; fail=1; else echo "ok: $1"; fi
-}
-q() { "$fracmap" query --db z.db --format csv "$1" | tail -n +2 | tr -d '\r'; }
+q() { query_db z.db "$1"; }
 
 # First pass, killed once two runs are done.
 "$fracmap" run "$study" --fidelity draft --db z.db -j 2 -t 1 > run1.out 2> run1.err &

@@ -34,7 +34,7 @@ struct Toughness {
 // compression (1.89 -> 2.14 MPa m^1/2 from 0 to 8 MPa on the fast box).
 Toughness model_toughness(const engine::Specimen& s, double parallel_stress) {
   engine::LabOptions elastic;
-  elastic.elastic_strain = 4e-4;
+  elastic.elastic_strain = engine::kElasticStrain;
   engine::UniaxialResult u = engine::uniaxial_test(s, elastic);
   engine::LabOptions notched;
   notched.notch_half_length = 0.2 * s.spec.width;

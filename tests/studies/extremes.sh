@@ -6,6 +6,7 @@
 set -u
 fracmap="${1:?usage: extremes.sh FRACMAP STUDY}"
 study="${2:?}"
+source "$(dirname "${BASH_SOURCE[0]}")/../check.sh"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 db="$work/extremes.db"
@@ -14,11 +15,7 @@ rc=$?
 if [[ $rc -ne 0 && $rc -ne 1 ]]; then
   echo "fracmap run exited $rc"; tail -20 "$work/out"; exit 1
 fi
-q() { "$fracmap" query --db "$db" --format csv "$1" | tail -n +2 | tr -d '\r'; }
-fail=0
-check() {  # check DESCRIPTION ACTUAL EXPECTED
-  if [[ "$2" != "$3" ]]; then echo "FAIL: $1: got '$2', expected '$3'"; fail=1; else echo "ok: $1"; fi
-}
+q() { query_db "$db" "$1"; }
 points=$("$fracmap" expand "$study" --format json | python3 -c 'import json,sys; print(len(json.load(sys.stdin)["points"]))')
 check "every point has a run" "$(q "SELECT count(*) FROM runs")" "$points"
 check "every run ended (done or failed)" "$(q "SELECT count(*) FROM runs WHERE status NOT IN ('done','failed')")" "0"
