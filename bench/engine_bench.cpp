@@ -1,6 +1,7 @@
 // Mechanical engine benchmark: particle-steps per second on a bonded
 // specimen of about 10,000 particles under biaxial servo load, at 1 and 2
-// threads, and peak memory per particle. Prints figures; never fails on time.
+// threads, and peak memory per particle; then the same with the specimen
+// renumbered along a Z-order curve. Prints figures; never fails on time.
 //   engine_bench [particles=10000] [steps=3000] [specimen-cache-file]
 // With a cache file the specimen is read from it when it holds the same
 // specimen, and written to it otherwise (genesis of 10,000 disks is minutes).
@@ -55,11 +56,17 @@ int main(int argc, char** argv) {
   std::printf("specimen particles=%zu bonds=%zu %s_s=%.1f genesis_steps=%llu\n",
               s.particle_count(), s.bond_a.size(), cached ? "load" : "genesis", genesis,
               static_cast<unsigned long long>(s.genesis_steps));
-  for (int threads : {1, 2}) {
+  // Genesis order first (what the simulator runs), then the same specimen
+  // renumbered along a Z-order curve (fe::spatially_ordered), to measure
+  // what memory locality is worth.
+  const fe::Specimen zorder = fe::spatially_ordered(s);
+  for (int pass = 0; pass < 4; ++pass) {
+    const int threads = 1 + pass % 2;
+    const bool ordered = pass >= 2;
     fe::WorldSettings ws;
     ws.threads = threads;
     ws.damping = 0.05;
-    auto w = fe::make_world(s, ws);
+    auto w = fe::make_world(ordered ? zorder : s, ws);
     for (std::size_t k = 0; k < 4; ++k) {
       w->walls.mode[k] = fe::WallMode::servo;
       w->walls.target[k] = k < 2 ? 10e6 : 5e6;
@@ -69,10 +76,15 @@ int main(int argc, char** argv) {
     w->run(steps);
     double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
     double rate = static_cast<double>(w->particles.size()) * static_cast<double>(steps) / wall;
-    std::printf("particle_steps_per_s threads=%d value=%.4g\n", threads, rate);
-    std::printf("  status=%s rebuilds=%llu cracks=%zu dt=%.3g s\n",
+    std::printf("%sparticle_steps_per_s threads=%d value=%.4g\n", ordered ? "zorder_" : "",
+                threads, rate);
+    // The hash shows that a speed change kept the bits, and that both
+    // thread counts agree.
+    std::printf("  status=%s rebuilds=%llu cracks=%zu pairs=%zu dt=%.3g s state_hash=%016llx\n",
                 std::string(fe::to_string(w->health.status)).c_str(),
-                static_cast<unsigned long long>(w->rebuilds), w->cracks.size(), w->dt);
+                static_cast<unsigned long long>(w->rebuilds), w->cracks.size(),
+                w->contacts.size(), w->dt,
+                static_cast<unsigned long long>(w->state_hash()));
     double total = 0.0;
     for (double v : w->profile.seconds) total += v;
     for (std::size_t k = 0; k < w->profile.seconds.size(); ++k) {

@@ -324,6 +324,74 @@ std::size_t cut_borehole(World& w, double cx, double cy, double radius) {
   return removed;
 }
 
+namespace {
+
+// Interleaves the low 16 bits of x and y (x in the even bits).
+std::uint32_t morton(std::uint32_t x, std::uint32_t y) {
+  auto spread = [](std::uint32_t v) {
+    v &= 0xFFFFu;
+    v = (v | (v << 8)) & 0x00FF00FFu;
+    v = (v | (v << 4)) & 0x0F0F0F0Fu;
+    v = (v | (v << 2)) & 0x33333333u;
+    v = (v | (v << 1)) & 0x55555555u;
+    return v;
+  };
+  return spread(x) | (spread(y) << 1);
+}
+
+}  // namespace
+
+Specimen spatially_ordered(const Specimen& specimen) {
+  const std::size_t n = specimen.particle_count();
+  Specimen s = specimen;
+  if (n == 0) return s;
+  double rmax = 0.0;
+  for (double r : specimen.radius) rmax = std::max(rmax, r);
+  const double x0 = specimen.walls[kLeft], y0 = specimen.walls[kBottom];
+  const double cell = 2.0 * rmax;
+  auto cell_of = [&](double v, double origin) {
+    double c = std::floor((v - origin) / cell);
+    return static_cast<std::uint32_t>(std::clamp(c, 0.0, 65535.0));
+  };
+  std::vector<std::uint32_t> order(n);
+  std::vector<std::uint32_t> key(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    order[i] = static_cast<std::uint32_t>(i);
+    key[i] = morton(cell_of(specimen.x[i], x0), cell_of(specimen.y[i], y0));
+  }
+  // Ties (same cell) keep the old order, so the result is deterministic.
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
+  std::vector<std::uint32_t> new_index(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    std::uint32_t i = order[k];
+    new_index[i] = static_cast<std::uint32_t>(k);
+    s.x[k] = specimen.x[i];
+    s.y[k] = specimen.y[i];
+    s.radius[k] = specimen.radius[i];
+  }
+  // Bonds stay sorted by (a, b) with a < b, each with its strengths.
+  const std::size_t m = specimen.bond_a.size();
+  std::vector<std::uint64_t> pair(m);
+  std::vector<std::uint32_t> bond_order(m);
+  for (std::size_t k = 0; k < m; ++k) {
+    std::uint32_t a = new_index[specimen.bond_a[k]], b = new_index[specimen.bond_b[k]];
+    if (a > b) std::swap(a, b);
+    pair[k] = (static_cast<std::uint64_t>(a) << 32) | b;
+    bond_order[k] = static_cast<std::uint32_t>(k);
+  }
+  std::sort(bond_order.begin(), bond_order.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return pair[a] < pair[b]; });
+  for (std::size_t k = 0; k < m; ++k) {
+    std::uint32_t o = bond_order[k];
+    s.bond_a[k] = static_cast<std::uint32_t>(pair[o] >> 32);
+    s.bond_b[k] = static_cast<std::uint32_t>(pair[o] & 0xFFFFFFFFu);
+    s.bond_tensile[k] = specimen.bond_tensile[o];
+    s.bond_shear[k] = specimen.bond_shear[o];
+  }
+  return s;
+}
+
 Specimen with_material(const Specimen& specimen, const Material& material) {
   Specimen s = specimen;
   const Material& old = specimen.material;

@@ -53,6 +53,12 @@ Specimen make_specimen(const Material& material, const SpecimenSpec& spec,
 // strength distributions. Used by calibration to search on one packing.
 Specimen with_material(const Specimen& specimen, const Material& material);
 
+// The same specimen renumbered along a Z-order curve of grain-sized cells:
+// neighbours get nearby indices, so the pair loops touch nearby memory.
+// Each bond keeps its strengths; the physics is the same, the summation
+// order (and so the last bits) is not.
+Specimen spatially_ordered(const Specimen& specimen);
+
 // A world holding the specimen at rest, walls fixed at the specimen's box.
 std::unique_ptr<World> make_world(const Specimen& specimen, const WorldSettings& settings);
 

@@ -28,6 +28,20 @@ void parallel_for_each(std::size_t n, int threads, const Body& body,
                     });
 }
 
+// Runs body(begin, end) over consecutive sub-ranges covering [0, n): the
+// hot loops keep their inner loop, and their array pointers hoisted, inside
+// one call. Serial (one call) below two grains or with one thread.
+template <class Body>
+void parallel_for_range(std::size_t n, int threads, const Body& body,
+                        std::size_t grain = kGrain) {
+  if (threads <= 1 || n < 2 * grain) {
+    if (n) body(std::size_t{0}, n);
+    return;
+  }
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, grain),
+                    [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); });
+}
+
 // Sum of term(i) over [0, n), bit-identical at any thread count.
 template <class Term>
 double deterministic_sum(std::size_t n, int threads, const Term& term) {

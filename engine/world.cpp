@@ -23,12 +23,20 @@ struct RelativeMotion {
   double vn, vt;
 };
 
-inline RelativeMotion relative_motion(const Particles& p, std::uint32_t i, std::uint32_t j,
+// Velocity arrays are passed raw so that the hot loops keep them in
+// registers (see contact_forces).
+struct Velocities {
+  const double* __restrict vx;
+  const double* __restrict vy;
+  const double* __restrict omega;
+};
+
+inline RelativeMotion relative_motion(const Velocities& v, std::uint32_t i, std::uint32_t j,
                                       double nx, double ny, double la, double lb) {
-  double vax = p.vx[i] - p.omega[i] * la * ny;
-  double vay = p.vy[i] + p.omega[i] * la * nx;
-  double vbx = p.vx[j] + p.omega[j] * lb * ny;
-  double vby = p.vy[j] - p.omega[j] * lb * nx;
+  double vax = v.vx[i] - v.omega[i] * la * ny;
+  double vay = v.vy[i] + v.omega[i] * la * nx;
+  double vbx = v.vx[j] + v.omega[j] * lb * ny;
+  double vby = v.vy[j] - v.omega[j] * lb * nx;
   double rx = vbx - vax, ry = vby - vay;
   return {rx * nx + ry * ny, -rx * ny + ry * nx};
 }
@@ -357,50 +365,75 @@ void World::contact_forces() {
   std::atomic<std::uint64_t> over{0};
   std::atomic<bool> over_any{false};
   std::atomic<bool> changed{false};
-  const Bonds& bd = bonds;
-  parallel_for_each(c.size(), settings.threads, [&](std::size_t k) {
-    std::uint32_t i = c.a[k], j = c.b[k];
-    double ri = p.radius[i], rj = p.radius[j];
-    double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
-    double d2 = dx * dx + dy * dy;
-    double reach = ri + rj;
-    if (d2 >= reach * reach) {
-      if (c.touching[k] && (c.bond[k] < 0 || !bd.intact[static_cast<std::size_t>(c.bond[k])])) {
-        changed.store(true, std::memory_order_relaxed);
+  // Raw, non-aliasing pointers: a store through std::vector<uint8_t> may
+  // alias anything, so without them every touching[] write reloads every
+  // array. The arithmetic is unchanged (same bits).
+  parallel_for_range(c.size(), settings.threads, [&](std::size_t begin, std::size_t end) {
+    const double* __restrict rad = p.radius.data();
+    const double* __restrict px = p.x.data();
+    const double* __restrict py = p.y.data();
+    const Velocities vel{p.vx.data(), p.vy.data(), p.omega.data()};
+    const std::uint32_t* __restrict ca = c.a.data();
+    const std::uint32_t* __restrict cb = c.b.data();
+    const std::int32_t* __restrict cbond = c.bond.data();
+    const std::uint8_t* __restrict intact = bonds.intact.data();
+    std::uint8_t* __restrict touching = c.touching.data();
+    double* __restrict cfn = c.fn.data();
+    double* __restrict cfs = c.fs.data();
+    double* __restrict cfx = c.force_x.data();
+    double* __restrict cfy = c.force_y.data();
+    double* __restrict cma = c.moment_a.data();
+    double* __restrict cmb = c.moment_b.data();
+    double* __restrict cslip = c.slip_work.data();
+    bool local_changed = false;
+    std::uint64_t local_over = 0;
+    for (std::size_t k = begin; k < end; ++k) {
+      std::uint32_t i = ca[k], j = cb[k];
+      double ri = rad[i], rj = rad[j];
+      double dx = px[j] - px[i], dy = py[j] - py[i];
+      double d2 = dx * dx + dy * dy;
+      double reach = ri + rj;
+      const bool unbonded = cbond[k] < 0 || !intact[static_cast<std::size_t>(cbond[k])];
+      if (d2 >= reach * reach) {
+        // A pair apart with no shear history already holds zeros.
+        if (!touching[k] && cfs[k] == 0.0) continue;
+        if (touching[k] && unbonded) local_changed = true;
+        touching[k] = 0;
+        cfn[k] = 0.0;
+        cfs[k] = 0.0;
+        cfx[k] = cfy[k] = 0.0;
+        cma[k] = cmb[k] = 0.0;
+        cslip[k] = 0.0;
+        continue;
       }
-      c.touching[k] = 0;
-      c.fn[k] = 0.0;
-      c.fs[k] = 0.0;
-      c.force_x[k] = c.force_y[k] = 0.0;
-      c.moment_a[k] = c.moment_b[k] = 0.0;
-      c.slip_work[k] = 0.0;
-      return;
+      double d = std::sqrt(d2);
+      double overlap = reach - d;
+      double rmin = std::min(ri, rj);
+      if (overlap > limit * rmin || !(d > 0.0)) {
+        local_over += 1;
+        if (!(d > 0.0)) d = 1e-300;
+      }
+      double nx = dx / d, ny = dy / d;
+      double la = ri - 0.5 * overlap, lb = rj - 0.5 * overlap;
+      RelativeMotion rm = relative_motion(vel, i, j, nx, ny, la, lb);
+      ContactLaw law{2.0 * rmin * t * ec / reach, 0.0, mu};
+      law.ks = law.kn * inv_kappa;
+      ContactResult r = contact_law(law, overlap, rm.vt, cfs[k], h);
+      if (!touching[k] && unbonded) local_changed = true;
+      touching[k] = 1;
+      cfn[k] = r.fn;
+      cfs[k] = r.fs;
+      cslip[k] = r.slip_work;
+      cfx[k] = r.fn * nx - r.fs * ny;
+      cfy[k] = r.fn * ny + r.fs * nx;
+      cma[k] = -la * r.fs;
+      cmb[k] = -lb * r.fs;
     }
-    double d = std::sqrt(d2);
-    double overlap = reach - d;
-    double rmin = std::min(ri, rj);
-    if (overlap > limit * rmin || !(d > 0.0)) {
-      over.fetch_add(1, std::memory_order_relaxed);
+    if (local_changed) changed.store(true, std::memory_order_relaxed);
+    if (local_over) {
+      over.fetch_add(local_over, std::memory_order_relaxed);
       over_any.store(true, std::memory_order_relaxed);
-      if (!(d > 0.0)) d = 1e-300;
     }
-    double nx = dx / d, ny = dy / d;
-    double la = ri - 0.5 * overlap, lb = rj - 0.5 * overlap;
-    RelativeMotion rm = relative_motion(p, i, j, nx, ny, la, lb);
-    ContactLaw law{2.0 * rmin * t * ec / reach, 0.0, mu};
-    law.ks = law.kn * inv_kappa;
-    ContactResult r = contact_law(law, overlap, rm.vt, c.fs[k], h);
-    if (!c.touching[k] && (c.bond[k] < 0 || !bd.intact[static_cast<std::size_t>(c.bond[k])])) {
-      changed.store(true, std::memory_order_relaxed);
-    }
-    c.touching[k] = 1;
-    c.fn[k] = r.fn;
-    c.fs[k] = r.fs;
-    c.slip_work[k] = r.slip_work;
-    c.force_x[k] = r.fn * nx - r.fs * ny;
-    c.force_y[k] = r.fn * ny + r.fs * nx;
-    c.moment_a[k] = -la * r.fs;
-    c.moment_b[k] = -lb * r.fs;
   }, settings.grain);
   if (changed.load()) topology_changed_ = true;
   if (over_any.load()) {
@@ -420,31 +453,58 @@ void World::bond_forces() {
   const Particles& p = particles;
   Bonds& bd = bonds;
   const double h = dt;
-  parallel_for_each(bd.size(), settings.threads, [&](std::size_t k) {
-    if (!bd.intact[k]) return;
-    std::uint32_t i = bd.a[k], j = bd.b[k];
-    double ri = p.radius[i], rj = p.radius[j];
-    double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
-    double d = std::sqrt(dx * dx + dy * dy);
-    if (!(d > 0.0)) d = 1e-300;
-    double nx = dx / d, ny = dy / d;
-    double gap = d - ri - rj;
-    double la = ri + 0.5 * gap, lb = rj + 0.5 * gap;
-    RelativeMotion rm = relative_motion(p, i, j, nx, ny, la, lb);
-    // Per-bond constants (area, inertia and their stiffnesses) are fixed at
-    // creation; the products are the same as computing them here.
-    bd.fn[k] -= bd.stiff_n[k] * rm.vn * h;
-    bd.fs[k] -= bd.stiff_s[k] * rm.vt * h;
-    bd.m[k] -= bd.stiff_m[k] * (p.omega[j] - p.omega[i]) * h;
-    double fn = bd.fn[k], fs = bd.fs[k], mk = bd.m[k];
-    bd.force_x[k] = fn * nx - fs * ny;
-    bd.force_y[k] = fn * ny + fs * nx;
-    bd.moment_a[k] = -mk - la * fs;
-    bd.moment_b[k] = mk - lb * fs;
-    // Edge stresses, as bond_stress() computes them.
-    double sigma = -fn / bd.area[k] + std::fabs(mk) * bd.radius[k] / bd.inertia[k];
-    double tau = std::fabs(fs) / bd.area[k];
-    bd.failure_ratio[k] = std::max(sigma / bd.tensile_strength[k], tau / bd.shear_strength[k]);
+  parallel_for_range(bd.size(), settings.threads, [&](std::size_t begin, std::size_t end) {
+    const double* __restrict rad = p.radius.data();
+    const double* __restrict px = p.x.data();
+    const double* __restrict py = p.y.data();
+    const Velocities vel{p.vx.data(), p.vy.data(), p.omega.data()};
+    const std::uint32_t* __restrict ba = bd.a.data();
+    const std::uint32_t* __restrict bb = bd.b.data();
+    const std::uint8_t* __restrict intact = bd.intact.data();
+    const double* __restrict stiff_n = bd.stiff_n.data();
+    const double* __restrict stiff_s = bd.stiff_s.data();
+    const double* __restrict stiff_m = bd.stiff_m.data();
+    const double* __restrict area = bd.area.data();
+    const double* __restrict inertia = bd.inertia.data();
+    const double* __restrict brad = bd.radius.data();
+    const double* __restrict tensile = bd.tensile_strength.data();
+    const double* __restrict shear = bd.shear_strength.data();
+    double* __restrict bfn = bd.fn.data();
+    double* __restrict bfs = bd.fs.data();
+    double* __restrict bm = bd.m.data();
+    double* __restrict bfx = bd.force_x.data();
+    double* __restrict bfy = bd.force_y.data();
+    double* __restrict bma = bd.moment_a.data();
+    double* __restrict bmb = bd.moment_b.data();
+    double* __restrict ratio = bd.failure_ratio.data();
+    for (std::size_t k = begin; k < end; ++k) {
+      if (!intact[k]) continue;
+      std::uint32_t i = ba[k], j = bb[k];
+      double ri = rad[i], rj = rad[j];
+      double dx = px[j] - px[i], dy = py[j] - py[i];
+      double d = std::sqrt(dx * dx + dy * dy);
+      if (!(d > 0.0)) d = 1e-300;
+      double nx = dx / d, ny = dy / d;
+      double gap = d - ri - rj;
+      double la = ri + 0.5 * gap, lb = rj + 0.5 * gap;
+      RelativeMotion rm = relative_motion(vel, i, j, nx, ny, la, lb);
+      // Per-bond constants (area, inertia and their stiffnesses) are fixed
+      // at creation; the products are the same as computing them here.
+      double fn = bfn[k] - stiff_n[k] * rm.vn * h;
+      double fs = bfs[k] - stiff_s[k] * rm.vt * h;
+      double mk = bm[k] - stiff_m[k] * (vel.omega[j] - vel.omega[i]) * h;
+      bfn[k] = fn;
+      bfs[k] = fs;
+      bm[k] = mk;
+      bfx[k] = fn * nx - fs * ny;
+      bfy[k] = fn * ny + fs * nx;
+      bma[k] = -mk - la * fs;
+      bmb[k] = mk - lb * fs;
+      // Edge stresses, as bond_stress() computes them.
+      double sigma = -fn / area[k] + std::fabs(mk) * brad[k] / inertia[k];
+      double tau = std::fabs(fs) / area[k];
+      ratio[k] = std::max(sigma / tensile[k], tau / shear[k]);
+    }
   }, settings.grain);
 }
 
@@ -550,37 +610,60 @@ void World::gather_forces() {
   const Contacts& c = contacts;
   const Bonds& bd = bonds;
   const bool has_walls = !walls.particle_fx.empty();
-  parallel_for_each(p.size(), settings.threads, [&](std::size_t i) {
-    double fx = p.ext_fx[i], fy = p.ext_fy[i], m = 0.0;
-    if (has_walls) {
-      fx += walls.particle_fx[i];
-      fy += walls.particle_fy[i];
+  parallel_for_range(p.size(), settings.threads, [&](std::size_t begin, std::size_t end) {
+    const double* __restrict ext_fx = p.ext_fx.data();
+    const double* __restrict ext_fy = p.ext_fy.data();
+    const double* __restrict wall_fx = walls.particle_fx.data();
+    const double* __restrict wall_fy = walls.particle_fy.data();
+    const std::uint32_t* __restrict c_first_a = c.first_a.data();
+    const std::uint32_t* __restrict c_first_b = c.first_b.data();
+    const std::uint32_t* __restrict c_as_b = c.as_b.data();
+    const double* __restrict cfx = c.force_x.data();
+    const double* __restrict cfy = c.force_y.data();
+    const double* __restrict cma = c.moment_a.data();
+    const double* __restrict cmb = c.moment_b.data();
+    const std::uint32_t* __restrict b_first_a = bd.first_a.data();
+    const std::uint32_t* __restrict b_first_b = bd.first_b.data();
+    const std::uint32_t* __restrict b_as_b = bd.as_b.data();
+    const double* __restrict bfx = bd.force_x.data();
+    const double* __restrict bfy = bd.force_y.data();
+    const double* __restrict bma = bd.moment_a.data();
+    const double* __restrict bmb = bd.moment_b.data();
+    double* __restrict out_fx = p.fx.data();
+    double* __restrict out_fy = p.fy.data();
+    double* __restrict out_m = p.moment.data();
+    for (std::size_t i = begin; i < end; ++i) {
+      double fx = ext_fx[i], fy = ext_fy[i], m = 0.0;
+      if (has_walls) {
+        fx += wall_fx[i];
+        fy += wall_fy[i];
+      }
+      for (std::uint32_t k = c_first_a[i]; k < c_first_a[i + 1]; ++k) {
+        fx -= cfx[k];
+        fy -= cfy[k];
+        m += cma[k];
+      }
+      for (std::uint32_t s = c_first_b[i]; s < c_first_b[i + 1]; ++s) {
+        std::uint32_t k = c_as_b[s];
+        fx += cfx[k];
+        fy += cfy[k];
+        m += cmb[k];
+      }
+      for (std::uint32_t k = b_first_a[i]; k < b_first_a[i + 1]; ++k) {
+        fx -= bfx[k];
+        fy -= bfy[k];
+        m += bma[k];
+      }
+      for (std::uint32_t s = b_first_b[i]; s < b_first_b[i + 1]; ++s) {
+        std::uint32_t k = b_as_b[s];
+        fx += bfx[k];
+        fy += bfy[k];
+        m += bmb[k];
+      }
+      out_fx[i] = fx;
+      out_fy[i] = fy;
+      out_m[i] = m;
     }
-    for (std::uint32_t k = c.first_a[i]; k < c.first_a[i + 1]; ++k) {
-      fx -= c.force_x[k];
-      fy -= c.force_y[k];
-      m += c.moment_a[k];
-    }
-    for (std::uint32_t s = c.first_b[i]; s < c.first_b[i + 1]; ++s) {
-      std::uint32_t k = c.as_b[s];
-      fx += c.force_x[k];
-      fy += c.force_y[k];
-      m += c.moment_b[k];
-    }
-    for (std::uint32_t k = bd.first_a[i]; k < bd.first_a[i + 1]; ++k) {
-      fx -= bd.force_x[k];
-      fy -= bd.force_y[k];
-      m += bd.moment_a[k];
-    }
-    for (std::uint32_t s = bd.first_b[i]; s < bd.first_b[i + 1]; ++s) {
-      std::uint32_t k = bd.as_b[s];
-      fx += bd.force_x[k];
-      fy += bd.force_y[k];
-      m += bd.moment_b[k];
-    }
-    p.fx[i] = fx;
-    p.fy[i] = fy;
-    p.moment[i] = m;
   }, settings.grain);
 }
 
@@ -596,52 +679,68 @@ void World::integrate() {
   std::atomic<bool> moved{false};
   std::atomic<bool> bad{false};
   std::size_t n = p.size();
-  // Per-particle damping power and kinetic energy go through block sums so
-  // that the totals are identical at any thread count.
   const bool has_fluid = fluid != nullptr;
-  auto advance = [&](std::size_t i, double& damp, double& kin, double& fw) {
-    double m = p.mass[i], inertia = p.inertia[i];
-    double vx0 = p.vx[i], vy0 = p.vy[i], w0 = p.omega[i];
-    double fx = p.fx[i], fy = p.fy[i], mz = p.moment[i];
-    double dfx = -a * std::fabs(fx) * sign_of(vx0);
-    double dfy = -a * std::fabs(fy) * sign_of(vy0);
-    double dmz = -a * std::fabs(mz) * sign_of(w0);
-    double vx1 = vx0, vy1 = vy0, w1 = w0;
-    if (!p.fixed[i]) {
-      vx1 = vx0 + (fx + dfx) / m * h;
-      vy1 = vy0 + (fy + dfy) / m * h;
-      w1 = w0 + (mz + dmz) / inertia * h;
+  // Advances [begin, end); with track, adds the damping, kinetic and fluid
+  // work terms of the range in particle order.
+  auto advance = [&](std::size_t begin, std::size_t end, bool with_energy, double& damp,
+                     double& kin, double& fw) {
+    const double* __restrict mass = p.mass.data();
+    const double* __restrict inert = p.inertia.data();
+    const double* __restrict pfx = p.fx.data();
+    const double* __restrict pfy = p.fy.data();
+    const double* __restrict pm = p.moment.data();
+    const double* __restrict ext_fx = p.ext_fx.data();
+    const double* __restrict ext_fy = p.ext_fy.data();
+    const double* __restrict x_ref = p.x_ref.data();
+    const double* __restrict y_ref = p.y_ref.data();
+    const std::uint8_t* __restrict fixed = p.fixed.data();
+    double* __restrict pvx = p.vx.data();
+    double* __restrict pvy = p.vy.data();
+    double* __restrict pw = p.omega.data();
+    double* __restrict px = p.x.data();
+    double* __restrict py = p.y.data();
+    double* __restrict prot = p.rot.data();
+    bool range_moved = false, range_bad = false;
+    for (std::size_t i = begin; i < end; ++i) {
+      double m = mass[i], inertia = inert[i];
+      double vx0 = pvx[i], vy0 = pvy[i], w0 = pw[i];
+      double fx = pfx[i], fy = pfy[i], mz = pm[i];
+      double dfx = -a * std::fabs(fx) * sign_of(vx0);
+      double dfy = -a * std::fabs(fy) * sign_of(vy0);
+      double dmz = -a * std::fabs(mz) * sign_of(w0);
+      double vx1 = vx0, vy1 = vy0, w1 = w0;
+      if (!fixed[i]) {
+        vx1 = vx0 + (fx + dfx) / m * h;
+        vy1 = vy0 + (fy + dfy) / m * h;
+        w1 = w0 + (mz + dmz) / inertia * h;
+      }
+      pvx[i] = vx1;
+      pvy[i] = vy1;
+      pw[i] = w1;
+      double x1 = px[i] + vx1 * h, y1 = py[i] + vy1 * h;
+      px[i] = x1;
+      py[i] = y1;
+      prot[i] += w1 * h;
+      if (!std::isfinite(x1) || !std::isfinite(y1) || !std::isfinite(w1)) range_bad = true;
+      double ddx = x1 - x_ref[i], ddy = y1 - y_ref[i];
+      if (ddx * ddx + ddy * ddy > limit2) range_moved = true;
+      if (with_energy && !fixed[i]) {
+        damp += -(dfx * (vx0 + vx1) + dfy * (vy0 + vy1) + dmz * (w0 + w1)) * 0.5 * h;
+        kin += 0.5 * (m * (vx0 * vx1 + vy0 * vy1) + inertia * w0 * w1);
+        if (has_fluid) fw += (ext_fx[i] * (vx0 + vx1) + ext_fy[i] * (vy0 + vy1)) * 0.5 * h;
+      }
     }
-    p.vx[i] = vx1;
-    p.vy[i] = vy1;
-    p.omega[i] = w1;
-    p.x[i] += vx1 * h;
-    p.y[i] += vy1 * h;
-    p.rot[i] += w1 * h;
-    if (!std::isfinite(p.x[i]) || !std::isfinite(p.y[i]) || !std::isfinite(w1)) {
-      bad.store(true, std::memory_order_relaxed);
-    }
-    double ddx = p.x[i] - p.x_ref[i], ddy = p.y[i] - p.y_ref[i];
-    if (ddx * ddx + ddy * ddy > limit2) moved.store(true, std::memory_order_relaxed);
-    if (track && !p.fixed[i]) {
-      damp = -(dfx * (vx0 + vx1) + dfy * (vy0 + vy1) + dmz * (w0 + w1)) * 0.5 * h;
-      kin = 0.5 * (m * (vx0 * vx1 + vy0 * vy1) + inertia * w0 * w1);
-      if (has_fluid) fw = (p.ext_fx[i] * (vx0 + vx1) + p.ext_fy[i] * (vy0 + vy1)) * 0.5 * h;
-    }
+    if (range_moved) moved.store(true, std::memory_order_relaxed);
+    if (range_bad) bad.store(true, std::memory_order_relaxed);
   };
   if (track) {
+    // Block sums, combined in block order: the totals are identical at any
+    // thread count.
     std::size_t blocks = (n + kReduceBlock - 1) / kReduceBlock;
     std::vector<double> damp_sum(blocks, 0.0), kin_sum(blocks, 0.0), fluid_sum(blocks, 0.0);
     parallel_for_each(blocks, settings.threads, [&](std::size_t b) {
       double ds = 0.0, ks = 0.0, fs = 0.0;
-      std::size_t end = std::min(n, (b + 1) * kReduceBlock);
-      for (std::size_t i = b * kReduceBlock; i < end; ++i) {
-        double d = 0.0, k = 0.0, f = 0.0;
-        advance(i, d, k, f);
-        ds += d;
-        ks += k;
-        fs += f;
-      }
+      advance(b * kReduceBlock, std::min(n, (b + 1) * kReduceBlock), true, ds, ks, fs);
       damp_sum[b] = ds;
       kin_sum[b] = ks;
       fluid_sum[b] = fs;
@@ -656,9 +755,9 @@ void World::integrate() {
     energy.fluid_work += fs;
     kinetic_now_ = ks;
   } else {
-    parallel_for_each(n, settings.threads, [&](std::size_t i) {
+    parallel_for_range(n, settings.threads, [&](std::size_t begin, std::size_t end) {
       double d = 0.0, k = 0.0, f = 0.0;
-      advance(i, d, k, f);
+      advance(begin, end, false, d, k, f);
     }, settings.grain);
   }
   if (bad.load()) {

@@ -1,5 +1,9 @@
 // Specimen genesis: determinism, serialisation, packing figures.
+#include <algorithm>
 #include <cmath>
+#include <tuple>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -110,4 +114,39 @@ TEST(Genesis, BoreholeCutOutRemovesTheCoreAndReequilibrates) {
   fe::run_to_equilibrium(*w, 1e-3, 1.0, 20000, 100);
   EXPECT_TRUE(w->health.ok());
   EXPECT_LT(w->unbalanced_force_ratio(), 1e-2);
+}
+
+// Renumbering along the Z-order curve keeps every disk and every bond with
+// its strengths, only under new indices, and brings neighbours together.
+TEST(Genesis, SpatialOrderKeepsDisksAndBonds) {
+  const fe::Specimen& s = reference();
+  fe::Specimen z = fe::spatially_ordered(s);
+  ASSERT_EQ(z.particle_count(), s.particle_count());
+  ASSERT_EQ(z.bond_a.size(), s.bond_a.size());
+  using Bond = std::tuple<double, double, double, double, double, double>;
+  auto bonds_of = [](const fe::Specimen& sp) {
+    std::vector<Bond> out;
+    for (std::size_t k = 0; k < sp.bond_a.size(); ++k) {
+      std::uint32_t a = sp.bond_a[k], b = sp.bond_b[k];
+      EXPECT_LT(a, b);
+      if (k > 0) {
+        EXPECT_TRUE(sp.bond_a[k - 1] < a || (sp.bond_a[k - 1] == a && sp.bond_b[k - 1] < b));
+      }
+      // Identified by positions, order-free.
+      auto pa = std::make_pair(sp.x[a], sp.y[a]), pb = std::make_pair(sp.x[b], sp.y[b]);
+      if (pb < pa) std::swap(pa, pb);
+      out.emplace_back(pa.first, pa.second, pb.first, pb.second, sp.bond_tensile[k],
+                       sp.bond_shear[k]);
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+  };
+  EXPECT_EQ(bonds_of(z), bonds_of(s));
+  // Mean index distance across bonds falls well below the random order's.
+  auto spread = [](const fe::Specimen& sp) {
+    double sum = 0.0;
+    for (std::size_t k = 0; k < sp.bond_a.size(); ++k) sum += sp.bond_b[k] - sp.bond_a[k];
+    return sum / static_cast<double>(sp.bond_a.size());
+  };
+  EXPECT_LT(spread(z), 0.5 * spread(s));
 }
