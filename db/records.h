@@ -107,12 +107,26 @@ struct SnapshotRecord {
 };
 
 // Everything a finished run writes, in one transaction.
+// Results of the whole run, stored on its runs row: they exist whether or
+// not the scene has a pre-fracture (a breakdown study has none).
+struct RunSummary {
+  std::optional<double> breakdown_pressure_Pa;  // none: no injection
+  std::optional<double> max_pressure_Pa;        // none: no injection
+  std::optional<double> injected_volume_m3;
+  std::optional<double> mass_balance_error;     // -, relative
+  std::optional<double> energy_balance_error;   // -, relative
+  std::int64_t cracks_tensile = 0;
+  std::int64_t cracks_shear = 0;
+  std::int64_t events = 0;                      // stored events (finite magnitude)
+};
+
 struct RunRecord {
   std::string run_id;           // must be registered (register_study) first
   RunStatus status = RunStatus::done;  // done or failed
   std::string reason;           // for failed: the cause and step
   Timings timings;
   Provenance provenance;
+  RunSummary summary;
   std::vector<OutcomeRecord> outcomes;
   std::vector<engine::Crack> cracks;
   std::vector<EventRecord> events;

@@ -272,8 +272,22 @@ void migrate(Connection& db, int target) {
 
 }  // namespace
 
+// Version 3: run-level results on the runs row. Before, they lived only on
+// the outcomes rows (one per pre-fracture), so a run without a pre-fracture
+// kept no breakdown pressure. The outcomes columns stay, repeated per row.
+constexpr const char* kMigration3 = R"sql(
+ALTER TABLE runs ADD COLUMN breakdown_pressure_Pa REAL;  -- NULL: no injection
+ALTER TABLE runs ADD COLUMN max_pressure_Pa REAL;        -- borehole; NULL: no injection
+ALTER TABLE runs ADD COLUMN injected_volume_m3 REAL;
+ALTER TABLE runs ADD COLUMN mass_balance_error REAL;     -- relative
+ALTER TABLE runs ADD COLUMN energy_balance_error REAL;   -- relative
+ALTER TABLE runs ADD COLUMN cracks_tensile INTEGER;
+ALTER TABLE runs ADD COLUMN cracks_shear INTEGER;
+ALTER TABLE runs ADD COLUMN events INTEGER;              -- stored events
+)sql";
+
 const std::vector<std::string>& migrations() {
-  static const std::vector<std::string> list = {kMigration1, migration2()};
+  static const std::vector<std::string> list = {kMigration1, migration2(), kMigration3};
   return list;
 }
 

@@ -136,7 +136,9 @@ Statements::Statements(const Connection& db)
           "UPDATE runs SET status = ?2, reason = ?3, wall_s = ?4, simulated_time_s = ?5, "
           "steps = ?6, particles = ?7, model_version = ?8, git_commit = ?9, compiler = ?10, "
           "libraries_json = ?11, host = ?12, threads = ?13, peak_memory_bytes = ?14, "
-          "finished_utc = {} WHERE run_id = ?1", kSqlNowUtc)),
+          "breakdown_pressure_Pa = ?15, max_pressure_Pa = ?16, injected_volume_m3 = ?17, "
+          "mass_balance_error = ?18, energy_balance_error = ?19, cracks_tensile = ?20, "
+          "cracks_shear = ?21, events = ?22, finished_utc = {} WHERE run_id = ?1", kSqlNowUtc)),
       insert_outcome(db,
           "INSERT INTO outcomes(run_id, prefracture, class, subtype, induced_cracks_beyond, "
           "reach_beyond_m, strands, offset_m, pressurised_fraction, fluid_volume_m3, "
@@ -265,7 +267,14 @@ void Handler::operator()(const RunRecord& run) {
     u.bind(4, finite(t.wall_s, "wall_s")).bind(5, finite(t.simulated_time_s, "simulated_time_s"))
         .bind(6, t.steps).bind(7, t.particles).bind(8, p.model_version).bind(9, p.git_commit)
         .bind(10, p.compiler).bind(11, libraries_json(p.libraries)).bind(12, p.host)
-        .bind(13, p.threads).bind(14, p.peak_memory_bytes).run();
+        .bind(13, p.threads).bind(14, p.peak_memory_bytes);
+    const RunSummary& sum = run.summary;
+    bind_optional(u, 15, sum.breakdown_pressure_Pa, "breakdown_pressure_Pa");
+    bind_optional(u, 16, sum.max_pressure_Pa, "max_pressure_Pa");
+    bind_optional(u, 17, sum.injected_volume_m3, "injected_volume_m3");
+    bind_optional(u, 18, sum.mass_balance_error, "mass_balance_error");
+    bind_optional(u, 19, sum.energy_balance_error, "energy_balance_error");
+    u.bind(20, sum.cracks_tensile).bind(21, sum.cracks_shear).bind(22, sum.events).run();
     require_changed(id, "write run");
 
     for (const OutcomeRecord& o : run.outcomes) {

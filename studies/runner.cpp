@@ -286,6 +286,18 @@ db::RunRecord Runner::make_record(const Job& job, const engine::SimulationResult
   rec.cracks = r.cracks;
   std::int64_t tensile = 0, shear = 0;
   for (const engine::Crack& c : r.cracks) (c.type == engine::CrackType::tensile ? tensile : shear) += 1;
+  db::RunSummary& sum = rec.summary;
+  if (job.point->scene.inject) {
+    sum.breakdown_pressure_Pa = r.breakdown_pressure;
+    sum.max_pressure_Pa = r.max_pressure;
+    sum.injected_volume_m3 = r.injected_volume;
+  }
+  sum.mass_balance_error = r.mass_balance_error;
+  sum.energy_balance_error = r.energy_balance_error;
+  sum.cracks_tensile = tensile;
+  sum.cracks_shear = shear;
+  sum.events = std::count_if(r.events.begin(), r.events.end(),
+                             [](const engine::SeismicEvent& e) { return std::isfinite(e.mw); });
   for (std::size_t k = 0; k < r.outcomes.size(); ++k) {
     const engine::PrefractureOutcome& o = r.outcomes[k];
     const engine::PrefractureMetrics& m = o.metrics;

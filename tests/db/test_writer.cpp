@@ -244,6 +244,43 @@ TEST(DbWriter, RewritingARunReplacesItsRows) {
   EXPECT_EQ(status_of(c, run_id_for("r", 0)), "done");
 }
 
+// A run without a pre-fracture has no outcome rows; its breakdown and
+// balances live on the runs row. A non-finite value is refused whole.
+TEST(DbWriter, RunLevelResultsNeedNoPrefracture) {
+  TempDir dir;
+  std::string path = dir.file("summary.db");
+  {
+    Writer w(path);
+    w.register_study(make_study("s", 2)).get();
+    RunRecord run = make_run(run_id_for("s", 0), 0);
+    run.outcomes.clear();
+    run.summary.breakdown_pressure_Pa = 15.7e6;
+    run.summary.max_pressure_Pa = 16.1e6;
+    run.summary.injected_volume_m3 = 2e-6;
+    run.summary.mass_balance_error = 1e-15;
+    run.summary.cracks_tensile = 40;
+    run.summary.cracks_shear = 2;
+    run.summary.events = 7;
+    w.write_run(std::move(run)).get();
+    RunRecord bad = make_run(run_id_for("s", 1), 1);
+    bad.summary.energy_balance_error = std::nan("");
+    EXPECT_THROW(w.write_run(std::move(bad)).get(), Error);
+    EXPECT_THROW(w.close(), Error);
+  }
+  Connection c = open_read_only(path);
+  EXPECT_EQ(c.query_int("SELECT count(*) FROM outcomes"), 0);
+  EXPECT_EQ(c.query_text(fmt::format(
+                "SELECT printf('%.1f %.1f %g %d %d %d', breakdown_pressure_Pa / 1e6, "
+                "max_pressure_Pa / 1e6, injected_volume_m3, cracks_tensile, cracks_shear, events) "
+                "FROM runs WHERE run_id = '{}'",
+                run_id_for("s", 0))),
+            "15.7 16.1 2e-06 40 2 7");
+  EXPECT_EQ(c.query_int(fmt::format("SELECT energy_balance_error IS NULL FROM runs "
+                                    "WHERE run_id = '{}'", run_id_for("s", 0))),
+            1);
+  EXPECT_EQ(status_of(c, run_id_for("s", 1)), "pending");
+}
+
 TEST(DbWriter, RegisteringAgainReplacesPointsAndKeepsOldTexts) {
   TempDir dir;
   std::string path = dir.file("again.db");
