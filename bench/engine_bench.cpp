@@ -1,24 +1,61 @@
 // Mechanical engine benchmark: particle-steps per second on a bonded
 // specimen of about 10,000 particles under biaxial servo load, at 1 and 2
-// threads, and peak memory per particle; then the same with the specimen
-// renumbered along a Z-order curve. Prints figures; never fails on time.
+// threads, and peak memory per particle; then the same specimen under a
+// shuffled numbering. Prints figures; never fails on time.
 //   engine_bench [particles=10000] [steps=3000] [specimen-cache-file]
 // With a cache file the specimen is read from it when it holds the same
 // specimen, and written to it otherwise (genesis of 10,000 disks is minutes).
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <iterator>
+#include <numeric>
 #include <string>
+#include <vector>
 
 #include "engine/genesis.h"
 #include "engine/materials.h"
 
 namespace fe = fracmap::engine;
+
+namespace {
+
+// The specimen under a fixed pseudo-random numbering (i -> (i * m + 11) mod n).
+fe::Specimen shuffled_copy(const fe::Specimen& s) {
+  const std::size_t n = s.particle_count();
+  std::size_t mult = 7919;
+  while (std::gcd(mult, n) != 1) mult += 2;
+  fe::Specimen out = s;
+  std::vector<std::uint32_t> to(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    to[i] = static_cast<std::uint32_t>((i * mult + 11) % n);
+    out.x[to[i]] = s.x[i];
+    out.y[to[i]] = s.y[i];
+    out.radius[to[i]] = s.radius[i];
+  }
+  // Bonds sorted by (a, b) again, each with its strengths.
+  std::vector<std::size_t> order(s.bond_a.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  auto lo = [&](std::size_t k) { return std::min(to[s.bond_a[k]], to[s.bond_b[k]]); };
+  auto hi = [&](std::size_t k) { return std::max(to[s.bond_a[k]], to[s.bond_b[k]]); };
+  std::sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
+    return lo(x) != lo(y) ? lo(x) < lo(y) : hi(x) < hi(y);
+  });
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    out.bond_a[k] = lo(order[k]);
+    out.bond_b[k] = hi(order[k]);
+    out.bond_tensile[k] = s.bond_tensile[order[k]];
+    out.bond_shear[k] = s.bond_shear[order[k]];
+  }
+  return out;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   const double particles = argc > 1 ? std::atof(argv[1]) : 10000.0;
@@ -56,17 +93,16 @@ int main(int argc, char** argv) {
   std::printf("specimen particles=%zu bonds=%zu %s_s=%.1f genesis_steps=%llu\n",
               s.particle_count(), s.bond_a.size(), cached ? "load" : "genesis", genesis,
               static_cast<unsigned long long>(s.genesis_steps));
-  // Genesis order first (what the simulator runs), then the same specimen
-  // renumbered along a Z-order curve (fe::spatially_ordered), to measure
-  // what memory locality is worth.
-  const fe::Specimen zorder = fe::spatially_ordered(s);
+  // Genesis numbers the disks along a Z-order curve; a shuffled copy of
+  // the same specimen shows what that memory locality is worth.
+  const fe::Specimen shuffled = shuffled_copy(s);
   for (int pass = 0; pass < 4; ++pass) {
     const int threads = 1 + pass % 2;
-    const bool ordered = pass >= 2;
+    const bool shuffle = pass >= 2;
     fe::WorldSettings ws;
     ws.threads = threads;
     ws.damping = 0.05;
-    auto w = fe::make_world(ordered ? zorder : s, ws);
+    auto w = fe::make_world(shuffle ? shuffled : s, ws);
     for (std::size_t k = 0; k < 4; ++k) {
       w->walls.mode[k] = fe::WallMode::servo;
       w->walls.target[k] = k < 2 ? 10e6 : 5e6;
@@ -76,7 +112,7 @@ int main(int argc, char** argv) {
     w->run(steps);
     double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
     double rate = static_cast<double>(w->particles.size()) * static_cast<double>(steps) / wall;
-    std::printf("%sparticle_steps_per_s threads=%d value=%.4g\n", ordered ? "zorder_" : "",
+    std::printf("%sparticle_steps_per_s threads=%d value=%.4g\n", shuffle ? "shuffled_" : "",
                 threads, rate);
     // The hash shows that a speed change kept the bits, and that both
     // thread counts agree.

@@ -13,7 +13,7 @@ namespace {
 
 constexpr double kPi = 3.141592653589793;
 // Bumped when genesis changes what it produces for the same inputs.
-constexpr std::uint32_t kGenesisVersion = 2;
+constexpr std::uint32_t kGenesisVersion = 3;
 
 // Random streams of genesis (independent by construction).
 enum Stream : std::uint64_t { kRadius = 1, kPlacement = 2, kTensile = 3, kShear = 4 };
@@ -307,7 +307,9 @@ Specimen make_specimen(const Material& material, const SpecimenSpec& spec,
   s.mean_coordination = p.size() ? sum / static_cast<double>(p.size()) : 0.0;
   s.genesis_steps = used;
   s.floaters_removed = removed;
-  return s;
+  // Neighbours at nearby indices: every pair loop of a run reads nearby
+  // memory (docs/decisions/0013).
+  return spatially_ordered(s);
 }
 
 std::size_t cut_borehole(World& w, double cx, double cy, double radius) {

@@ -1,6 +1,7 @@
 // Specimen genesis: determinism, serialisation, packing figures.
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <tuple>
 #include <utility>
 #include <vector>
@@ -116,22 +117,35 @@ TEST(Genesis, BoreholeCutOutRemovesTheCoreAndReequilibrates) {
   EXPECT_LT(w->unbalanced_force_ratio(), 1e-2);
 }
 
-// Renumbering along the Z-order curve keeps every disk and every bond with
-// its strengths, only under new indices, and brings neighbours together.
+// Genesis numbers disks along a Z-order curve. Renumbering a shuffled copy
+// gives back every disk and every bond with its strengths, and brings
+// bonded neighbours to nearby indices.
 TEST(Genesis, SpatialOrderKeepsDisksAndBonds) {
   const fe::Specimen& s = reference();
-  fe::Specimen z = fe::spatially_ordered(s);
-  ASSERT_EQ(z.particle_count(), s.particle_count());
+  const std::size_t n = s.particle_count();
+  // A fixed shuffle (multiplicative permutation of 0..n-1).
+  std::size_t mult = 7919;
+  while (std::gcd(mult, n) != 1) mult += 2;
+  fe::Specimen shuffled = s;
+  std::vector<std::uint32_t> to(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    to[i] = static_cast<std::uint32_t>((i * mult + 11) % n);
+    shuffled.x[to[i]] = s.x[i];
+    shuffled.y[to[i]] = s.y[i];
+    shuffled.radius[to[i]] = s.radius[i];
+  }
+  for (std::size_t k = 0; k < s.bond_a.size(); ++k) {
+    shuffled.bond_a[k] = std::min(to[s.bond_a[k]], to[s.bond_b[k]]);
+    shuffled.bond_b[k] = std::max(to[s.bond_a[k]], to[s.bond_b[k]]);
+  }
+  fe::Specimen z = fe::spatially_ordered(shuffled);
+  ASSERT_EQ(z.particle_count(), n);
   ASSERT_EQ(z.bond_a.size(), s.bond_a.size());
   using Bond = std::tuple<double, double, double, double, double, double>;
   auto bonds_of = [](const fe::Specimen& sp) {
     std::vector<Bond> out;
     for (std::size_t k = 0; k < sp.bond_a.size(); ++k) {
       std::uint32_t a = sp.bond_a[k], b = sp.bond_b[k];
-      EXPECT_LT(a, b);
-      if (k > 0) {
-        EXPECT_TRUE(sp.bond_a[k - 1] < a || (sp.bond_a[k - 1] == a && sp.bond_b[k - 1] < b));
-      }
       // Identified by positions, order-free.
       auto pa = std::make_pair(sp.x[a], sp.y[a]), pb = std::make_pair(sp.x[b], sp.y[b]);
       if (pb < pa) std::swap(pa, pb);
@@ -142,11 +156,23 @@ TEST(Genesis, SpatialOrderKeepsDisksAndBonds) {
     return out;
   };
   EXPECT_EQ(bonds_of(z), bonds_of(s));
-  // Mean index distance across bonds falls well below the random order's.
+  for (std::size_t k = 0; k < z.bond_a.size(); ++k) {
+    EXPECT_LT(z.bond_a[k], z.bond_b[k]);
+    if (k > 0) {
+      EXPECT_TRUE(z.bond_a[k - 1] < z.bond_a[k] ||
+                  (z.bond_a[k - 1] == z.bond_a[k] && z.bond_b[k - 1] < z.bond_b[k]));
+    }
+  }
+  // Mean index distance across bonds, against the disk count.
   auto spread = [](const fe::Specimen& sp) {
     double sum = 0.0;
-    for (std::size_t k = 0; k < sp.bond_a.size(); ++k) sum += sp.bond_b[k] - sp.bond_a[k];
-    return sum / static_cast<double>(sp.bond_a.size());
+    for (std::size_t k = 0; k < sp.bond_a.size(); ++k) {
+      sum += static_cast<double>(sp.bond_b[k] - sp.bond_a[k]);
+    }
+    return sum / static_cast<double>(sp.bond_a.size() * sp.particle_count());
   };
-  EXPECT_LT(spread(z), 0.5 * spread(s));
+  EXPECT_GT(spread(shuffled), 0.2);
+  EXPECT_LT(spread(z), 0.1);
+  EXPECT_LT(spread(s), 0.1);  // genesis already orders
+  EXPECT_EQ(fe::to_bytes(fe::spatially_ordered(s)), fe::to_bytes(s));
 }
