@@ -7,7 +7,9 @@
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
 
+#include "engine/parallel.h"
 #include "engine/prefracture.h"
+#include "engine/vec.h"
 #include "engine/world.h"
 
 namespace fracmap::engine {
@@ -297,54 +299,61 @@ void update_conductances(const World& w, FluidNetwork& net) {
   const double mu = net.params.viscosity;
   const double f0 = net.params.aperture_force;
   const double min_len = 1e-3 * w.min_radius();
-  for (std::size_t k = 0; k < net.pipe_p.size(); ++k) {
-    double force = 0.0, opening = 0.0;
-    pair_state(w, net.pipe_p[k], net.pipe_q[k], net.pipe_bond[k], force, opening);
-    double w0 = net.pipe_w0[k];
-    double aperture = opening > 0.0 ? w0 + opening : (f0 > 0.0 ? w0 * f0 / (force + f0) : w0);
-    std::size_t a = static_cast<std::size_t>(net.pipe_a[k]);
-    double len;
-    if (net.pipe_b[k] >= 0) {
-      std::size_t b = static_cast<std::size_t>(net.pipe_b[k]);
-      len = std::hypot(net.cx[a] - net.cx[b], net.cy[a] - net.cy[b]);
-    } else {
-      const Particles& p = w.particles;
-      double mx = 0.5 * (p.x[net.pipe_p[k]] + p.x[net.pipe_q[k]]);
-      double my = 0.5 * (p.y[net.pipe_p[k]] + p.y[net.pipe_q[k]]);
-      len = 2.0 * std::hypot(net.cx[a] - mx, net.cy[a] - my);
+  // Each pipe writes only its own slot: parallel and deterministic.
+  parallel_for_range(net.pipe_p.size(), w.settings.threads, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t k = begin; k < end; ++k) {
+      double force = 0.0, opening = 0.0;
+      pair_state(w, net.pipe_p[k], net.pipe_q[k], net.pipe_bond[k], force, opening);
+      double w0 = net.pipe_w0[k];
+      double aperture =
+          opening > 0.0 ? w0 + opening : (f0 > 0.0 ? w0 * f0 / (force + f0) : w0);
+      std::size_t a = static_cast<std::size_t>(net.pipe_a[k]);
+      double len;
+      if (net.pipe_b[k] >= 0) {
+        std::size_t b = static_cast<std::size_t>(net.pipe_b[k]);
+        len = length(net.cx[a] - net.cx[b], net.cy[a] - net.cy[b]);
+      } else {
+        const Particles& p = w.particles;
+        double mx = 0.5 * (p.x[net.pipe_p[k]] + p.x[net.pipe_q[k]]);
+        double my = 0.5 * (p.y[net.pipe_p[k]] + p.y[net.pipe_q[k]]);
+        len = 2.0 * length(net.cx[a] - mx, net.cy[a] - my);
+      }
+      len = std::max(len, min_len);
+      net.pipe_conductance[k] = aperture * aperture * aperture / (12.0 * mu * len);
     }
-    len = std::max(len, min_len);
-    net.pipe_conductance[k] = aperture * aperture * aperture / (12.0 * mu * len);
-  }
+  }, w.settings.grain);
 }
 
 void update_geometry(const World& w, FluidNetwork& net) {
   const Particles& p = w.particles;
   const double t = w.settings.thickness;
   const double floor = net.params.volume_floor;
-  for (std::size_t d = 0; d < net.domain_count(); ++d) {
-    const std::uint32_t* v = net.vertex.data() + net.first[d];
-    std::size_t n = net.first[d + 1] - net.first[d];
-    double a = 0.0, sx = 0.0, sy = 0.0, sectors = 0.0;
-    for (std::size_t k = 0; k < n; ++k) {
-      std::uint32_t u = v[(k + n - 1) % n], i = v[k], j = v[(k + 1) % n];
-      double cr = p.x[i] * p.y[j] - p.x[j] * p.y[i];
-      a += cr;
-      sx += (p.x[i] + p.x[j]) * cr;
-      sy += (p.y[i] + p.y[j]) * cr;
-      double ax = p.x[j] - p.x[i], ay = p.y[j] - p.y[i];
-      double bx = p.x[u] - p.x[i], by = p.y[u] - p.y[i];
-      double ang = std::atan2(ax * by - ay * bx, ax * bx + ay * by);
-      if (ang <= 0.0) ang += 2.0 * kPi;
-      sectors += 0.5 * ang * p.radius[i] * p.radius[i];
+  // Each domain writes only its own slots: parallel and deterministic.
+  parallel_for_range(net.domain_count(), w.settings.threads, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t d = begin; d < end; ++d) {
+      const std::uint32_t* v = net.vertex.data() + net.first[d];
+      std::size_t n = net.first[d + 1] - net.first[d];
+      double a = 0.0, sx = 0.0, sy = 0.0, sectors = 0.0;
+      for (std::size_t k = 0; k < n; ++k) {
+        std::uint32_t u = v[(k + n - 1) % n], i = v[k], j = v[(k + 1) % n];
+        double cr = p.x[i] * p.y[j] - p.x[j] * p.y[i];
+        a += cr;
+        sx += (p.x[i] + p.x[j]) * cr;
+        sy += (p.y[i] + p.y[j]) * cr;
+        double ax = p.x[j] - p.x[i], ay = p.y[j] - p.y[i];
+        double bx = p.x[u] - p.x[i], by = p.y[u] - p.y[i];
+        double ang = fast_atan2(ax * by - ay * bx, ax * bx + ay * by);
+        if (ang <= 0.0) ang += 2.0 * kPi;
+        sectors += 0.5 * ang * p.radius[i] * p.radius[i];
+      }
+      if (std::fabs(a) > 0.0) {
+        net.cx[d] = sx / (3.0 * a);
+        net.cy[d] = sy / (3.0 * a);
+      }
+      net.area[d] = 0.5 * a;
+      net.volume[d] = std::max((0.5 * a - sectors) * t, floor);
     }
-    if (std::fabs(a) > 0.0) {
-      net.cx[d] = sx / (3.0 * a);
-      net.cy[d] = sy / (3.0 * a);
-    }
-    net.area[d] = 0.5 * a;
-    net.volume[d] = std::max((0.5 * a - sectors) * t, floor);
-  }
+  }, w.settings.grain);
 }
 
 // Flow over h with pressures from the current masses (explicit step).
@@ -541,7 +550,7 @@ double FluidNetwork::network_permeability(const World& w, bool along_x) const {
     if (pipe_b[k] < 0) continue;
     std::size_t a = static_cast<std::size_t>(pipe_a[k]), b = static_cast<std::size_t>(pipe_b[k]);
     double dx = cx[b] - cx[a], dy = cy[b] - cy[a];
-    double len = std::hypot(dx, dy);
+    double len = length(dx, dy);
     if (!(len > 0.0)) continue;
     double c = along_x ? dx / len : dy / len;
     // conductance * 12 mu L = w^3
@@ -563,7 +572,7 @@ void build_fluid_network(const World& w, double permeability, FluidNetwork& net)
   for (std::size_t k = 0; k < net.pipe_p.size(); ++k) {
     if (net.pipe_b[k] < 0) continue;
     std::size_t a = static_cast<std::size_t>(net.pipe_a[k]), b = static_cast<std::size_t>(net.pipe_b[k]);
-    sum_len += std::hypot(net.cx[a] - net.cx[b], net.cy[a] - net.cy[b]);
+    sum_len += length(net.cx[a] - net.cx[b], net.cy[a] - net.cy[b]);
   }
   double w0 = sum_len > 0.0 ? std::cbrt(24.0 * permeability * area / sum_len) : 0.0;
   for (double& v : net.pipe_w0) v *= w0;

@@ -8,6 +8,7 @@
 #include "engine/fluid.h"
 #include "engine/neighbors.h"
 #include "engine/parallel.h"
+#include "engine/vec.h"
 
 namespace fracmap::engine {
 
@@ -325,7 +326,7 @@ void World::update_fluid_timestep() {
       edge.resize(nv);
       for (std::uint32_t k = 0; k < nv; ++k) {
         std::uint32_t v = net.vertex[b0 + k], x = net.vertex[b0 + (k + 1) % nv];
-        edge[k] = std::hypot(p.x[x] - p.x[v], p.y[x] - p.y[v]);
+        edge[k] = length(p.x[x] - p.x[v], p.y[x] - p.y[v]);
       }
       for (std::uint32_t k = 0; k < nv; ++k) {
         std::uint32_t v = net.vertex[b0 + k];

@@ -2,12 +2,15 @@
 // permeability, mass balance through fracturing, stability at the extremes.
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include <gtest/gtest.h>
 
 #include "engine/fluid.h"
 #include "engine/genesis.h"
 #include "engine/materials.h"
+#include "engine/parallel.h"
+#include "engine/vec.h"
 #include "engine/world.h"
 
 namespace fe = fracmap::engine;
@@ -172,41 +175,98 @@ TEST(Fluid, DarcyPermeabilityMatchesPipeSum) {
       << "measured " << measured << " m^2, pipe sum " << predicted << " m^2";
 }
 
-TEST(Fluid, MassIsConservedThroughFracturingAndRebuilds) {
+namespace {
+
+// A borehole in a small bonded specimen, injected fast: within ~1e4 steps
+// it breaks down, and the fracture grows through several network rebuilds.
+struct Injected {
+  std::unique_ptr<fe::World> world;
+  std::unique_ptr<fe::FluidNetwork> net;
+};
+
+Injected inject_and_fracture(int threads, std::size_t grain) {
   fe::SpecimenSpec s;
   s.width = s.height = 0.04;
   s.radius_min = 0.5e-3;
   s.seed = 2;
-  fe::Specimen sp = fe::make_specimen(lab().micro, s);
+  static const fe::Specimen sp = fe::make_specimen(lab().micro, s);
   fe::WorldSettings ws;
-  auto w = fe::make_world(sp, ws);
+  ws.threads = threads;
+  ws.grain = grain;
+  Injected out;
+  out.world = fe::make_world(sp, ws);
+  out.net = std::make_unique<fe::FluidNetwork>();
+  fe::World& w = *out.world;
+  fe::FluidNetwork& net = *out.net;
   double cx = 0.02, cy = 0.02;
-  fe::cut_borehole(*w, cx, cy, 3e-3);
+  fe::cut_borehole(w, cx, cy, 3e-3);
   for (std::size_t k = 0; k < 4; ++k) {
-    w->walls.mode[k] = fe::WallMode::servo;
-    w->walls.target[k] = k < 2 ? 2e6 : 1e6;
+    w.walls.mode[k] = fe::WallMode::servo;
+    w.walls.target[k] = k < 2 ? 2e6 : 1e6;
   }
-  fe::run_to_equilibrium(*w, 1e-3, 0.05, 30000, 100);
-  fe::FluidNetwork net;
+  fe::run_to_equilibrium(w, 1e-3, 0.05, 30000, 100);
   net.params.viscosity = 0.01;
   net.params.bulk_modulus = 2e9;
   net.params.rate = 2e-3;
   net.params.borehole_x = cx;
   net.params.borehole_y = cy;
-  build_fluid_network(*w, 1e-15, net);
+  build_fluid_network(w, 1e-15, net);
+  w.fluid = &net;
+  w.clear_topology_changed();
+  w.compute_timestep();
+  w.settings.damping = 0.1;
+  if (net.borehole < 0) return out;
+  for (int i = 0; i < 60 && (w.cracks.size() < 10 || net.rebuilds < 3); ++i) w.run(500);
+  return out;
+}
+
+}  // namespace
+
+TEST(Fluid, MassIsConservedThroughFracturingAndRebuilds) {
+  Injected run = inject_and_fracture(1, fe::kGrain);
+  const fe::World& w = *run.world;
+  const fe::FluidNetwork& net = *run.net;
   ASSERT_GE(net.borehole, 0);
-  w->fluid = &net;
-  w->clear_topology_changed();
-  w->compute_timestep();
-  w->settings.damping = 0.1;
-  // Fast injection (a breakdown within ~1e4 steps): run until the
-  // fracture has grown and the network has been rebuilt several times.
-  for (int i = 0; i < 60 && (w->cracks.size() < 10 || net.rebuilds < 3); ++i) w->run(500);
-  ASSERT_TRUE(w->health.ok()) << fe::to_string(w->health.status) << " at step "
-                              << w->health.failed_step << " value " << w->health.failed_value;
-  EXPECT_GE(w->cracks.size(), 10u);
+  ASSERT_TRUE(w.health.ok()) << fe::to_string(w.health.status) << " at step "
+                             << w.health.failed_step << " value " << w.health.failed_value;
+  EXPECT_GE(w.cracks.size(), 10u);
   EXPECT_GE(net.rebuilds, 3u);
   EXPECT_GT(net.injected, 0.0);
   EXPECT_LT(net.mass_balance_error(), 1e-9);
   for (double p : net.pressure) EXPECT_TRUE(std::isfinite(p));
+}
+
+// The coupled step (the fluid loops included) gives the same bits at any
+// thread count; a small grain makes every parallel loop split.
+TEST(Fluid, CoupledRunGivesSameBitsAtOneTwoAndFourThreads) {
+  Injected one = inject_and_fracture(1, 64);
+  ASSERT_GE(one.net->borehole, 0);
+  ASSERT_GE(one.world->cracks.size(), 10u);
+  for (int threads : {2, 4}) {
+    Injected other = inject_and_fracture(threads, 64);
+    EXPECT_EQ(other.world->steps, one.world->steps) << threads;
+    EXPECT_EQ(other.world->state_hash(), one.world->state_hash()) << threads;
+    EXPECT_EQ(other.net->mass, one.net->mass) << threads;
+    EXPECT_EQ(other.net->pressure, one.net->pressure) << threads;
+  }
+}
+
+// The pore volumes' sector angles use fast_atan2: within 2e-10 rad of
+// std::atan2 everywhere, with its signs on the axes and at zero.
+TEST(Fluid, FastAtan2MatchesTheLibrary) {
+  double worst = 0.0;
+  for (int i = 0; i < 2000; ++i) {
+    double t = 2.0 * 3.141592653589793 * i / 2000.0;
+    for (double r : {1e-9, 1.0, 3e5}) {
+      double y = r * std::sin(t), x = r * std::cos(t);
+      worst = std::max(worst, std::fabs(fe::fast_atan2(y, x) - std::atan2(y, x)));
+    }
+  }
+  EXPECT_LT(worst, 2e-10);
+  for (double y : {0.0, -0.0, 1.0, -1.0}) {
+    for (double x : {0.0, -0.0, 1.0, -1.0, 1e-300}) {
+      EXPECT_NEAR(fe::fast_atan2(y, x), std::atan2(y, x), 2e-10) << y << " " << x;
+      EXPECT_EQ(std::signbit(fe::fast_atan2(y, x)), std::signbit(std::atan2(y, x))) << y << " " << x;
+    }
+  }
 }
