@@ -18,18 +18,19 @@ Material micro(double modulus, double kappa, double strength, double strength_st
   return m;
 }
 
-// Found by `fracmap calibrate` (docs/decisions/0003 and 0011). The fast and
-// standard sets are calibrated on their scene's own box (lab 0.3 m, field
-// 500 m), as the mean of their calibration seeds; the paper sets on a
-// smaller specimen of one packing (seed 1).
+// Found by `fracmap calibrate` (docs/decisions/0003 and 0011), on their
+// scene's own box (lab 0.3 m, field 500 m), as the mean of their
+// calibration seeds (fast: 1-3; standard and paper: 1), except field/paper,
+// still on a 100 x 200 m specimen of one packing.
 const std::array<CalibratedMaterial, 5> kSets{{
     {"lab", "fast", micro(7.6492448894746132e9, 2.0, 1.9651614210517984e7, 3.930331264705264e6),
      1.85e-3, 2.0, 0.30, 0.30, 8.3e9, 0.23, 6.4e6, 8.300e9, 0.2263, 6.488e6, 20.1e6},
     {"lab", "standard",
      micro(6.9608322066138906e9, 2.0212773350217943, 2.0847571819441818e7, 4.1695060903529418e6),
      1.015e-3, 2.0, 0.30, 0.30, 8.3e9, 0.23, 6.4e6, 8.257e9, 0.2278, 6.362e6, 22.08e6},
-    {"lab", "paper", micro(8.69565e9, 2.0, 2.25896e7, 4.51791e6), 0.614e-3, 2.0, 0.05, 0.10,
-     8.3e9, 0.23, 6.4e6, 8.299e9, 0.2283, 6.476e6, 19.89e6},
+    {"lab", "paper",
+     micro(6.6585364980926685e9, 2.0, 2.2080836497494761e7, 4.4161575247191871e6), 0.614e-3,
+     2.0, 0.30, 0.30, 8.3e9, 0.23, 6.4e6, 8.300e9, 0.2256, 6.309e6, 23.95e6},
     {"field", "fast",
      micro(4.0157198730721306e10, 1.9907563753581974, 8.3150593339009518e6, 1.6630097501030231e6),
      3.51, 1.66, 500.0, 500.0, 44.4e9, 0.227, 4.6e6, 44.17e9, 0.2241, 4.565e6, 11.2e6},
