@@ -1,4 +1,4 @@
-// `fracmap run FILE [--db PATH] [-j J] [-t T] [--fidelity NAME] [--no-report]`:
+// `fracmap run FILE [--db PATH] [-j J] [-t T] [--fidelity NAME] [--points LIST] [--no-report]`:
 // runs what is missing of a study (studies/runner.h) with a live progress
 // line, then rewrites the study's report beside the database.
 //
@@ -15,6 +15,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -145,6 +146,7 @@ struct RunArgs {
   int jobs = 1;
   int threads = 1;
   std::string fidelity;
+  std::vector<std::size_t> points;
   bool no_report = false;
 };
 
@@ -166,7 +168,16 @@ int run_command(const RunArgs& a) {
   study::Study s = study::load_study(a.file, a.fidelity);
   if (!a.fidelity.empty()) s.name = study::registered_name(s, study::load_study(a.file).fidelity);
 
+  for (std::size_t i : a.points) {
+    if (i >= s.points.size()) {
+      throw UsageError(fmt::format("--points {}: {} has {} points, numbered 0 to {} (fracmap expand "
+                                   "lists them)",
+                                   i, a.file, s.points.size(), s.points.size() - 1));
+    }
+  }
+
   study::RunnerOptions options;
+  options.points = a.points;
   options.db_path = a.db;
   options.jobs = a.jobs;
   options.threads = a.threads;
@@ -194,8 +205,10 @@ int run_command(const RunArgs& a) {
     fmt::print(stderr, "{} run(s) left 'running' by an earlier runner were redone\n", r.stale);
   }
   fmt::print("study {}: {} runs: {} already done, {} done now, {} failed, {} interrupted, "
-             "{} not started; {:.2f} s\n",
+             "{} not started{}; {:.2f} s\n",
              r.study, r.total, r.already_done, r.done, r.failed, r.interrupted, r.not_started,
+             r.not_selected ? fmt::format(" ({} more not selected by --points)", r.not_selected)
+                            : std::string(),
              r.wall_s);
   const study::SpecimenCacheStats& c = r.specimens;
   fmt::print("specimens: {} generated, {} loaded from cache, {} shared in memory{}\n", c.generated,
@@ -230,6 +243,10 @@ void add_run(CLI::App& app, Outcome& outcome) {
   cmd->add_option("--fidelity", args->fidelity,
                   "Fidelity instead of the study's (draft, fast, standard, paper); the study is then "
                   "recorded as NAME@FIDELITY");
+  cmd->add_option("--points", args->points,
+                  "Run only these point indices (comma list, as `fracmap expand` numbers them); the "
+                  "others stay registered and pending")
+      ->delimiter(',');
   cmd->add_flag("--no-report", args->no_report,
                 "Do not rewrite the study's report (default: <db folder>/<db name>-report/<study>)");
   cmd->callback([args, &outcome] { outcome.exit_code = run_command(*args); });

@@ -177,7 +177,7 @@ class Runner {
   db::Provenance provenance_;
 
   std::vector<Job> jobs_;            // to run, longest first
-  std::size_t total_ = 0, already_done_ = 0;
+  std::size_t total_ = 0, already_done_ = 0, not_selected_ = 0;
   bool have_measured_rate_ = false;  // from runs already in the database
 
   mutable std::atomic<bool> stop_seen_{false};
@@ -215,8 +215,14 @@ void Runner::prepare_jobs(db::Reader& reader) {
   // Distinct runs in study order (validation forbids duplicates; be safe).
   std::vector<const StudyPoint*> distinct;
   std::set<std::string> seen;
+  const std::set<std::size_t> selected(options_.points.begin(), options_.points.end());
   for (const StudyPoint& p : study_.points) {
-    if (seen.insert(p.run_id).second) distinct.push_back(&p);
+    if (!seen.insert(p.run_id).second) continue;
+    if (selected.empty() || selected.count(p.index)) {
+      distinct.push_back(&p);
+    } else {
+      ++not_selected_;
+    }
   }
   total_ = distinct.size();
   std::vector<std::string> ids;
@@ -553,6 +559,7 @@ RunSummary Runner::run() {
     prepare_jobs(reader);
   }
   summary_.total = total_;
+  summary_.not_selected = not_selected_;
   summary_.already_done = already_done_;
 
   const std::size_t workers = std::min<std::size_t>(static_cast<std::size_t>(jobs_count_),

@@ -41,6 +41,7 @@ struct RunnerOptions {
   std::filesystem::path cache_dir;  // empty: SpecimenCache::dir_for_database(db_path)
   double progress_interval_s = 1.0; // cadence of callbacks.progress
   std::uint64_t poll_every = 500;   // steps between stop checks inside a run
+  std::vector<std::size_t> points;  // study point indices to run; empty: all
 };
 
 // Counts over the distinct runs of the study.
@@ -74,7 +75,8 @@ struct RunnerCallbacks {
 
 struct RunSummary {
   std::string study;
-  std::size_t total = 0;         // distinct runs
+  std::size_t total = 0;         // distinct runs (of the selected points)
+  std::size_t not_selected = 0;  // distinct runs outside RunnerOptions::points
   std::size_t already_done = 0;  // skipped
   std::size_t done = 0;          // computed now
   std::size_t failed = 0;

@@ -9,6 +9,7 @@
 #   f) status and query work while the study runs (separate processes)
 #   d) one SIGINT: exit 130, running run recorded interrupted, rerun completes
 #   g) -j1 -t1 and -j2 -t2 give the same rows per run id
+#   h) --points runs a subset, the rest stay pending; a bad index is a usage error
 set -u
 fracmap="${1:?usage: runner_cli.sh FRACMAP}"
 source "$(dirname "${BASH_SOURCE[0]}")/../check.sh"
@@ -184,5 +185,18 @@ check "g: -j2 -t2 exit code" "$?" 0
 check "g: threads recorded" "$(q g2.db "SELECT DISTINCT threads FROM runs")" 2
 check "g: same rows per run id" "$(rows g2.db)" "$(rows g1.db)"
 check "g: six runs compared" "$(rows g1.db | wc -l)" 6
+
+# --- h) --points ------------------------------------------------------------------
+"$fracmap" run six.toml --db h.db --points 1,4 --no-report > h1.out 2> h1.err
+check "h: subset exit code" "$?" 0
+check "h: subset done" "$(q h.db "SELECT sum(p.idx IN (1, 4)) || '/' || count(*) FROM points p
+  JOIN runs r USING (run_id) WHERE r.status = 'done'")" 2/2
+check "h: others pending" "$(q h.db "SELECT count(*) FROM runs WHERE status = 'pending'")" 4
+check "h: summary" "$(grep -c '2 runs: 0 already done, 2 done now.*(4 more not selected by --points)' h1.out)" 1
+"$fracmap" run six.toml --db h.db --points 6 > h2.out 2> h2.err
+check "h: bad index exit code" "$?" 2
+check "h: bad index message" "$(grep -c -- '--points 6: six.toml has 6 points, numbered 0 to 5' h2.err)" 1
+"$fracmap" run six.toml --db h.db --no-report > h3.out 2> h3.err
+check "h: the rest complete" "$(grep -c '6 runs: 2 already done, 4 done now' h3.out)" 1
 
 exit $fail
