@@ -1,4 +1,4 @@
-// `fracmap export [--db PATH] --csv DIR`: runs, outcomes and events as CSV.
+// `fracmap export [--db PATH] --csv DIR`: runs, run results, outcomes and events as CSV.
 // `fracmap export [--db PATH] --vtk DIR --run ID`: one run for ParaView (report/vtk.h).
 #include <memory>
 #include <string>
@@ -20,7 +20,7 @@ void add_export(CLI::App& app, Outcome& outcome) {
     std::string vtk_dir, run_id;  // --vtk DIR --run ID (report/vtk.h)
   };
   auto args = std::make_shared<Args>();
-  CLI::App* cmd = app.add_subcommand("export", "Export runs, outcomes and events as CSV, or one run as VTK files");
+  CLI::App* cmd = app.add_subcommand("export", "Export runs, run results, outcomes and events as CSV, or one run as VTK files");
   cmd->add_option("--db", args->db, "Database file")->capture_default_str();
   cmd->add_option("--csv", args->csv_dir, "Directory for runs.csv, outcomes.csv, events.csv");
   auto* vtk = cmd->add_option("--vtk", args->vtk_dir,

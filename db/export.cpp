@@ -20,6 +20,7 @@ std::vector<std::string> export_csv(const std::string& db_path, const std::strin
   };
   static constexpr Table kTables[] = {
       {"runs.csv", "SELECT * FROM runs ORDER BY run_id"},
+      {"run_results.csv", "SELECT * FROM run_results ORDER BY run_id"},
       {"outcomes.csv", "SELECT * FROM outcomes ORDER BY run_id, prefracture"},
       {"events.csv", "SELECT * FROM events ORDER BY run_id, seq"},
   };

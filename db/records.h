@@ -107,8 +107,9 @@ struct SnapshotRecord {
 };
 
 // Everything a finished run writes, in one transaction.
-// Results of the whole run, stored on its runs row: they exist whether or
-// not the scene has a pre-fracture (a breakdown study has none).
+// Results of the whole run (table run_results, one row per done run): they
+// exist whether or not the scene has a pre-fracture (a breakdown study has
+// none).
 struct RunSummary {
   std::optional<double> breakdown_pressure_Pa;  // none: no injection
   std::optional<double> max_pressure_Pa;        // none: no injection

@@ -272,18 +272,23 @@ void migrate(Connection& db, int target) {
 
 }  // namespace
 
-// Version 3: run-level results on the runs row. Before, they lived only on
-// the outcomes rows (one per pre-fracture), so a run without a pre-fracture
-// kept no breakdown pressure. The outcomes columns stay, repeated per row.
+// Version 3: run-level results, one row per done run. Before, they lived
+// only on the outcomes rows (one per pre-fracture), so a run without a
+// pre-fracture kept no breakdown pressure. A table of its own, not columns
+// on runs, so that queries joining runs and outcomes keep unambiguous
+// column names; the outcomes columns of the same names stay.
 constexpr const char* kMigration3 = R"sql(
-ALTER TABLE runs ADD COLUMN breakdown_pressure_Pa REAL;  -- NULL: no injection
-ALTER TABLE runs ADD COLUMN max_pressure_Pa REAL;        -- borehole; NULL: no injection
-ALTER TABLE runs ADD COLUMN injected_volume_m3 REAL;
-ALTER TABLE runs ADD COLUMN mass_balance_error REAL;     -- relative
-ALTER TABLE runs ADD COLUMN energy_balance_error REAL;   -- relative
-ALTER TABLE runs ADD COLUMN cracks_tensile INTEGER;
-ALTER TABLE runs ADD COLUMN cracks_shear INTEGER;
-ALTER TABLE runs ADD COLUMN events INTEGER;              -- stored events
+CREATE TABLE run_results (
+  run_id TEXT PRIMARY KEY REFERENCES runs(run_id) ON DELETE CASCADE,
+  breakdown_pressure_Pa REAL,             -- borehole; NULL: no injection
+  max_pressure_Pa REAL,                   -- borehole; NULL: no injection
+  injected_volume_m3 REAL,                -- per metre; NULL: no injection
+  mass_balance_error REAL,                -- relative
+  energy_balance_error REAL,              -- relative
+  cracks_tensile INTEGER NOT NULL,
+  cracks_shear INTEGER NOT NULL,
+  events INTEGER NOT NULL                 -- stored events (finite magnitude)
+) STRICT;
 )sql";
 
 const std::vector<std::string>& migrations() {

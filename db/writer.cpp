@@ -106,7 +106,7 @@ struct Statements {
   explicit Statements(const Connection& db);
   Statement insert_text, select_text, upsert_study, delete_points, insert_pending, insert_point;
   Statement mark_running, mark_stopped, run_state;
-  Statement update_run, insert_outcome, insert_crack, insert_event, insert_sample,
+  Statement update_run, insert_result, insert_outcome, insert_crack, insert_event, insert_sample,
       insert_snapshot;
   std::vector<Statement> delete_children;
 };
@@ -136,9 +136,11 @@ Statements::Statements(const Connection& db)
           "UPDATE runs SET status = ?2, reason = ?3, wall_s = ?4, simulated_time_s = ?5, "
           "steps = ?6, particles = ?7, model_version = ?8, git_commit = ?9, compiler = ?10, "
           "libraries_json = ?11, host = ?12, threads = ?13, peak_memory_bytes = ?14, "
-          "breakdown_pressure_Pa = ?15, max_pressure_Pa = ?16, injected_volume_m3 = ?17, "
-          "mass_balance_error = ?18, energy_balance_error = ?19, cracks_tensile = ?20, "
-          "cracks_shear = ?21, events = ?22, finished_utc = {} WHERE run_id = ?1", kSqlNowUtc)),
+          "finished_utc = {} WHERE run_id = ?1", kSqlNowUtc)),
+      insert_result(db,
+          "INSERT INTO run_results(run_id, breakdown_pressure_Pa, max_pressure_Pa, "
+          "injected_volume_m3, mass_balance_error, energy_balance_error, cracks_tensile, "
+          "cracks_shear, events) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)"),
       insert_outcome(db,
           "INSERT INTO outcomes(run_id, prefracture, class, subtype, induced_cracks_beyond, "
           "reach_beyond_m, strands, offset_m, pressurised_fraction, fluid_volume_m3, "
@@ -161,7 +163,7 @@ Statements::Statements(const Connection& db)
       insert_snapshot(db,
           "INSERT INTO snapshots(run_id, seq, time_s, kind, encoding, payload) "
           "VALUES (?1, ?2, ?3, ?4, ?5, ?6)") {
-  for (const char* table : {"outcomes", "cracks", "events", "timeseries", "snapshots"}) {
+  for (const char* table : {"run_results", "outcomes", "cracks", "events", "timeseries", "snapshots"}) {
     delete_children.emplace_back(db, fmt::format("DELETE FROM {} WHERE run_id = ?1", table));
   }
 }
@@ -267,15 +269,20 @@ void Handler::operator()(const RunRecord& run) {
     u.bind(4, finite(t.wall_s, "wall_s")).bind(5, finite(t.simulated_time_s, "simulated_time_s"))
         .bind(6, t.steps).bind(7, t.particles).bind(8, p.model_version).bind(9, p.git_commit)
         .bind(10, p.compiler).bind(11, libraries_json(p.libraries)).bind(12, p.host)
-        .bind(13, p.threads).bind(14, p.peak_memory_bytes);
-    const RunSummary& sum = run.summary;
-    bind_optional(u, 15, sum.breakdown_pressure_Pa, "breakdown_pressure_Pa");
-    bind_optional(u, 16, sum.max_pressure_Pa, "max_pressure_Pa");
-    bind_optional(u, 17, sum.injected_volume_m3, "injected_volume_m3");
-    bind_optional(u, 18, sum.mass_balance_error, "mass_balance_error");
-    bind_optional(u, 19, sum.energy_balance_error, "energy_balance_error");
-    u.bind(20, sum.cracks_tensile).bind(21, sum.cracks_shear).bind(22, sum.events).run();
+        .bind(13, p.threads).bind(14, p.peak_memory_bytes).run();
     require_changed(id, "write run");
+
+    if (run.status == RunStatus::done) {
+      const RunSummary& sum = run.summary;
+      Statement& r = st_.insert_result;
+      r.bind(1, id);
+      bind_optional(r, 2, sum.breakdown_pressure_Pa, "breakdown_pressure_Pa");
+      bind_optional(r, 3, sum.max_pressure_Pa, "max_pressure_Pa");
+      bind_optional(r, 4, sum.injected_volume_m3, "injected_volume_m3");
+      bind_optional(r, 5, sum.mass_balance_error, "mass_balance_error");
+      bind_optional(r, 6, sum.energy_balance_error, "energy_balance_error");
+      r.bind(7, sum.cracks_tensile).bind(8, sum.cracks_shear).bind(9, sum.events).run();
+    }
 
     for (const OutcomeRecord& o : run.outcomes) {
       Statement& s = st_.insert_outcome;

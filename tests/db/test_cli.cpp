@@ -185,13 +185,13 @@ TEST(DbCli, StatusAndQueryWorkWhileTheWriterCommits) {
   EXPECT_NE(ic.out.find("ok"), std::string::npos);
 }
 
-TEST(DbCli, ExportWritesThreeFiles) {
+TEST(DbCli, ExportWritesFourFiles) {
   TempDir dir;
   make_db(dir);
   Result r = fracmap(dir, "export --csv out");
   EXPECT_EQ(r.rc, 0) << r.err;
-  EXPECT_EQ(lines(r.out), 3u) << r.out;
-  for (const char* f : {"runs.csv", "outcomes.csv", "events.csv"}) {
+  EXPECT_EQ(lines(r.out), 4u) << r.out;
+  for (const char* f : {"runs.csv", "run_results.csv", "outcomes.csv", "events.csv"}) {
     EXPECT_TRUE(std::filesystem::exists(dir.file(std::string("out/") + f))) << f;
   }
   std::string events = read_bytes(dir.file("out/events.csv"));

@@ -232,8 +232,9 @@ TEST(DbQuery, ExportWritesQuotedCsv) {
   std::string out = dir.file("csv");
   std::vector<std::string> files = export_csv(path, out);
   EXPECT_EQ(state_of(path), before);
-  ASSERT_EQ(files.size(), 3u);
+  ASSERT_EQ(files.size(), 4u);
   std::string runs = read_bytes(out + "/runs.csv");
+  std::string results = read_bytes(out + "/run_results.csv");
   std::string outcomes = read_bytes(out + "/outcomes.csv");
   std::string events = read_bytes(out + "/events.csv");
   EXPECT_EQ(runs.rfind("run_id,scene_json,status,reason,", 0), 0u) << runs.substr(0, 80);
@@ -242,6 +243,7 @@ TEST(DbQuery, ExportWritesQuotedCsv) {
   // Scene JSON has commas and quotes: quoted, quotes doubled.
   EXPECT_NE(runs.find("\"{\"\"fidelity\"\":\"\"fast\"\","), std::string::npos);
   EXPECT_EQ(outcomes.rfind("run_id,prefracture,class,subtype,", 0), 0u);
+  EXPECT_EQ(results.rfind("run_id,breakdown_pressure_Pa,max_pressure_Pa,", 0), 0u);
   EXPECT_EQ(events.rfind("run_id,seq,time_s,x_m,y_m,duration_s,", 0), 0u);
   auto lines = [](const std::string& s) {
     std::size_t n = 0;

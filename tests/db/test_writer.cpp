@@ -272,12 +272,13 @@ TEST(DbWriter, RunLevelResultsNeedNoPrefracture) {
   EXPECT_EQ(c.query_text(fmt::format(
                 "SELECT printf('%.1f %.1f %g %d %d %d', breakdown_pressure_Pa / 1e6, "
                 "max_pressure_Pa / 1e6, injected_volume_m3, cracks_tensile, cracks_shear, events) "
-                "FROM runs WHERE run_id = '{}'",
+                "FROM run_results WHERE run_id = '{}'",
                 run_id_for("s", 0))),
             "15.7 16.1 2e-06 40 2 7");
-  EXPECT_EQ(c.query_int(fmt::format("SELECT energy_balance_error IS NULL FROM runs "
+  EXPECT_EQ(c.query_int(fmt::format("SELECT energy_balance_error IS NULL FROM run_results "
                                     "WHERE run_id = '{}'", run_id_for("s", 0))),
             1);
+  EXPECT_EQ(c.query_int("SELECT count(*) FROM run_results"), 1);
   EXPECT_EQ(status_of(c, run_id_for("s", 1)), "pending");
 }
 

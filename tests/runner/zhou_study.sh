@@ -39,8 +39,8 @@ check "12 rows in interaction_map" \
   "$(q "SELECT count(*) FROM interaction_map WHERE study = 'zhou2008@draft'")" 12
 check "every row classified" \
   "$(q "SELECT count(*) FROM interaction_map WHERE class IN ('cross','dilate','arrest','not_reached')")" 12
-check "run-level results on every runs row" \
-  "$(q "SELECT count(*) FROM runs WHERE breakdown_pressure_Pa > 0 AND max_pressure_Pa >= breakdown_pressure_Pa AND cracks_tensile IS NOT NULL")" 12
+check "run-level results of every run" \
+  "$(q "SELECT count(*) FROM run_results WHERE breakdown_pressure_Pa > 0 AND max_pressure_Pa >= breakdown_pressure_Pa")" 12
 check "3 x 4 cells" "$(q "SELECT count(DISTINCT theta_deg || '/' || sigma_Hmax_MPa || '/' || sigma_hmin_MPa) FROM interaction_map")" 12
 check "report rewritten" "$(grep -c '^report: ' run2.out)" 1
 ls z-report/*/index.html > /dev/null 2>&1 || { echo "FAIL: no report under z-report"; fail=1; }
