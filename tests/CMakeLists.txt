@@ -52,3 +52,7 @@ endforeach()
 fracmap_test(test_kgd scenes/test_kgd.cpp LIBS fracmap::engine fracmap::study TIMEOUT 1200)
 target_compile_definitions(test_kgd PRIVATE
   FRACMAP_KGD_SCENE="${CMAKE_CURRENT_SOURCE_DIR}/scenes/kgd.toml")
+# Breakdown against Hubbert-Willis (issue 4): non-penetrating fluid, paper resolution.
+fracmap_test(test_breakdown scenes/test_breakdown.cpp LIBS fracmap::engine fracmap::study TIMEOUT 1800)
+target_compile_definitions(test_breakdown PRIVATE
+  FRACMAP_BREAKDOWN_SCENE="${CMAKE_CURRENT_SOURCE_DIR}/scenes/breakdown.toml")
