@@ -20,8 +20,7 @@ Material micro(double modulus, double kappa, double strength, double strength_st
 
 // Found by `fracmap calibrate` (docs/decisions/0003 and 0011), on their
 // scene's own box (lab 0.3 m, field 500 m), as the mean of their
-// calibration seeds (fast: 1-3; standard and paper: 1), except field/paper,
-// still on a 100 x 200 m specimen of one packing.
+// calibration seeds (fast: 1-3; standard and paper: 1).
 const std::array<CalibratedMaterial, 5> kSets{{
     {"lab", "fast", micro(7.6492448894746132e9, 2.0, 1.9651614210517984e7, 3.930331264705264e6),
      1.85e-3, 2.0, 0.30, 0.30, 8.3e9, 0.23, 6.4e6, 8.300e9, 0.2263, 6.488e6, 20.1e6},
@@ -34,8 +33,9 @@ const std::array<CalibratedMaterial, 5> kSets{{
     {"field", "fast",
      micro(4.0157198730721306e10, 1.9907563753581974, 8.3150593339009518e6, 1.6630097501030231e6),
      3.51, 1.66, 500.0, 500.0, 44.4e9, 0.227, 4.6e6, 44.17e9, 0.2241, 4.565e6, 11.2e6},
-    {"field", "paper", micro(4.33097e10, 2.01372, 9.76178e6, 1.95236e6), 1.633, 1.66, 100.0,
-     200.0, 44.4e9, 0.227, 4.6e6, 44.19e9, 0.2227, 4.736e6, 9.057e6},
+    {"field", "paper",
+     micro(3.4629208788165138e10, 2.0137200000000002, 7.7495383898427887e6, 1.5499108534297501e6),
+     1.633, 1.66, 500.0, 500.0, 44.4e9, 0.227, 4.6e6, 44.40e9, 0.2267, 4.603e6, 12.56e6},
 }};
 
 }  // namespace

@@ -6,7 +6,10 @@
 // The bonded-particle hole breaks down above Hubbert-Willis when it is only a
 // few grains across: the hoop stress falls steeply over the first grain, and
 // the crack must then grow against the model's toughness. The scene's hole is
-// ~11 grain diameters wide (docs/fidelity.md has the hole-size series).
+// ~22 mean grain diameters across, at the paper resolution. Measured: +22 %
+// at (10, 5) and +8 % at (8, 5) MPa. Coarser levels stay further off: the
+// standard level with a 30 mm hole reads +40 / +26 % (docs/fidelity.md has
+// the series).
 #include <gtest/gtest.h>
 
 #include <cstdio>
