@@ -11,8 +11,8 @@ namespace fracmap::engine {
 enum class Stage : std::size_t {
   refresh_neighbors = 0,
   update_contacts,
-  contact_forces,
-  bond_forces,
+  contact_forces,  // with the parallel bonds of the pairs in the list
+  bond_forces,     // bonds whose pair is beyond the Verlet skin
   break_bonds,
   fluid_step,
   wall_forces,

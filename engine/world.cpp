@@ -42,6 +42,47 @@ inline RelativeMotion relative_motion(const Velocities& v, std::uint32_t i, std:
   return {rx * nx + ry * ny, -rx * ny + ry * nx};
 }
 
+// The arrays a parallel bond's force update reads and writes.
+struct BondArrays {
+  const double *stiff_n, *stiff_s, *stiff_m, *area, *inertia, *radius, *tensile, *shear;
+  double *fn, *fs, *m, *force_x, *force_y, *moment_a, *moment_b, *failure_ratio;
+  explicit BondArrays(Bonds& bd)
+      : stiff_n(bd.stiff_n.data()), stiff_s(bd.stiff_s.data()), stiff_m(bd.stiff_m.data()),
+        area(bd.area.data()), inertia(bd.inertia.data()), radius(bd.radius.data()),
+        tensile(bd.tensile_strength.data()), shear(bd.shear_strength.data()), fn(bd.fn.data()),
+        fs(bd.fs.data()), m(bd.m.data()), force_x(bd.force_x.data()), force_y(bd.force_y.data()),
+        moment_a(bd.moment_a.data()), moment_b(bd.moment_b.data()),
+        failure_ratio(bd.failure_ratio.data()) {}
+};
+
+// Force update of intact bond k between i < j: (dx, dy) from i to j, d its
+// length (floored above 0). Shared by the contact loop (bonded pairs in the
+// pair list) and bond_forces (the rest), so both give the same bits.
+inline void update_bond(const BondArrays& b, std::size_t k, std::uint32_t i, std::uint32_t j,
+                        double dx, double dy, double d, double ri, double rj,
+                        const Velocities& vel, double h) {
+  double nx = dx / d, ny = dy / d;
+  double gap = d - ri - rj;
+  double la = ri + 0.5 * gap, lb = rj + 0.5 * gap;
+  RelativeMotion rm = relative_motion(vel, i, j, nx, ny, la, lb);
+  // Per-bond constants (area, inertia and their stiffnesses) are fixed at
+  // creation; the products are the same as computing them here.
+  double fn = b.fn[k] - b.stiff_n[k] * rm.vn * h;
+  double fs = b.fs[k] - b.stiff_s[k] * rm.vt * h;
+  double mk = b.m[k] - b.stiff_m[k] * (vel.omega[j] - vel.omega[i]) * h;
+  b.fn[k] = fn;
+  b.fs[k] = fs;
+  b.m[k] = mk;
+  b.force_x[k] = fn * nx - fs * ny;
+  b.force_y[k] = fn * ny + fs * nx;
+  b.moment_a[k] = -mk - la * fs;
+  b.moment_b[k] = mk - lb * fs;
+  // Edge stresses, as bond_stress() computes them.
+  double sigma = -fn / b.area[k] + std::fabs(mk) * b.radius[k] / b.inertia[k];
+  double tau = std::fabs(fs) / b.area[k];
+  b.failure_ratio[k] = std::max(sigma / b.tensile[k], tau / b.shear[k]);
+}
+
 inline void hash_bytes(std::uint64_t& h, const void* data, std::size_t n) {
   const auto* b = static_cast<const unsigned char*>(data);
   for (std::size_t i = 0; i < n; ++i) {
@@ -244,6 +285,15 @@ void World::update_contacts(std::vector<std::uint32_t>& old_a, std::vector<std::
       contacts.bond[k] = static_cast<std::int32_t>(q);
     }
   }
+  // Bonds the pair loop does not see: their pair is beyond the skin.
+  std::vector<std::uint8_t> paired(bonds.size(), 0);
+  for (std::int32_t b : contacts.bond) {
+    if (b >= 0) paired[static_cast<std::size_t>(b)] = 1;
+  }
+  bonds_outside_pairs_.clear();
+  for (std::size_t k = 0; k < bonds.size(); ++k) {
+    if (!paired[k]) bonds_outside_pairs_.push_back(static_cast<std::uint32_t>(k));
+  }
   contacts.fn.assign(m, 0.0);
   contacts.force_x.assign(m, 0.0);
   contacts.force_y.assign(m, 0.0);
@@ -369,7 +419,9 @@ void World::contact_forces() {
   // Raw, non-aliasing pointers: a store through std::vector<uint8_t> may
   // alias anything, so without them every touching[] write reloads every
   // array. The arithmetic is unchanged (same bits).
+  const BondArrays bond_arrays(bonds);
   parallel_for_range(c.size(), settings.threads, [&](std::size_t begin, std::size_t end) {
+    const BondArrays bond_out = bond_arrays;
     const double* __restrict rad = p.radius.data();
     const double* __restrict px = p.x.data();
     const double* __restrict py = p.y.data();
@@ -395,6 +447,13 @@ void World::contact_forces() {
       double d2 = dx * dx + dy * dy;
       double reach = ri + rj;
       const bool unbonded = cbond[k] < 0 || !intact[static_cast<std::size_t>(cbond[k])];
+      if (!unbonded) {
+        // The pair's parallel bond (bond_forces did this in its own loop,
+        // with the same arithmetic).
+        double db = std::sqrt(dx * dx + dy * dy);
+        if (!(db > 0.0)) db = 1e-300;
+        update_bond(bond_out, static_cast<std::size_t>(cbond[k]), i, j, dx, dy, db, ri, rj, vel, h);
+      }
       if (d2 >= reach * reach) {
         // A pair apart with no shear history already holds zeros.
         if (!touching[k] && cfs[k] == 0.0) continue;
@@ -449,64 +508,23 @@ void World::contact_forces() {
 
 // ---- bond_forces / break_bonds --------------------------------------------
 
+// Intact bonds whose pair is not in the pair list (stretched past the
+// skin); the others are updated in contact_forces with their pair.
 void World::bond_forces() {
   StageTimer timer(profile, Stage::bond_forces);
   const Particles& p = particles;
   Bonds& bd = bonds;
   const double h = dt;
-  parallel_for_range(bd.size(), settings.threads, [&](std::size_t begin, std::size_t end) {
-    const double* __restrict rad = p.radius.data();
-    const double* __restrict px = p.x.data();
-    const double* __restrict py = p.y.data();
-    const Velocities vel{p.vx.data(), p.vy.data(), p.omega.data()};
-    const std::uint32_t* __restrict ba = bd.a.data();
-    const std::uint32_t* __restrict bb = bd.b.data();
-    const std::uint8_t* __restrict intact = bd.intact.data();
-    const double* __restrict stiff_n = bd.stiff_n.data();
-    const double* __restrict stiff_s = bd.stiff_s.data();
-    const double* __restrict stiff_m = bd.stiff_m.data();
-    const double* __restrict area = bd.area.data();
-    const double* __restrict inertia = bd.inertia.data();
-    const double* __restrict brad = bd.radius.data();
-    const double* __restrict tensile = bd.tensile_strength.data();
-    const double* __restrict shear = bd.shear_strength.data();
-    double* __restrict bfn = bd.fn.data();
-    double* __restrict bfs = bd.fs.data();
-    double* __restrict bm = bd.m.data();
-    double* __restrict bfx = bd.force_x.data();
-    double* __restrict bfy = bd.force_y.data();
-    double* __restrict bma = bd.moment_a.data();
-    double* __restrict bmb = bd.moment_b.data();
-    double* __restrict ratio = bd.failure_ratio.data();
-    for (std::size_t k = begin; k < end; ++k) {
-      if (!intact[k]) continue;
-      std::uint32_t i = ba[k], j = bb[k];
-      double ri = rad[i], rj = rad[j];
-      double dx = px[j] - px[i], dy = py[j] - py[i];
-      double d = std::sqrt(dx * dx + dy * dy);
-      if (!(d > 0.0)) d = 1e-300;
-      double nx = dx / d, ny = dy / d;
-      double gap = d - ri - rj;
-      double la = ri + 0.5 * gap, lb = rj + 0.5 * gap;
-      RelativeMotion rm = relative_motion(vel, i, j, nx, ny, la, lb);
-      // Per-bond constants (area, inertia and their stiffnesses) are fixed
-      // at creation; the products are the same as computing them here.
-      double fn = bfn[k] - stiff_n[k] * rm.vn * h;
-      double fs = bfs[k] - stiff_s[k] * rm.vt * h;
-      double mk = bm[k] - stiff_m[k] * (vel.omega[j] - vel.omega[i]) * h;
-      bfn[k] = fn;
-      bfs[k] = fs;
-      bm[k] = mk;
-      bfx[k] = fn * nx - fs * ny;
-      bfy[k] = fn * ny + fs * nx;
-      bma[k] = -mk - la * fs;
-      bmb[k] = mk - lb * fs;
-      // Edge stresses, as bond_stress() computes them.
-      double sigma = -fn / area[k] + std::fabs(mk) * brad[k] / inertia[k];
-      double tau = std::fabs(fs) / area[k];
-      ratio[k] = std::max(sigma / tensile[k], tau / shear[k]);
-    }
-  }, settings.grain);
+  const BondArrays arrays(bd);
+  const Velocities vel{p.vx.data(), p.vy.data(), p.omega.data()};
+  for (std::uint32_t k : bonds_outside_pairs_) {
+    if (!bd.intact[k]) continue;
+    std::uint32_t i = bd.a[k], j = bd.b[k];
+    double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
+    double d = std::sqrt(dx * dx + dy * dy);
+    if (!(d > 0.0)) d = 1e-300;
+    update_bond(arrays, k, i, j, dx, dy, d, p.radius[i], p.radius[j], vel, h);
+  }
 }
 
 void World::break_bonds() {
