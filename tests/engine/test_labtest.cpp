@@ -77,7 +77,10 @@ TEST(LabTest, LabMaterialFastReachesTargetsOnUnseenPackings) {
 }
 
 TEST(LabTest, FieldMaterialFastReachesTargets) { check_set("field", "fast"); }
-TEST(LabTest, LabMaterialPaperReachesTargets) { check_set("lab", "paper"); }
+// The paper sets are calibrated on their scene's box (27,000 disks for lab,
+// a genesis of ~15 min here): a full-resolution check, not a ctest. Reproduce
+// with `fracmap labtest --material lab --fidelity paper --width 0.3
+// --height 0.3` (docs/decisions/0011).
 
 // Notched direct tension gives a toughness that does not depend on the
 // notch length (LEFM: sigma sqrt(pi a sec(pi a / W)) constant), and the
