@@ -7,7 +7,6 @@
 // specimen, and written to it otherwise (genesis of 10,000 disks is minutes).
 #include <sys/resource.h>
 
-#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -30,29 +29,9 @@ fe::Specimen shuffled_copy(const fe::Specimen& s) {
   const std::size_t n = s.particle_count();
   std::size_t mult = 7919;
   while (std::gcd(mult, n) != 1) mult += 2;
-  fe::Specimen out = s;
   std::vector<std::uint32_t> to(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    to[i] = static_cast<std::uint32_t>((i * mult + 11) % n);
-    out.x[to[i]] = s.x[i];
-    out.y[to[i]] = s.y[i];
-    out.radius[to[i]] = s.radius[i];
-  }
-  // Bonds sorted by (a, b) again, each with its strengths.
-  std::vector<std::size_t> order(s.bond_a.size());
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  auto lo = [&](std::size_t k) { return std::min(to[s.bond_a[k]], to[s.bond_b[k]]); };
-  auto hi = [&](std::size_t k) { return std::max(to[s.bond_a[k]], to[s.bond_b[k]]); };
-  std::sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
-    return lo(x) != lo(y) ? lo(x) < lo(y) : hi(x) < hi(y);
-  });
-  for (std::size_t k = 0; k < order.size(); ++k) {
-    out.bond_a[k] = lo(order[k]);
-    out.bond_b[k] = hi(order[k]);
-    out.bond_tensile[k] = s.bond_tensile[order[k]];
-    out.bond_shear[k] = s.bond_shear[order[k]];
-  }
-  return out;
+  for (std::size_t i = 0; i < n; ++i) to[i] = static_cast<std::uint32_t>((i * mult + 11) % n);
+  return fe::renumbered(s, to);
 }
 
 }  // namespace

@@ -110,7 +110,7 @@ struct SnapshotRecord {
 // Results of the whole run (table run_results, one row per done run): they
 // exist whether or not the scene has a pre-fracture (a breakdown study has
 // none).
-struct RunSummary {
+struct RunResults {
   std::optional<double> breakdown_pressure_Pa;  // none: no injection
   std::optional<double> max_pressure_Pa;        // none: no injection
   std::optional<double> injected_volume_m3;
@@ -127,7 +127,7 @@ struct RunRecord {
   std::string reason;           // for failed: the cause and step
   Timings timings;
   Provenance provenance;
-  RunSummary summary;
+  RunResults results;
   std::vector<OutcomeRecord> outcomes;
   std::vector<engine::Crack> cracks;
   std::vector<EventRecord> events;

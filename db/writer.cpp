@@ -273,7 +273,7 @@ void Handler::operator()(const RunRecord& run) {
     require_changed(id, "write run");
 
     if (run.status == RunStatus::done) {
-      const RunSummary& sum = run.summary;
+      const RunResults& sum = run.results;
       Statement& r = st_.insert_result;
       r.bind(1, id);
       bind_optional(r, 2, sum.breakdown_pressure_Pa, "breakdown_pressure_Pa");

@@ -343,34 +343,12 @@ std::uint32_t morton(std::uint32_t x, std::uint32_t y) {
 
 }  // namespace
 
-Specimen spatially_ordered(const Specimen& specimen) {
-  const std::size_t n = specimen.particle_count();
+Specimen renumbered(const Specimen& specimen, std::span<const std::uint32_t> new_index) {
   Specimen s = specimen;
-  if (n == 0) return s;
-  double rmax = 0.0;
-  for (double r : specimen.radius) rmax = std::max(rmax, r);
-  const double x0 = specimen.walls[kLeft], y0 = specimen.walls[kBottom];
-  const double cell = 2.0 * rmax;
-  auto cell_of = [&](double v, double origin) {
-    double c = std::floor((v - origin) / cell);
-    return static_cast<std::uint32_t>(std::clamp(c, 0.0, 65535.0));
-  };
-  std::vector<std::uint32_t> order(n);
-  std::vector<std::uint32_t> key(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    order[i] = static_cast<std::uint32_t>(i);
-    key[i] = morton(cell_of(specimen.x[i], x0), cell_of(specimen.y[i], y0));
-  }
-  // Ties (same cell) keep the old order, so the result is deterministic.
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
-  std::vector<std::uint32_t> new_index(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    std::uint32_t i = order[k];
-    new_index[i] = static_cast<std::uint32_t>(k);
-    s.x[k] = specimen.x[i];
-    s.y[k] = specimen.y[i];
-    s.radius[k] = specimen.radius[i];
+  for (std::size_t i = 0; i < new_index.size(); ++i) {
+    s.x[new_index[i]] = specimen.x[i];
+    s.y[new_index[i]] = specimen.y[i];
+    s.radius[new_index[i]] = specimen.radius[i];
   }
   // Bonds stay sorted by (a, b) with a < b, each with its strengths.
   const std::size_t m = specimen.bond_a.size();
@@ -392,6 +370,31 @@ Specimen spatially_ordered(const Specimen& specimen) {
     s.bond_shear[k] = specimen.bond_shear[o];
   }
   return s;
+}
+
+Specimen spatially_ordered(const Specimen& specimen) {
+  const std::size_t n = specimen.particle_count();
+  if (n == 0) return specimen;
+  double rmax = 0.0;
+  for (double r : specimen.radius) rmax = std::max(rmax, r);
+  const double x0 = specimen.walls[kLeft], y0 = specimen.walls[kBottom];
+  const double cell = 2.0 * rmax;
+  auto cell_of = [&](double v, double origin) {
+    double c = std::floor((v - origin) / cell);
+    return static_cast<std::uint32_t>(std::clamp(c, 0.0, 65535.0));
+  };
+  std::vector<std::uint32_t> order(n);
+  std::vector<std::uint32_t> key(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    order[i] = static_cast<std::uint32_t>(i);
+    key[i] = morton(cell_of(specimen.x[i], x0), cell_of(specimen.y[i], y0));
+  }
+  // Ties (same cell) keep the old order, so the result is deterministic.
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
+  std::vector<std::uint32_t> new_index(n);
+  for (std::size_t k = 0; k < n; ++k) new_index[order[k]] = static_cast<std::uint32_t>(k);
+  return renumbered(specimen, new_index);
 }
 
 Specimen with_material(const Specimen& specimen, const Material& material) {

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,10 @@ Specimen make_specimen(const Material& material, const SpecimenSpec& spec,
 // follow the new moduli, each bond keeps its standard score in the new
 // strength distributions. Used by calibration to search on one packing.
 Specimen with_material(const Specimen& specimen, const Material& material);
+
+// The same specimen with disk i renumbered new_index[i] (a permutation of
+// 0..n-1); bonds keep their strengths and stay sorted by (a, b).
+Specimen renumbered(const Specimen& specimen, std::span<const std::uint32_t> new_index);
 
 // The same specimen renumbered along a Z-order curve of grain-sized cells:
 // neighbours get nearby indices, so the pair loops touch nearby memory.

@@ -83,6 +83,26 @@ inline void update_bond(const BondArrays& b, std::size_t k, std::uint32_t i, std
   b.failure_ratio[k] = std::max(sigma / b.tensile[k], tau / b.shear[k]);
 }
 
+// Adds one side of a particle's slot forces: slots [from, to) of a CSR
+// range, through `index` when the particle is the pair's b (nullptr: the
+// slots themselves, when it is a). On a the force counts negative.
+template <bool OnA>
+inline void add_slots(const std::uint32_t* __restrict index, std::uint32_t from, std::uint32_t to,
+                      const double* __restrict sfx, const double* __restrict sfy,
+                      const double* __restrict sm, double& fx, double& fy, double& m) {
+  for (std::uint32_t s = from; s < to; ++s) {
+    std::uint32_t k = OnA ? s : index[s];
+    if (OnA) {
+      fx -= sfx[k];
+      fy -= sfy[k];
+    } else {
+      fx += sfx[k];
+      fy += sfy[k];
+    }
+    m += sm[k];
+  }
+}
+
 inline void hash_bytes(std::uint64_t& h, const void* data, std::size_t n) {
   const auto* b = static_cast<const unsigned char*>(data);
   for (std::size_t i = 0; i < n; ++i) {
@@ -447,14 +467,16 @@ void World::contact_forces() {
       double d2 = dx * dx + dy * dy;
       double reach = ri + rj;
       const bool unbonded = cbond[k] < 0 || !intact[static_cast<std::size_t>(cbond[k])];
+      const bool apart = d2 >= reach * reach;
+      // One square root serves the bond and the contact.
+      double d = unbonded && apart ? 0.0 : std::sqrt(d2);
       if (!unbonded) {
-        // The pair's parallel bond (bond_forces did this in its own loop,
-        // with the same arithmetic).
-        double db = std::sqrt(dx * dx + dy * dy);
-        if (!(db > 0.0)) db = 1e-300;
-        update_bond(bond_out, static_cast<std::size_t>(cbond[k]), i, j, dx, dy, db, ri, rj, vel, h);
+        // The pair's parallel bond, with its pair (same arithmetic as
+        // bond_forces for the bonds beyond the skin).
+        update_bond(bond_out, static_cast<std::size_t>(cbond[k]), i, j, dx, dy,
+                    d > 0.0 ? d : 1e-300, ri, rj, vel, h);
       }
-      if (d2 >= reach * reach) {
+      if (apart) {
         // A pair apart with no shear history already holds zeros.
         if (!touching[k] && cfs[k] == 0.0) continue;
         if (touching[k] && unbonded) local_changed = true;
@@ -466,7 +488,6 @@ void World::contact_forces() {
         cslip[k] = 0.0;
         continue;
       }
-      double d = std::sqrt(d2);
       double overlap = reach - d;
       double rmin = std::min(ri, rj);
       if (overlap > limit * rmin || !(d > 0.0)) {
@@ -657,28 +678,10 @@ void World::gather_forces() {
         fx += wall_fx[i];
         fy += wall_fy[i];
       }
-      for (std::uint32_t k = c_first_a[i]; k < c_first_a[i + 1]; ++k) {
-        fx -= cfx[k];
-        fy -= cfy[k];
-        m += cma[k];
-      }
-      for (std::uint32_t s = c_first_b[i]; s < c_first_b[i + 1]; ++s) {
-        std::uint32_t k = c_as_b[s];
-        fx += cfx[k];
-        fy += cfy[k];
-        m += cmb[k];
-      }
-      for (std::uint32_t k = b_first_a[i]; k < b_first_a[i + 1]; ++k) {
-        fx -= bfx[k];
-        fy -= bfy[k];
-        m += bma[k];
-      }
-      for (std::uint32_t s = b_first_b[i]; s < b_first_b[i + 1]; ++s) {
-        std::uint32_t k = b_as_b[s];
-        fx += bfx[k];
-        fy += bfy[k];
-        m += bmb[k];
-      }
+      add_slots<true>(nullptr, c_first_a[i], c_first_a[i + 1], cfx, cfy, cma, fx, fy, m);
+      add_slots<false>(c_as_b, c_first_b[i], c_first_b[i + 1], cfx, cfy, cmb, fx, fy, m);
+      add_slots<true>(nullptr, b_first_a[i], b_first_a[i + 1], bfx, bfy, bma, fx, fy, m);
+      add_slots<false>(b_as_b, b_first_b[i], b_first_b[i + 1], bfx, bfy, bmb, fx, fy, m);
       out_fx[i] = fx;
       out_fy[i] = fy;
       out_m[i] = m;

@@ -290,9 +290,8 @@ db::RunRecord Runner::make_record(const Job& job, const engine::SimulationResult
   rec.provenance = provenance_;
   rec.provenance.peak_memory_bytes = peak_memory_bytes();
   rec.cracks = r.cracks;
-  std::int64_t tensile = 0, shear = 0;
-  for (const engine::Crack& c : r.cracks) (c.type == engine::CrackType::tensile ? tensile : shear) += 1;
-  db::RunSummary& sum = rec.summary;
+  // Run-level results: their own row, and repeated on each outcome row.
+  db::RunResults& sum = rec.results;
   if (job.point->scene.inject) {
     sum.breakdown_pressure_Pa = r.breakdown_pressure;
     sum.max_pressure_Pa = r.max_pressure;
@@ -300,8 +299,9 @@ db::RunRecord Runner::make_record(const Job& job, const engine::SimulationResult
   }
   sum.mass_balance_error = r.mass_balance_error;
   sum.energy_balance_error = r.energy_balance_error;
-  sum.cracks_tensile = tensile;
-  sum.cracks_shear = shear;
+  for (const engine::Crack& c : r.cracks) {
+    (c.type == engine::CrackType::tensile ? sum.cracks_tensile : sum.cracks_shear) += 1;
+  }
   sum.events = std::count_if(r.events.begin(), r.events.end(),
                              [](const engine::SeismicEvent& e) { return std::isfinite(e.mw); });
   for (std::size_t k = 0; k < r.outcomes.size(); ++k) {
@@ -321,13 +321,13 @@ db::RunRecord Runner::make_record(const Job& job, const engine::SimulationResult
     out.band_shear_cracks = static_cast<std::int64_t>(m.band_shear);
     out.slip_m = m.slip.value_or(m.band_shear_length);
     out.reach_time_s = m.time_reached;
-    if (job.point->scene.inject) out.breakdown_pressure_Pa = r.breakdown_pressure;
+    out.breakdown_pressure_Pa = sum.breakdown_pressure_Pa;
     out.max_pressure_Pa = r.max_pressure;
     out.injected_volume_m3 = r.injected_volume;
-    out.mass_balance_error = r.mass_balance_error;
-    out.energy_balance_error = r.energy_balance_error;
-    out.cracks_tensile = tensile;
-    out.cracks_shear = shear;
+    out.mass_balance_error = sum.mass_balance_error;
+    out.energy_balance_error = sum.energy_balance_error;
+    out.cracks_tensile = sum.cracks_tensile;
+    out.cracks_shear = sum.cracks_shear;
     out.metrics_json = fmt::format(
         "{{\"far_cracks\":{},\"hydraulic_cracks\":{},\"reached\":{},\"normal_stress_Pa\":{},"
         "\"shear_stress_Pa\":{},\"max_band_pressure_Pa\":{},\"band_shear_length_m\":{},"

@@ -254,16 +254,16 @@ TEST(DbWriter, RunLevelResultsNeedNoPrefracture) {
     w.register_study(make_study("s", 2)).get();
     RunRecord run = make_run(run_id_for("s", 0), 0);
     run.outcomes.clear();
-    run.summary.breakdown_pressure_Pa = 15.7e6;
-    run.summary.max_pressure_Pa = 16.1e6;
-    run.summary.injected_volume_m3 = 2e-6;
-    run.summary.mass_balance_error = 1e-15;
-    run.summary.cracks_tensile = 40;
-    run.summary.cracks_shear = 2;
-    run.summary.events = 7;
+    run.results.breakdown_pressure_Pa = 15.7e6;
+    run.results.max_pressure_Pa = 16.1e6;
+    run.results.injected_volume_m3 = 2e-6;
+    run.results.mass_balance_error = 1e-15;
+    run.results.cracks_tensile = 40;
+    run.results.cracks_shear = 2;
+    run.results.events = 7;
     w.write_run(std::move(run)).get();
     RunRecord bad = make_run(run_id_for("s", 1), 1);
-    bad.summary.energy_balance_error = std::nan("");
+    bad.results.energy_balance_error = std::nan("");
     EXPECT_THROW(w.write_run(std::move(bad)).get(), Error);
     EXPECT_THROW(w.close(), Error);
   }

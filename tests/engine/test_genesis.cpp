@@ -126,18 +126,9 @@ TEST(Genesis, SpatialOrderKeepsDisksAndBonds) {
   // A fixed shuffle (multiplicative permutation of 0..n-1).
   std::size_t mult = 7919;
   while (std::gcd(mult, n) != 1) mult += 2;
-  fe::Specimen shuffled = s;
   std::vector<std::uint32_t> to(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    to[i] = static_cast<std::uint32_t>((i * mult + 11) % n);
-    shuffled.x[to[i]] = s.x[i];
-    shuffled.y[to[i]] = s.y[i];
-    shuffled.radius[to[i]] = s.radius[i];
-  }
-  for (std::size_t k = 0; k < s.bond_a.size(); ++k) {
-    shuffled.bond_a[k] = std::min(to[s.bond_a[k]], to[s.bond_b[k]]);
-    shuffled.bond_b[k] = std::max(to[s.bond_a[k]], to[s.bond_b[k]]);
-  }
+  for (std::size_t i = 0; i < n; ++i) to[i] = static_cast<std::uint32_t>((i * mult + 11) % n);
+  fe::Specimen shuffled = fe::renumbered(s, to);
   fe::Specimen z = fe::spatially_ordered(shuffled);
   ASSERT_EQ(z.particle_count(), n);
   ASSERT_EQ(z.bond_a.size(), s.bond_a.size());
