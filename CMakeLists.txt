@@ -16,8 +16,9 @@ option(FRACMAP_BUILD_TESTS "Build the test suite" ON)
 option(FRACMAP_BUILD_BENCH "Build the benchmarks" ON)
 
 # Model version: bump when the results of a scene change (physics, or the
-# numbering genesis gives); it is part of every run id.
-set(FRACMAP_MODEL_VERSION "fracmap-model-3")
+# numbering genesis gives, or how outcomes are classified); it is part of
+# every run id.
+set(FRACMAP_MODEL_VERSION "fracmap-model-4")
 
 include(cmake/warnings.cmake)
 include(cmake/sanitizers.cmake)

@@ -178,10 +178,18 @@ PrefractureOutcome classify(const ClassifyInput& in, const ClassifyThresholds& t
     m.arrival_along = along[arrival];
   }
 
-  // Far side: paths of induced cracks beyond the band's far edge.
+  // Far side: paths of induced cracks beyond the band's far edge, within
+  // its shadow (|along| <= L_h). Past the band's ends there is no far side:
+  // a fracture that runs along the band and out of its tip, or round it,
+  // has not gone through it; those cracks are counted as tip cracks.
   std::vector<std::size_t> far;
   for (std::size_t i = 0; i < n; ++i) {
-    if (!in.cracks[idx[i]].in_band && across[i] < -half_t) far.push_back(i);
+    if (in.cracks[idx[i]].in_band || !(across[i] < -half_t)) continue;
+    if (std::fabs(along[i]) <= lh) {
+      far.push_back(i);
+    } else if (hydraulic_label[label[i]]) {
+      m.tip_cracks += 1;
+    }
   }
   std::vector<double> fx(far.size()), fy(far.size());
   for (std::size_t k = 0; k < far.size(); ++k) {

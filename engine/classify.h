@@ -9,7 +9,8 @@
 // borehole; `along` is the coordinate along u = (cos theta, sin theta)
 // from P, `across` the one along n = (-sin theta, cos theta). The band is
 // |across| <= thickness/2, |along| <= half_length. The near side is the
-// borehole's side of the band, the far side the other one.
+// borehole's side of the band, the far side the other one, within the
+// band's length (its shadow).
 //
 // Fracture paths are chains of cracks: two cracks closer than the link
 // distance (link_diameters mean particle diameters) belong to one path.
@@ -92,6 +93,8 @@ struct ClassifyThresholds {
 
 struct PrefractureMetrics {
   // Far side: cracks outside the band beyond its far edge.
+  // Far side: cracks outside the band beyond its far edge and within its
+  // shadow (|along| <= L_h).
   std::size_t far_cracks = 0;        // far-side cracks on paths rooted at the band
   double far_reach = 0.0;            // m, deepest of them beyond the band edge
   std::size_t crossing_cracks = 0;   // of those, on crossing paths
@@ -99,6 +102,10 @@ struct PrefractureMetrics {
   std::optional<double> offset;      // m, see ClassifyThresholds (crossings only)
   std::optional<double> arrival_along;       // m, where the fracture reached the band
   std::optional<double> reinitiation_along;  // m, root of the first crossing strand
+  // Hydraulic-fracture cracks past either end of the band (|along| > L_h)
+  // on its far side: the fracture went along and out of the pre-fracture's
+  // tip, or round it, not through it. Never a crossing.
+  std::size_t tip_cracks = 0;
   // Arrival.
   bool reached = false;              // the hydraulic fracture touches the band
   std::optional<double> time_reached;// s since injection start, see classify()
@@ -124,10 +131,10 @@ struct PrefractureOutcome {
 
 // Decision, in order: cross if the hydraulic fracture reached the band and
 // a far-side path rooted at the band edge reaches the crossing distance
-// with enough cracks; else dilate if the pressurised fraction and the band
-// tensile cracks meet their thresholds (fluid may arrive through the band
-// without a crack path touching it); else arrest if it reached; else
-// not_reached. time_reached is the time of the first crack of the
+// with enough cracks, all within the band's shadow (|along| <= L_h); else
+// dilate if the pressurised fraction and the band tensile cracks meet
+// their thresholds (fluid may arrive through the band without a crack path
+// touching it); else arrest if it reached; else not_reached. time_reached is the time of the first crack of the
 // hydraulic fracture outside the band within the link distance of its
 // near edge (|along| <= L_h + link); when the path enters the band
 // directly, the first band crack on it.

@@ -329,10 +329,10 @@ db::RunRecord Runner::make_record(const Job& job, const engine::SimulationResult
     out.cracks_tensile = sum.cracks_tensile;
     out.cracks_shear = sum.cracks_shear;
     out.metrics_json = fmt::format(
-        "{{\"far_cracks\":{},\"hydraulic_cracks\":{},\"reached\":{},\"normal_stress_Pa\":{},"
+        "{{\"far_cracks\":{},\"tip_cracks\":{},\"hydraulic_cracks\":{},\"reached\":{},\"normal_stress_Pa\":{},"
         "\"shear_stress_Pa\":{},\"max_band_pressure_Pa\":{},\"band_shear_length_m\":{},"
         "\"cracks_before_injection\":{},\"events\":{},\"events_zero_moment\":{}}}",
-        m.far_cracks, m.hydraulic_cracks, m.reached ? "true" : "false", m.normal_stress,
+        m.far_cracks, m.tip_cracks, m.hydraulic_cracks, m.reached ? "true" : "false", m.normal_stress,
         m.shear_stress, m.max_band_pressure, m.band_shear_length, m.cracks_before_injection,
         r.events.size(),
         std::count_if(r.events.begin(), r.events.end(),

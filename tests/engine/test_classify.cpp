@@ -177,6 +177,33 @@ TEST(Classify, ObliqueStraightCrossingIsNotAnOffset) {
   EXPECT_NEAR(o.metrics.shear_stress, 5e6 * std::sin(2.0 * theta), 1e-6);
 }
 
+TEST(Classify, FractureLeavingPastTheBandsEndIsNotACrossing) {
+  // theta 30 deg: the fracture meets the band, runs along it (and one grain
+  // beyond its far edge), and leaves past its end along x. Past the end
+  // there is no far side: it went along the pre-fracture, not through it.
+  const double theta = kPi / 6.0;
+  const double c = std::cos(theta), s = std::sin(theta);
+  auto x_of = [&](double al, double ac) { return 40.0 + al * c - ac * s; };
+  auto y_of = [&](double al, double ac) { return al * s + ac * c; };
+  fe::ClassifyInput in = base(theta);
+  hydraulic(in, 34.0);
+  line(in, x_of(0, 0), y_of(0, 0), x_of(38, 0), y_of(38, 0), 0.04, fe::CrackType::tensile, true);
+  line(in, x_of(25, -3.5), y_of(25, -3.5), x_of(39.5, -3.5), y_of(39.5, -3.5), 0.08);
+  line(in, 77.5, 17.0, 107.5, 17.0, 0.1);  // past the end (along > 40 mm), along x
+  for (double al = -40.0; al <= 40.0; al += 1.0) in.pressure.push_back({x_of(al, 0) * kMm, y_of(al, 0) * kMm, 8e6, 1e-7});
+  fe::PrefractureOutcome o = fe::classify(in);
+  EXPECT_EQ(o.cls, fe::InteractionClass::dilate);
+  EXPECT_EQ(o.metrics.tip_cracks, 31u);
+  EXPECT_EQ(o.metrics.far_cracks, 15u);
+  EXPECT_NEAR(o.metrics.far_reach, 1.0 * kMm, 1e-9);
+  EXPECT_EQ(o.metrics.crossing_cracks, 0u);
+  // The same path turning back behind the band (within its length) crosses.
+  line(in, x_of(38, -4), y_of(38, -4), x_of(30, -20), y_of(30, -20), 0.2);
+  o = fe::classify(in);
+  EXPECT_EQ(o.cls, fe::InteractionClass::cross);
+  EXPECT_EQ(o.metrics.tip_cracks, 31u);
+}
+
 TEST(Classify, ShallowFarSideDamageIsNotACrossing) {
   fe::ClassifyInput in = base();
   hydraulic(in, 37.0);
