@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/analysis.h"
+
 namespace fracmap::engine {
 
 // Micro-parameters of the bonded-particle model (PHYSICS.md section 1).
@@ -105,6 +107,7 @@ struct Scene {
   Injection injection;
   Numerics numerics;
   Outputs outputs;
+  Analysis analysis;                    // event clustering and classification settings
 };
 
 }  // namespace fracmap::engine

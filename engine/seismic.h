@@ -17,6 +17,7 @@
 #include <utility>
 #include <vector>
 
+#include "engine/analysis.h"
 #include "engine/world.h"
 
 namespace fracmap::engine {
@@ -24,24 +25,6 @@ namespace fracmap::engine {
 enum class SourceType : std::uint8_t { shear = 0, explosive = 1, implosive = 2 };
 
 std::string_view to_string(SourceType t);
-
-struct SeismicSettings {
-  // A crack joins an active event when it lies within this many mean
-  // particle diameters (mean taken over the world at begin()) of any crack
-  // of that event.
-  double cluster_diameters = 3.0;
-  // m/s, shear-wave speed that sets the event duration; 0: estimated from
-  // the material and packing at begin() (estimate_shear_wave_speed).
-  double shear_wave_speed = 0.0;
-  // Source type from the isotropic part (Feignier & Young 1992): with
-  // R = tr(M)/(|tr(M)| + sum of |deviatoric eigenvalues|), in 2D
-  // R = iso/(|iso| + dev) with iso = tr(M)/2 and deviatoric eigenvalues
-  // +-dev, the event is explosive when R > threshold, implosive when
-  // R < -threshold, shear otherwise. R is 0 for a double couple, 1 for a
-  // pure expansion and 2/3 for a tensile crack with lambda = mu; their
-  // 30 % separates tensile from shear sources.
-  double type_threshold = 0.3;
-};
 
 struct SeismicEvent {
   double time = 0.0;          // s, time of the first crack

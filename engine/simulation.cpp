@@ -111,8 +111,7 @@ std::size_t mark_prefracture_bonds(World& w, const Scene& scene, double cx, doub
 }
 
 std::vector<PrefractureOutcome> classify_run(const Scene& scene, const SimulationResult& r,
-                                             double borehole_x, double borehole_y,
-                                             const ClassifyThresholds& thresholds) {
+                                             double borehole_x, double borehole_y) {
   std::vector<PrefractureOutcome> out;
   for (const PreFracture& pf : scene.prefractures) {
     ClassifyInput in;
@@ -126,13 +125,13 @@ std::vector<PrefractureOutcome> classify_run(const Scene& scene, const Simulatio
     in.particle_diameter = r.particle_diameter;
     in.injection_start = r.injection_start;
     in.pressure = r.final_pressure;
-    out.push_back(classify(in, thresholds));
+    out.push_back(classify(in, scene.analysis.classify));
   }
   return out;
 }
 
 SimulationResult simulate(const Scene& scene, const Specimen& specimen,
-                          const SimulationControl& control, const AnalysisSettings& analysis) {
+                          const SimulationControl& control) {
   auto wall0 = std::chrono::steady_clock::now();
   SimulationResult r;
   auto w = make_world(specimen, settings_for(scene));
@@ -186,7 +185,7 @@ SimulationResult simulate(const Scene& scene, const Specimen& specimen,
   }
   const double t0 = w->time;
   r.injection_start = t0;
-  SeismicTracker tracker(analysis.seismic);
+  SeismicTracker tracker(scene.analysis.seismic);
   const bool seismic = scene.outputs.seismicity && w->fluid != nullptr;
   if (seismic) tracker.begin(*w);
   auto borehole_pressure = [&] {
@@ -286,7 +285,7 @@ SimulationResult simulate(const Scene& scene, const Specimen& specimen,
   double mean_r = 0.0;
   for (double rad : w->particles.radius) mean_r += rad;
   r.particle_diameter = w->particles.size() ? 2.0 * mean_r / static_cast<double>(w->particles.size()) : 0.0;
-  r.outcomes = classify_run(scene, r, cx, cy, analysis.thresholds);
+  r.outcomes = classify_run(scene, r, cx, cy);
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return r;
 }

@@ -83,17 +83,11 @@ struct SimulationResult {
   double injection_start = 0.0;           // s, simulated time when injection began
 };
 
-// Classification settings of a run (study parameters; defaults documented
-// in engine/classify.h and engine/seismic.h).
-struct AnalysisSettings {
-  SeismicSettings seismic;
-  ClassifyThresholds thresholds;
-};
-
-// Reclassifies a stored run from its fields (no re-simulation).
+// Classifies a run from its fields with the scene's thresholds
+// (scene.analysis.classify); a stored run with other thresholds, without
+// re-simulating.
 std::vector<PrefractureOutcome> classify_run(const Scene& scene, const SimulationResult& r,
-                                             double borehole_x, double borehole_y,
-                                             const ClassifyThresholds& thresholds = {});
+                                             double borehole_x, double borehole_y);
 
 // Marks the bonds whose contact point lies inside a pre-fracture band and
 // scales their strengths by alpha. Returns the number marked.
@@ -102,7 +96,6 @@ std::size_t mark_prefracture_bonds(World& w, const Scene& scene, double cx, doub
 // Runs the scene on the specimen. Never throws for numerical trouble: the
 // result's status names it.
 SimulationResult simulate(const Scene& scene, const Specimen& specimen,
-                          const SimulationControl& control = {},
-                          const AnalysisSettings& analysis = {});
+                          const SimulationControl& control = {});
 
 }  // namespace fracmap::engine

@@ -52,6 +52,7 @@ std::string_view common_unit(UnitKind k) {
     case UnitKind::time: return "min";
     case UnitKind::density: return "g/cm^3";
     case UnitKind::force: return "kN";
+    case UnitKind::velocity: return "km/s";
     case UnitKind::none: return "";
   }
   return "";

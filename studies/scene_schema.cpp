@@ -269,14 +269,62 @@ std::vector<FieldSpec> build_fields() {
   f.push_back(scene_field<&Scene::outputs, &Outputs::energy>(
       {"outputs.energy", "outputs.energy", K::boolean, U::none, closed(0, 0),
        "full energy bookkeeping"}));
+  // analysis: seismic events and interaction classes (engine/analysis.h)
+  using engine::Analysis;
+  using engine::ClassifyThresholds;
+  using engine::SeismicSettings;
+  f.push_back(scene_field<&Scene::analysis, &Analysis::seismic, &SeismicSettings::cluster_diameters>(
+      {"analysis.cluster_diameters", "analysis.cluster_diameters", K::number, U::none,
+       open_min(0, 1e6), "a crack joins an event within this many mean grain diameters of its cracks"}));
+  f.push_back(scene_field<&Scene::analysis, &Analysis::seismic, &SeismicSettings::shear_wave_speed>(
+      {"analysis.shear_wave_speed", "analysis.shear_wave_speed", K::number, U::velocity,
+       closed(0, 1e5), "duration rule: an event stays active for its extent / this speed; 0 estimates it from the packing"}));
+  f.push_back(scene_field<&Scene::analysis, &Analysis::seismic, &SeismicSettings::type_threshold>(
+      {"analysis.type_threshold", "analysis.type_threshold", K::number, U::none,
+       closed(0, 1), "source type: explosive above it, implosive below minus it, shear between"}));
+  f.push_back(scene_field<&Scene::analysis, &Analysis::classify, &ClassifyThresholds::link_diameters>(
+      {"analysis.link_diameters", "analysis.link_diameters", K::number, U::none,
+       open_min(0, 1e6), "cracks closer than this many grain diameters form one path"}));
+  f.push_back(scene_field<&Scene::analysis, &Analysis::classify, &ClassifyThresholds::cross_diameters>(
+      {"analysis.cross_diameters", "analysis.cross_diameters", K::number, U::none,
+       closed(0, 1e6), "crossing reach beyond the band: at least this many grain diameters"}));
+  f.push_back(scene_field<&Scene::analysis, &Analysis::classify, &ClassifyThresholds::cross_fraction>(
+      {"analysis.cross_fraction", "analysis.cross_fraction", K::number, U::none,
+       closed(0, 1e3), "crossing reach beyond the band: at least this fraction of L_h"}));
+  f.push_back(scene_field<&Scene::analysis, &Analysis::classify, &ClassifyThresholds::cross_min_cracks>(
+      {"analysis.cross_min_cracks", "analysis.cross_min_cracks", K::integer, U::none,
+       closed(1, 1e9), "fewest cracks a crossing path holds beyond the band"}));
+  f.push_back(scene_field<&Scene::analysis, &Analysis::classify,
+                          &ClassifyThresholds::strand_separation_diameters>(
+      {"analysis.strand_separation_diameters", "analysis.strand_separation_diameters",
+       K::number, U::none, closed(0, 1e6), "crossing roots farther apart (grain diameters) are strands"}));
+  f.push_back(scene_field<&Scene::analysis, &Analysis::classify, &ClassifyThresholds::offset_diameters>(
+      {"analysis.offset_diameters", "analysis.offset_diameters", K::number, U::none,
+       closed(0, 1e6), "offset crossing: re-initiation at least this many grain diameters along"}));
+  f.push_back(scene_field<&Scene::analysis, &Analysis::classify, &ClassifyThresholds::offset_fraction>(
+      {"analysis.offset_fraction", "analysis.offset_fraction", K::number, U::none,
+       closed(0, 1e3), "offset crossing: and at least this fraction of L_h"}));
+  f.push_back(scene_field<&Scene::analysis, &Analysis::classify, &ClassifyThresholds::dilate_fraction>(
+      {"analysis.dilate_fraction", "analysis.dilate_fraction", K::number, U::none,
+       closed(0, 1), "dilation: fraction of the band's length with pressure above sigma_n"}));
+  f.push_back(scene_field<&Scene::analysis, &Analysis::classify, &ClassifyThresholds::dilate_min_tensile>(
+      {"analysis.dilate_min_tensile", "analysis.dilate_min_tensile", K::integer, U::none,
+       closed(0, 1e9), "dilation: fewest tensile cracks in the band"}));
+  f.push_back(scene_field<&Scene::analysis, &Analysis::classify, &ClassifyThresholds::bin_diameters>(
+      {"analysis.bin_diameters", "analysis.bin_diameters", K::number, U::none,
+       open_min(0, 1e6), "length bins of the pressurised fraction, in grain diameters"}));
+  f.push_back(scene_field<&Scene::analysis, &Analysis::classify,
+                          &ClassifyThresholds::band_margin_diameters>(
+      {"analysis.band_margin_diameters", "analysis.band_margin_diameters", K::number,
+       U::none, closed(0, 1e6), "pressure samples within L_t/2 + this many grain diameters are in the band"}));
   std::sort(f.begin(), f.end(),
             [](const FieldSpec& a, const FieldSpec& b) { return a.key < b.key; });
   return f;
 }
 
-constexpr std::array<std::string_view, 9> kSections{
+constexpr std::array<std::string_view, 10> kSections{
     "material", "specimen", "confinement", "borehole", "prefracture",
-    "fluid",    "injection", "numerics",   "outputs"};
+    "fluid",    "injection", "numerics",   "outputs",  "analysis"};
 
 constexpr std::array<Alias, 22> kAliases{{
     {"theta", "prefracture.theta"},
@@ -305,7 +353,7 @@ constexpr std::array<Alias, 22> kAliases{{
 
 constexpr double kMilliDarcy = 9.869233e-16;  // m^2
 
-const std::array<UnitSpelling, 41> kUnits{{
+const std::array<UnitSpelling, 43> kUnits{{
     {"m", "m", U::length, 1, false},
     {"cm", "cm", U::length, 100, true},
     {"mm", "mm", U::length, 1000, true},
@@ -347,6 +395,8 @@ const std::array<UnitSpelling, 41> kUnits{{
     {"N", "N", U::force, 1, false},
     {"kN", "kN", U::force, 1e3, false},
     {"MN", "MN", U::force, 1e6, false},
+    {"m/s", "m_s", U::velocity, 1, false},
+    {"km/s", "km_s", U::velocity, 1000, false},
 }};
 
 std::string format_bound(double v) {
@@ -428,6 +478,7 @@ std::string_view si_unit_name(UnitKind kind) {
     case UnitKind::time: return "s";
     case UnitKind::density: return "kg/m^3";
     case UnitKind::force: return "N";
+    case UnitKind::velocity: return "m/s";
   }
   return "?";
 }
@@ -444,6 +495,7 @@ std::string_view unit_kind_name(UnitKind kind) {
     case UnitKind::time: return "time";
     case UnitKind::density: return "density";
     case UnitKind::force: return "force";
+    case UnitKind::velocity: return "velocity";
   }
   return "?";
 }

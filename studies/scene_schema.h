@@ -31,6 +31,7 @@ enum class UnitKind {
   time,          // s
   density,       // kg/m^3
   force,         // N
+  velocity,      // m/s
 };
 
 // A value in SI. number_array fields hold std::vector<double>.

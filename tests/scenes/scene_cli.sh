@@ -1,11 +1,15 @@
 #!/usr/bin/env bash
 # `fracmap scene --json` on a tiny coupled scene: the run completes, breaks
-# bonds, conserves fluid mass and reports every documented field.
+# bonds, conserves fluid mass and reports every documented field. With a
+# third argument `analysis`, the same scene again with an [analysis] table
+# (scene settings of the event types and the classification) must change
+# exactly what those settings govern.
 set -u
-fracmap="${1:?usage: scene_cli.sh FRACMAP SCENE}"
+fracmap="${1:?usage: scene_cli.sh FRACMAP SCENE [analysis]}"
 scene="${2:?}"
 ts=$(mktemp)
-trap 'rm -f "$ts"' EXIT
+alt=$(mktemp --suffix=.toml)
+trap 'rm -f "$ts" "$alt"' EXIT
 out=$("$fracmap" scene "$scene" --json --profile --timeseries "$ts")
 rc=$?
 fail=0
@@ -38,6 +42,23 @@ assert t == sorted(t) and t[0] == 0.0, t[:3]
 assert all(float(r["injection_pressure_Pa"]) >= 0.0 for r in rows)
 print("timeseries ok:", len(rows), "rows to", t[-1], "s")
 PY
+if [[ "${3:-}" == analysis ]]; then
+  # No source can pass a type threshold of 1 (|R| <= 1), so every event is
+  # shear; the clustering, and so the event count, stays.
+  { cat "$scene"; printf '\n[analysis]\ntype_threshold = 1\ndilate_min_tensile = 1000000000\n'; } >"$alt"
+  out2=$("$fracmap" scene "$alt" --json) || { echo "analysis run failed: $out2"; fail=1; }
+  python3 - "$out" "$out2" <<'PY' || fail=1
+import json, sys
+a, b = json.loads(sys.argv[1]), json.loads(sys.argv[2])
+events = lambda r: r["events_shear"] + r["events_explosive"] + r["events_implosive"]
+assert events(a) > 0, "the scene must give events"
+assert events(b) == events(a), (events(a), events(b))
+assert b["events_explosive"] == 0 and b["events_implosive"] == 0, b
+assert b["cracks_tensile"] == a["cracks_tensile"], "analysis settings must not change the physics"
+assert b["class"] != "dilate", b["class"]
+print("analysis ok:", events(b), "events, all shear at type_threshold 1; class", a["class"], "->", b["class"])
+PY
+fi
 # A missing scene file is an input error.
 "$fracmap" scene /nonexistent/scene.toml >/dev/null 2>&1
 [[ $? -eq 2 ]] || { echo "missing file: expected exit 2"; fail=1; }
