@@ -13,10 +13,11 @@ std::size_t Bonds::intact_count() const {
 void Bonds::resize(std::size_t n) {
   for (auto* v : {&a, &b}) v->resize(n, 0);
   for (auto* v : {&radius, &kn, &ks, &tensile_strength, &shear_strength, &fn, &fs, &m,
-                  &failure_ratio, &force_x, &force_y, &moment_a, &moment_b, &stiff_n, &stiff_s,
+                  &failure_ratio, &stiff_n, &stiff_s,
                   &stiff_m, &area, &inertia}) {
     v->resize(n, 0.0);
   }
+  load.resize(n);
   intact.resize(n, 0);
   in_band.resize(n, 0);
 }

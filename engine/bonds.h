@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "engine/slot_load.h"
+
 namespace fracmap::engine {
 
 enum class CrackType : std::uint8_t { tensile = 0, shear = 1 };
@@ -21,8 +23,7 @@ struct Bonds {
   std::vector<double> fs;            // N, shear force along t
   std::vector<double> m;             // N*m, bending moment (acting on b)
   std::vector<double> failure_ratio; // -, max(sigma/sigma_c, tau/tau_c) this step
-  std::vector<double> force_x, force_y;    // N, force on b this step (on a: minus)
-  std::vector<double> moment_a, moment_b;  // N*m, moments on a and b this step
+  std::vector<SlotLoad> load;        // force on b (on a: minus) and moments, this step
   // Constants of each bond from radius, kn, ks and thickness
   // (update_constants), so the step does not recompute them.
   std::vector<double> stiff_n, stiff_s;  // N/m, kn*A and ks*A

@@ -32,20 +32,20 @@ void for_each_pair_force(const World& w, std::uint32_t p, const F& f) {
   const Bonds& bd = w.bonds;
   if (c.first_a.size() == w.particles.size() + 1) {
     for (std::uint32_t k = c.first_a[p]; k < c.first_a[p + 1]; ++k) {
-      f(c.b[k], c.force_x[k], c.force_y[k]);
+      f(c.b[k], c.load[k].fx, c.load[k].fy);
     }
     for (std::uint32_t s = c.first_b[p]; s < c.first_b[p + 1]; ++s) {
       std::uint32_t k = c.as_b[s];
-      f(c.a[k], -c.force_x[k], -c.force_y[k]);
+      f(c.a[k], -c.load[k].fx, -c.load[k].fy);
     }
   }
   if (bd.first_a.size() == w.particles.size() + 1) {
     for (std::uint32_t k = bd.first_a[p]; k < bd.first_a[p + 1]; ++k) {
-      f(bd.b[k], bd.force_x[k], bd.force_y[k]);
+      f(bd.b[k], bd.load[k].fx, bd.load[k].fy);
     }
     for (std::uint32_t s = bd.first_b[p]; s < bd.first_b[p + 1]; ++s) {
       std::uint32_t k = bd.as_b[s];
-      f(bd.a[k], -bd.force_x[k], -bd.force_y[k]);
+      f(bd.a[k], -bd.load[k].fx, -bd.load[k].fy);
     }
   }
 }

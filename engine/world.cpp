@@ -45,23 +45,23 @@ inline RelativeMotion relative_motion(const Velocities& v, std::uint32_t i, std:
 // The arrays a parallel bond's force update reads and writes.
 struct BondArrays {
   const double *stiff_n, *stiff_s, *stiff_m, *area, *inertia, *radius, *tensile, *shear;
-  double *fn, *fs, *m, *force_x, *force_y, *moment_a, *moment_b, *failure_ratio;
+  double *fn, *fs, *m, *failure_ratio;
+  SlotLoad* load;
   explicit BondArrays(Bonds& bd)
       : stiff_n(bd.stiff_n.data()), stiff_s(bd.stiff_s.data()), stiff_m(bd.stiff_m.data()),
         area(bd.area.data()), inertia(bd.inertia.data()), radius(bd.radius.data()),
         tensile(bd.tensile_strength.data()), shear(bd.shear_strength.data()), fn(bd.fn.data()),
-        fs(bd.fs.data()), m(bd.m.data()), force_x(bd.force_x.data()), force_y(bd.force_y.data()),
-        moment_a(bd.moment_a.data()), moment_b(bd.moment_b.data()),
-        failure_ratio(bd.failure_ratio.data()) {}
+        fs(bd.fs.data()), m(bd.m.data()), failure_ratio(bd.failure_ratio.data()),
+        load(bd.load.data()) {}
 };
 
-// Force update of intact bond k between i < j: (dx, dy) from i to j, d its
-// length (floored above 0). Shared by the contact loop (bonded pairs in the
-// pair list) and bond_forces (the rest), so both give the same bits.
+// Force update of intact bond k between i < j: d the distance from i to j
+// (floored above 0), (nx, ny) = (dx, dy)/d. Shared by the contact loop
+// (bonded pairs in the pair list, whose contact reuses the normal) and
+// bond_forces (the rest), so both give the same bits.
 inline void update_bond(const BondArrays& b, std::size_t k, std::uint32_t i, std::uint32_t j,
-                        double dx, double dy, double d, double ri, double rj,
+                        double nx, double ny, double d, double ri, double rj,
                         const Velocities& vel, double h) {
-  double nx = dx / d, ny = dy / d;
   double gap = d - ri - rj;
   double la = ri + 0.5 * gap, lb = rj + 0.5 * gap;
   RelativeMotion rm = relative_motion(vel, i, j, nx, ny, la, lb);
@@ -73,10 +73,7 @@ inline void update_bond(const BondArrays& b, std::size_t k, std::uint32_t i, std
   b.fn[k] = fn;
   b.fs[k] = fs;
   b.m[k] = mk;
-  b.force_x[k] = fn * nx - fs * ny;
-  b.force_y[k] = fn * ny + fs * nx;
-  b.moment_a[k] = -mk - la * fs;
-  b.moment_b[k] = mk - lb * fs;
+  b.load[k] = {fn * nx - fs * ny, fn * ny + fs * nx, -mk - la * fs, mk - lb * fs};
   // Edge stresses, as bond_stress() computes them.
   double sigma = -fn / b.area[k] + std::fabs(mk) * b.radius[k] / b.inertia[k];
   double tau = std::fabs(fs) / b.area[k];
@@ -88,18 +85,18 @@ inline void update_bond(const BondArrays& b, std::size_t k, std::uint32_t i, std
 // slots themselves, when it is a). On a the force counts negative.
 template <bool OnA>
 inline void add_slots(const std::uint32_t* __restrict index, std::uint32_t from, std::uint32_t to,
-                      const double* __restrict sfx, const double* __restrict sfy,
-                      const double* __restrict sm, double& fx, double& fy, double& m) {
+                      const SlotLoad* __restrict load, double& fx, double& fy, double& m) {
   for (std::uint32_t s = from; s < to; ++s) {
-    std::uint32_t k = OnA ? s : index[s];
+    const SlotLoad& l = load[OnA ? s : index[s]];
     if (OnA) {
-      fx -= sfx[k];
-      fy -= sfy[k];
+      fx -= l.fx;
+      fy -= l.fy;
+      m += l.ma;
     } else {
-      fx += sfx[k];
-      fy += sfy[k];
+      fx += l.fx;
+      fy += l.fy;
+      m += l.mb;
     }
-    m += sm[k];
   }
 }
 
@@ -315,10 +312,7 @@ void World::update_contacts(std::vector<std::uint32_t>& old_a, std::vector<std::
     if (!paired[k]) bonds_outside_pairs_.push_back(static_cast<std::uint32_t>(k));
   }
   contacts.fn.assign(m, 0.0);
-  contacts.force_x.assign(m, 0.0);
-  contacts.force_y.assign(m, 0.0);
-  contacts.moment_a.assign(m, 0.0);
-  contacts.moment_b.assign(m, 0.0);
+  contacts.load.assign(m, SlotLoad{});
   contacts.slip_work.assign(m, 0.0);
   build_incidence(particles.size(), contacts.a, contacts.b, contacts.first_a, contacts.first_b,
                   contacts.as_b);
@@ -453,10 +447,7 @@ void World::contact_forces() {
     std::uint8_t* __restrict touching = c.touching.data();
     double* __restrict cfn = c.fn.data();
     double* __restrict cfs = c.fs.data();
-    double* __restrict cfx = c.force_x.data();
-    double* __restrict cfy = c.force_y.data();
-    double* __restrict cma = c.moment_a.data();
-    double* __restrict cmb = c.moment_b.data();
+    SlotLoad* __restrict cload = c.load.data();
     double* __restrict cslip = c.slip_work.data();
     bool local_changed = false;
     std::uint64_t local_over = 0;
@@ -468,13 +459,16 @@ void World::contact_forces() {
       double reach = ri + rj;
       const bool unbonded = cbond[k] < 0 || !intact[static_cast<std::size_t>(cbond[k])];
       const bool apart = d2 >= reach * reach;
-      // One square root serves the bond and the contact.
+      // One square root and one normal serve the bond and the contact.
       double d = unbonded && apart ? 0.0 : std::sqrt(d2);
+      double nx = 0.0, ny = 0.0;
       if (!unbonded) {
         // The pair's parallel bond, with its pair (same arithmetic as
         // bond_forces for the bonds beyond the skin).
-        update_bond(bond_out, static_cast<std::size_t>(cbond[k]), i, j, dx, dy,
-                    d > 0.0 ? d : 1e-300, ri, rj, vel, h);
+        const double db = d > 0.0 ? d : 1e-300;
+        nx = dx / db;
+        ny = dy / db;
+        update_bond(bond_out, static_cast<std::size_t>(cbond[k]), i, j, nx, ny, db, ri, rj, vel, h);
       }
       if (apart) {
         // A pair apart with no shear history already holds zeros.
@@ -483,8 +477,7 @@ void World::contact_forces() {
         touching[k] = 0;
         cfn[k] = 0.0;
         cfs[k] = 0.0;
-        cfx[k] = cfy[k] = 0.0;
-        cma[k] = cmb[k] = 0.0;
+        cload[k] = SlotLoad{};
         cslip[k] = 0.0;
         continue;
       }
@@ -494,7 +487,10 @@ void World::contact_forces() {
         local_over += 1;
         if (!(d > 0.0)) d = 1e-300;
       }
-      double nx = dx / d, ny = dy / d;
+      if (unbonded) {
+        nx = dx / d;
+        ny = dy / d;
+      }
       double la = ri - 0.5 * overlap, lb = rj - 0.5 * overlap;
       RelativeMotion rm = relative_motion(vel, i, j, nx, ny, la, lb);
       ContactLaw law{2.0 * rmin * t * ec / reach, 0.0, mu};
@@ -505,10 +501,7 @@ void World::contact_forces() {
       cfn[k] = r.fn;
       cfs[k] = r.fs;
       cslip[k] = r.slip_work;
-      cfx[k] = r.fn * nx - r.fs * ny;
-      cfy[k] = r.fn * ny + r.fs * nx;
-      cma[k] = -la * r.fs;
-      cmb[k] = -lb * r.fs;
+      cload[k] = {r.fn * nx - r.fs * ny, r.fn * ny + r.fs * nx, -la * r.fs, -lb * r.fs};
     }
     if (local_changed) changed.store(true, std::memory_order_relaxed);
     if (local_over) {
@@ -544,7 +537,7 @@ void World::bond_forces() {
     double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
     double d = std::sqrt(dx * dx + dy * dy);
     if (!(d > 0.0)) d = 1e-300;
-    update_bond(arrays, k, i, j, dx, dy, d, p.radius[i], p.radius[j], vel, h);
+    update_bond(arrays, k, i, j, dx / d, dy / d, d, p.radius[i], p.radius[j], vel, h);
   }
 }
 
@@ -588,8 +581,7 @@ void World::break_bonds() {
     energy.released += strain;
     bd.intact[k] = 0;
     bd.fn[k] = bd.fs[k] = bd.m[k] = 0.0;
-    bd.force_x[k] = bd.force_y[k] = 0.0;
-    bd.moment_a[k] = bd.moment_b[k] = 0.0;
+    bd.load[k] = SlotLoad{};
     bd.failure_ratio[k] = 0.0;
   }
 }
@@ -658,17 +650,11 @@ void World::gather_forces() {
     const std::uint32_t* __restrict c_first_a = c.first_a.data();
     const std::uint32_t* __restrict c_first_b = c.first_b.data();
     const std::uint32_t* __restrict c_as_b = c.as_b.data();
-    const double* __restrict cfx = c.force_x.data();
-    const double* __restrict cfy = c.force_y.data();
-    const double* __restrict cma = c.moment_a.data();
-    const double* __restrict cmb = c.moment_b.data();
+    const SlotLoad* __restrict cload = c.load.data();
     const std::uint32_t* __restrict b_first_a = bd.first_a.data();
     const std::uint32_t* __restrict b_first_b = bd.first_b.data();
     const std::uint32_t* __restrict b_as_b = bd.as_b.data();
-    const double* __restrict bfx = bd.force_x.data();
-    const double* __restrict bfy = bd.force_y.data();
-    const double* __restrict bma = bd.moment_a.data();
-    const double* __restrict bmb = bd.moment_b.data();
+    const SlotLoad* __restrict bload = bd.load.data();
     double* __restrict out_fx = p.fx.data();
     double* __restrict out_fy = p.fy.data();
     double* __restrict out_m = p.moment.data();
@@ -678,10 +664,10 @@ void World::gather_forces() {
         fx += wall_fx[i];
         fy += wall_fy[i];
       }
-      add_slots<true>(nullptr, c_first_a[i], c_first_a[i + 1], cfx, cfy, cma, fx, fy, m);
-      add_slots<false>(c_as_b, c_first_b[i], c_first_b[i + 1], cfx, cfy, cmb, fx, fy, m);
-      add_slots<true>(nullptr, b_first_a[i], b_first_a[i + 1], bfx, bfy, bma, fx, fy, m);
-      add_slots<false>(b_as_b, b_first_b[i], b_first_b[i + 1], bfx, bfy, bmb, fx, fy, m);
+      add_slots<true>(nullptr, c_first_a[i], c_first_a[i + 1], cload, fx, fy, m);
+      add_slots<false>(c_as_b, c_first_b[i], c_first_b[i + 1], cload, fx, fy, m);
+      add_slots<true>(nullptr, b_first_a[i], b_first_a[i + 1], bload, fx, fy, m);
+      add_slots<false>(b_as_b, b_first_b[i], b_first_b[i + 1], bload, fx, fy, m);
       out_fx[i] = fx;
       out_fy[i] = fy;
       out_m[i] = m;
@@ -821,7 +807,7 @@ double World::unbalanced_force_ratio() {
   });
   const Contacts& c = contacts;
   double contact = deterministic_sum(c.size(), settings.threads, [&](std::size_t k) {
-    return std::sqrt(c.force_x[k] * c.force_x[k] + c.force_y[k] * c.force_y[k]);
+    return std::sqrt(c.load[k].fx * c.load[k].fx + c.load[k].fy * c.load[k].fy);
   });
   std::size_t touching = 0;
   for (std::uint8_t v : c.touching) touching += v;

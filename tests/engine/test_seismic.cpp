@@ -232,7 +232,8 @@ TEST(Seismic, PreCutPlaneShearedGivesShearEvents) {
       bridges.push_back(k);
     } else {
       bd.intact[k] = 0;
-      bd.fn[k] = bd.fs[k] = bd.m[k] = bd.force_x[k] = bd.force_y[k] = 0.0;
+      bd.fn[k] = bd.fs[k] = bd.m[k] = 0.0;
+      bd.load[k] = {};
     }
   }
   ASSERT_GE(bridges.size(), 6u);

@@ -1,0 +1,13 @@
+#pragma once
+// What one pair slot (a contact or a bond) applies this step. The four
+// values sit together because the gather reads each particle's slots, the
+// b-side ones by index: one cache line per slot instead of four.
+
+namespace fracmap::engine {
+
+struct SlotLoad {
+  double fx = 0.0, fy = 0.0;  // N, force on the pair's b (on a: minus it)
+  double ma = 0.0, mb = 0.0;  // N*m, moments on a and b
+};
+
+}  // namespace fracmap::engine
