@@ -5,6 +5,7 @@ add_executable(fracmap
   cmd_status.cpp
   cmd_export.cpp
   cmd_report.cpp
+  cmd_classify.cpp
   cmd_validate.cpp
   cmd_expand.cpp
   cmd_run.cpp

@@ -32,6 +32,8 @@ void add_status(CLI::App& app, Outcome& outcome);
 void add_export(CLI::App& app, Outcome& outcome);
 // Report: fracmap report (HTML + SVG/PNG figures from the database).
 void add_report(CLI::App& app, Outcome& outcome);
+// classify: a study's stored runs classified again from their stored fields.
+void add_classify(CLI::App& app, Outcome& outcome);
 
 // Study subcommands: validate FILE, expand FILE (run list with run ids).
 void add_validate(CLI::App& app, Outcome& outcome);

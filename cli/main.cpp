@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   add_status(app, outcome);
   add_export(app, outcome);
   add_report(app, outcome);
+  add_classify(app, outcome);
   add_validate(app, outcome);
   add_expand(app, outcome);
   add_run(app, outcome);

@@ -26,6 +26,10 @@
 namespace fracmap::db {
 
 inline constexpr const char* kSnapshotKindState = "state";
+// The pore-pressure field at the end of a run: the same format with no
+// particles and the domains section (pressure, pore volume per metre), so
+// `fracmap classify` can classify the stored run again.
+inline constexpr const char* kSnapshotKindFinalFluid = "final_fluid";
 inline constexpr std::uint32_t kSnapshotVersion = 1;
 
 // A malformed payload.

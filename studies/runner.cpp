@@ -331,12 +331,14 @@ db::RunRecord Runner::make_record(const Job& job, const engine::SimulationResult
     out.metrics_json = fmt::format(
         "{{\"far_cracks\":{},\"tip_cracks\":{},\"hydraulic_cracks\":{},\"reached\":{},\"normal_stress_Pa\":{},"
         "\"shear_stress_Pa\":{},\"max_band_pressure_Pa\":{},\"band_shear_length_m\":{},"
-        "\"cracks_before_injection\":{},\"events\":{},\"events_zero_moment\":{}}}",
+        "\"cracks_before_injection\":{},\"events\":{},\"events_zero_moment\":{},"
+        "\"particle_diameter_m\":{},\"injection_start_s\":{}}}",
         m.far_cracks, m.tip_cracks, m.hydraulic_cracks, m.reached ? "true" : "false", m.normal_stress,
         m.shear_stress, m.max_band_pressure, m.band_shear_length, m.cracks_before_injection,
         r.events.size(),
         std::count_if(r.events.begin(), r.events.end(),
-                      [](const engine::SeismicEvent& e) { return !std::isfinite(e.mw); }));
+                      [](const engine::SeismicEvent& e) { return !std::isfinite(e.mw); }),
+        r.particle_diameter, r.injection_start);
     rec.outcomes.push_back(std::move(out));
   }
   for (const engine::SeismicEvent& e : r.events) {
@@ -368,6 +370,28 @@ db::RunRecord Runner::make_record(const Job& job, const engine::SimulationResult
       return rec;
     }
     rec.snapshots.push_back(db::snapshot_record(s, extras));
+  }
+  if (!r.final_pressure.empty()) {
+    // The final pore-pressure field, for reclassification (fracmap classify).
+    engine::Snapshot end;
+    end.time = r.timeseries.empty() ? 0.0 : r.timeseries.back().time;
+    end.cracks = r.cracks.size();
+    db::SnapshotExtras field;
+    field.centre_x = extras.centre_x;
+    field.centre_y = extras.centre_y;
+    field.has_centre = extras.has_centre;
+    field.domains.reserve(r.final_pressure.size());
+    for (const engine::PressureSample& d : r.final_pressure) {
+      if (!std::isfinite(d.x) || !std::isfinite(d.y) || !std::isfinite(d.pressure) ||
+          !std::isfinite(d.volume)) {
+        error = "non-finite values in the final pressure field";
+        return rec;
+      }
+      field.domains.push_back({d.x, d.y, d.pressure, d.volume});
+    }
+    db::SnapshotRecord fr = db::snapshot_record(end, field);
+    fr.kind = db::kSnapshotKindFinalFluid;
+    rec.snapshots.push_back(std::move(fr));
   }
   return rec;
 }

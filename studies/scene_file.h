@@ -6,7 +6,7 @@
 //   fidelity = "standard"     # used when no study names one
 //   name = "my-scene"
 //   [material] [specimen] [confinement] [borehole] [fluid] [injection]
-//   [numerics] [outputs]      # keys of studies/scene_schema.cpp
+//   [numerics] [outputs] [analysis]   # keys of studies/scene_schema.cpp
 //   [[prefracture]]           # replaces the list; entry i overlays the
 //                             # base's entry i (or the engine defaults)
 //

@@ -52,5 +52,27 @@ check "third pass exit code" "$?" 0
 check "third pass computes nothing" "$(grep -c ' 12 already done, 0 done now' run3.out)" 1
 q "$stamps" > after.txt
 check "rows unchanged" "$(cmp -s before.txt after.txt && echo same)" same
+# classify: the stored cracks and final pore-pressure field reproduce every
+# stored class with the default thresholds; thresholds no crack count can
+# meet leave no crossing or dilation. The database is not written.
+"$fracmap" classify --db z.db --study zhou2008@draft --json > same.json
+check "classify exit code" "$?" 0
+printf 'preset = "zhou2008-lab"\n[analysis]\ncross_min_cracks = 1000000000\ndilate_min_tensile = 1000000000\n' > strict.toml
+"$fracmap" classify --db z.db --study zhou2008@draft --analysis strict.toml --json > strict.json
+check "classify --analysis exit code" "$?" 0
+python3 - same.json strict.json <<'PY' || fail=1
+import json, sys
+same, strict = (json.load(open(f)) for f in sys.argv[1:3])
+assert len(same) == 12 and len(strict) == 12, (len(same), len(strict))
+for r in same:
+    assert (r["class"], r["subtype"]) == (r["stored_class"], r["stored_subtype"]), r
+assert all(r["class"] in ("arrest", "not_reached") for r in strict), strict
+print("classify ok:", sum(r["stored_class"] == "cross" for r in same), "crossings reproduced, none with strict thresholds")
+PY
+q "$stamps" > after2.txt
+check "classify leaves the database as it was" "$(cmp -s before.txt after2.txt && echo same)" same
+check "classify --study of no study: usage error" \
+  "$("$fracmap" classify --db z.db --study nope > /dev/null 2>&1; echo $?)" 2
+
 q "SELECT theta_deg, sigma_Hmax_MPa, sigma_hmin_MPa, class, subtype FROM interaction_map ORDER BY theta_deg, sigma_Hmax_MPa DESC, sigma_hmin_MPa"
 exit $fail
