@@ -1,8 +1,9 @@
 // `fracmap classify --study NAME [--db PATH] [--analysis SCENE] [--json]`:
 // the done runs of a study classified again from what the database holds
 // (their cracks and the final pore-pressure field, snapshot kind
-// final_fluid), without re-simulating; prints the stored class beside the
-// new one. Read-only: the stored outcomes do not change.
+// final_fluid), without re-simulating, with each run's own thresholds or a
+// scene file's; prints the stored class beside the new one. Read-only: the
+// stored outcomes do not change.
 #include <algorithm>
 #include <memory>
 #include <optional>
@@ -38,8 +39,44 @@ struct Row {
 
 std::string json_or_null(const std::string& s) { return s.empty() ? "null" : "\"" + s + "\""; }
 
+// The thresholds a run was classified with: its scene JSON's analysis
+// values (studies/scene_schema.cpp paths), the defaults where absent.
+engine::ClassifyThresholds stored_thresholds(report::ReportData& data, const std::string& run_id) {
+  engine::ClassifyThresholds t;
+  struct Member {
+    const char* name;
+    double* value;
+  };
+  double cross_min = static_cast<double>(t.cross_min_cracks);
+  double dilate_min = static_cast<double>(t.dilate_min_tensile);
+  const Member members[] = {{"link_diameters", &t.link_diameters},
+                            {"cross_diameters", &t.cross_diameters},
+                            {"cross_fraction", &t.cross_fraction},
+                            {"cross_min_cracks", &cross_min},
+                            {"strand_separation_diameters", &t.strand_separation_diameters},
+                            {"offset_diameters", &t.offset_diameters},
+                            {"offset_fraction", &t.offset_fraction},
+                            {"dilate_fraction", &t.dilate_fraction},
+                            {"dilate_min_tensile", &dilate_min},
+                            {"bin_diameters", &t.bin_diameters},
+                            {"band_margin_diameters", &t.band_margin_diameters}};
+  std::string sql = "SELECT ";
+  for (std::size_t k = 0; k < std::size(members); ++k) {
+    sql += fmt::format("{}json_extract(scene_json, '$.analysis.{}')", k ? ", " : "", members[k].name);
+  }
+  auto r = db::run_query(data.connection(),
+                         sql + fmt::format(" FROM runs WHERE run_id = {}", report::sql_quote(run_id)));
+  if (r.rows.empty()) return t;
+  for (std::size_t k = 0; k < std::size(members); ++k) {
+    *members[k].value = report::value_double(r.rows[0][k], *members[k].value);
+  }
+  t.cross_min_cracks = static_cast<std::size_t>(cross_min);
+  t.dilate_min_tensile = static_cast<std::size_t>(dilate_min);
+  return t;
+}
+
 std::vector<Row> reclassify(report::ReportData& data, const std::string& study,
-                            const engine::ClassifyThresholds& thresholds) {
+                            const std::optional<engine::ClassifyThresholds>& given) {
   using report::sql_quote;
   using report::value_double;
   using report::value_int;
@@ -95,7 +132,7 @@ std::vector<Row> reclassify(report::ReportData& data, const std::string& study,
         for (const db::FluidDomain& d : end->extras.domains) {
           in.pressure.push_back({d.x, d.y, d.pressure, d.area});
         }
-        row.now = engine::classify(in, thresholds);
+        row.now = engine::classify(in, given ? *given : stored_thresholds(data, info.run_id));
       }
       rows.push_back(std::move(row));
     }
@@ -160,10 +197,10 @@ void add_classify(CLI::App& app, Outcome& outcome) {
   cmd->add_option("--study", args->study, "Study whose done runs to classify")->required();
   cmd->add_option("--analysis", args->analysis,
                   "Scene file (e.g. preset = \"zhou2008-lab\" and an [analysis] table) whose "
-                  "analysis settings are used; default: the defaults");
+                  "analysis settings are used; default: each run's own");
   cmd->add_flag("--json", args->json, "Print one JSON array");
   cmd->callback([args, &outcome] {
-    engine::ClassifyThresholds thresholds;
+    std::optional<engine::ClassifyThresholds> thresholds;
     if (!args->analysis.empty()) thresholds = study::load_scene_file(args->analysis).analysis.classify;
     with_db_errors([&] {
       report::ReportData data(args->db);

@@ -69,6 +69,26 @@ for r in same:
 assert all(r["class"] in ("arrest", "not_reached") for r in strict), strict
 print("classify ok:", sum(r["stored_class"] == "cross" for r in same), "crossings reproduced, none with strict thresholds")
 PY
+# A study that sets a threshold: classify uses each run's own, so its stored
+# class comes back; the defaults give the plain rule.
+cat > own.toml <<'EOF2'
+[study]
+name = "own"
+scene = "zhou2008-lab"
+fidelity = "draft"
+seeds = [1]
+[overrides]
+injection.duration_s = 12
+analysis.cross_min_cracks = 1000000000
+[axes]
+theta_deg = [90]
+stress_MPa = [{ sigma_H = 10, sigma_h = 3 }]
+EOF2
+"$fracmap" run own.toml --db own.db --no-report > own.out 2>&1
+check "own thresholds: run" "$?" 0
+check "own thresholds: no crossing stored" "$(query_db own.db "SELECT class = 'cross' FROM outcomes")" 0
+check "own thresholds: reproduced" \
+  "$("$fracmap" classify --db own.db --study own | grep -c ' 0 changed')" 1
 q "$stamps" > after2.txt
 check "classify leaves the database as it was" "$(cmp -s before.txt after2.txt && echo same)" same
 check "classify --study of no study: usage error" \
