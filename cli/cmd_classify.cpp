@@ -16,8 +16,10 @@
 #include "cli/db_errors.h"
 #include "db/snapshot_payload.h"
 #include "engine/classify.h"
+#include "engine/simulation.h"
 #include "report/data.h"
 #include "studies/scene_file.h"
+#include "studies/scene_schema.h"
 
 namespace fracmap::cli {
 
@@ -39,40 +41,38 @@ struct Row {
 
 std::string json_or_null(const std::string& s) { return s.empty() ? "null" : "\"" + s + "\""; }
 
-// The thresholds a run was classified with: its scene JSON's analysis
-// values (studies/scene_schema.cpp paths), the defaults where absent.
-engine::ClassifyThresholds stored_thresholds(report::ReportData& data, const std::string& run_id) {
-  engine::ClassifyThresholds t;
-  struct Member {
-    const char* name;
-    double* value;
+// The scene a run was stored with, read back from its canonical JSON
+// through the scene schema (the inverse of studies/canonical.cpp). Array
+// fields keep their defaults: classification reads none of them.
+engine::Scene stored_scene(report::ReportData& data, const std::string& run_id) {
+  const std::string from = fmt::format(" FROM runs WHERE run_id = {}", report::sql_quote(run_id));
+  auto value_at = [&](const std::string& path) {
+    auto r = db::run_query(data.connection(),
+                           fmt::format("SELECT json_extract(scene_json, {})", report::sql_quote(path)) + from);
+    return r.rows.empty() ? db::Value{} : r.rows[0][0];
   };
-  double cross_min = static_cast<double>(t.cross_min_cracks);
-  double dilate_min = static_cast<double>(t.dilate_min_tensile);
-  const Member members[] = {{"link_diameters", &t.link_diameters},
-                            {"cross_diameters", &t.cross_diameters},
-                            {"cross_fraction", &t.cross_fraction},
-                            {"cross_min_cracks", &cross_min},
-                            {"strand_separation_diameters", &t.strand_separation_diameters},
-                            {"offset_diameters", &t.offset_diameters},
-                            {"offset_fraction", &t.offset_fraction},
-                            {"dilate_fraction", &t.dilate_fraction},
-                            {"dilate_min_tensile", &dilate_min},
-                            {"bin_diameters", &t.bin_diameters},
-                            {"band_margin_diameters", &t.band_margin_diameters}};
-  std::string sql = "SELECT ";
-  for (std::size_t k = 0; k < std::size(members); ++k) {
-    sql += fmt::format("{}json_extract(scene_json, '$.analysis.{}')", k ? ", " : "", members[k].name);
+  engine::Scene scene;
+  auto n = db::run_query(data.connection(),
+                         "SELECT json_array_length(scene_json, '$.prefractures')" + from);
+  if (!n.rows.empty()) scene.prefractures.resize(static_cast<std::size_t>(report::value_int(n.rows[0][0])));
+  for (const study::FieldSpec& f : study::scene_fields()) {
+    if (!f.identity || f.kind == study::ValueKind::number_array) continue;
+    const bool per_pf = f.scope == study::FieldScope::prefracture;
+    for (std::size_t i = 0; i < (per_pf ? scene.prefractures.size() : 1); ++i) {
+      db::Value v = value_at(per_pf ? fmt::format("$.prefractures[{}].{}", i, f.engine_path)
+                                    : fmt::format("$.{}", f.engine_path));
+      if (std::holds_alternative<std::monostate>(v)) continue;  // absent: the default stays
+      switch (f.kind) {
+        case study::ValueKind::number: f.set(scene, i, report::value_double(v)); break;
+        case study::ValueKind::integer: f.set(scene, i, report::value_int(v)); break;
+        case study::ValueKind::boolean: f.set(scene, i, report::value_int(v) != 0); break;
+        case study::ValueKind::string:
+        case study::ValueKind::enumeration: f.set(scene, i, report::value_text(v)); break;
+        case study::ValueKind::number_array: break;
+      }
+    }
   }
-  auto r = db::run_query(data.connection(),
-                         sql + fmt::format(" FROM runs WHERE run_id = {}", report::sql_quote(run_id)));
-  if (r.rows.empty()) return t;
-  for (std::size_t k = 0; k < std::size(members); ++k) {
-    *members[k].value = report::value_double(r.rows[0][k], *members[k].value);
-  }
-  t.cross_min_cracks = static_cast<std::size_t>(cross_min);
-  t.dilate_min_tensile = static_cast<std::size_t>(dilate_min);
-  return t;
+  return scene;
 }
 
 std::vector<Row> reclassify(report::ReportData& data, const std::string& study,
@@ -101,7 +101,24 @@ std::vector<Row> reclassify(report::ReportData& data, const std::string& study,
     if (!field.rows.empty()) {
       if (const auto* blob = std::get_if<db::Blob>(&field.rows[0][0])) end = db::decode_snapshot(blob->bytes);
     }
-    std::vector<engine::Crack> cracks = data.cracks(info.run_id);
+    const auto& first = outcomes.rows[0];
+    const bool complete = end && end->extras.has_centre &&
+                          !std::holds_alternative<std::monostate>(first[3]) &&
+                          !std::holds_alternative<std::monostate>(first[4]);
+    std::vector<engine::PrefractureOutcome> now;
+    if (complete) {
+      // The fields engine::classify_run reads, as the run left them.
+      engine::Scene scene = stored_scene(data, info.run_id);
+      if (given) scene.analysis.classify = *given;
+      engine::SimulationResult r;
+      r.cracks = data.cracks(info.run_id);
+      r.particle_diameter = value_double(first[3]);
+      r.injection_start = value_double(first[4]);
+      for (const db::FluidDomain& d : end->extras.domains) {
+        r.final_pressure.push_back({d.x, d.y, d.pressure, d.area});
+      }
+      now = engine::classify_run(scene, r, end->extras.centre_x, end->extras.centre_y);
+    }
     for (const auto& o : outcomes.rows) {
       Row row;
       row.run_id = info.run_id;
@@ -109,31 +126,7 @@ std::vector<Row> reclassify(report::ReportData& data, const std::string& study,
       row.stored_cls = value_text(o[1]);
       row.stored_subtype = value_text(o[2]);
       const auto k = static_cast<std::size_t>(row.prefracture);
-      const bool complete = end && end->extras.has_centre && k < info.scene.prefractures.size() &&
-                            !std::holds_alternative<std::monostate>(o[3]) &&
-                            !std::holds_alternative<std::monostate>(o[4]);
-      if (complete) {
-        engine::ClassifyInput in;
-        in.cracks = cracks;
-        in.borehole_x = end->extras.centre_x;
-        in.borehole_y = end->extras.centre_y;
-        in.borehole_radius = info.scene.borehole_radius;
-        const report::PrefractureGeometry& g = info.scene.prefractures[k];
-        in.prefracture.theta = g.theta;
-        in.prefracture.distance = g.distance;
-        in.prefracture.half_length = g.half_length;
-        in.prefracture.thickness = g.thickness;
-        in.prefracture.strength_ratio = g.alpha;
-        in.prefracture.aperture_ratio = g.beta;
-        in.sigma_H = info.scene.sigma_H;
-        in.sigma_h = info.scene.sigma_h;
-        in.particle_diameter = value_double(o[3]);
-        in.injection_start = value_double(o[4]);
-        for (const db::FluidDomain& d : end->extras.domains) {
-          in.pressure.push_back({d.x, d.y, d.pressure, d.area});
-        }
-        row.now = engine::classify(in, given ? *given : stored_thresholds(data, info.run_id));
-      }
+      if (k < now.size()) row.now = now[k];
       rows.push_back(std::move(row));
     }
   }
