@@ -13,12 +13,12 @@ std::size_t Bonds::intact_count() const {
 void Bonds::resize(std::size_t n) {
   for (auto* v : {&a, &b}) v->resize(n, 0);
   for (auto* v : {&radius, &kn, &ks, &tensile_strength, &shear_strength, &fn, &fs, &m,
-                  &failure_ratio, &stiff_n, &stiff_s,
-                  &stiff_m, &area, &inertia}) {
+                  &stiff_n, &stiff_s, &stiff_m, &area, &inertia, &inv_area, &r_over_inertia}) {
     v->resize(n, 0.0);
   }
   load.resize(n);
   intact.resize(n, 0);
+  at_strength.resize(n, 0);
   in_band.resize(n, 0);
 }
 
@@ -29,6 +29,8 @@ void Bonds::update_constants(std::size_t k, double thickness) {
   stiff_n[k] = kn[k] * area[k];
   stiff_s[k] = ks[k] * area[k];
   stiff_m[k] = kn[k] * inertia[k];
+  inv_area[k] = 1.0 / area[k];
+  r_over_inertia[k] = r / inertia[k];
 }
 
 void Bonds::build_incidence(std::size_t n_particles) {

@@ -22,7 +22,7 @@ struct Bonds {
   std::vector<double> fn;            // N, normal force (compression > 0)
   std::vector<double> fs;            // N, shear force along t
   std::vector<double> m;             // N*m, bending moment (acting on b)
-  std::vector<double> failure_ratio; // -, max(sigma/sigma_c, tau/tau_c) this step
+  std::vector<std::uint8_t> at_strength; // 1 when sigma >= sigma_c or tau >= tau_c this step
   std::vector<SlotLoad> load;        // force on b (on a: minus) and moments, this step
   // Constants of each bond from radius, kn, ks and thickness
   // (update_constants), so the step does not recompute them.
@@ -30,6 +30,8 @@ struct Bonds {
   std::vector<double> stiff_m;           // N*m/rad, kn*I
   std::vector<double> area;              // m^2, A = 2 R t
   std::vector<double> inertia;           // m^4, I = (2/3) t R^3
+  std::vector<double> inv_area;          // 1/m^2, 1/A (the break test's bound)
+  std::vector<double> r_over_inertia;    // 1/m^3, R/I (the same)
   std::vector<std::uint8_t> intact;  // 1 until broken
   std::vector<std::uint8_t> in_band; // 1 if the bond touches a pre-fracture band
 

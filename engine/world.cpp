@@ -15,6 +15,9 @@ namespace fracmap::engine {
 namespace {
 
 constexpr double kPi = 3.141592653589793;
+// Relative margin of the bond break test's bound: ~1e4 times the few
+// roundings that separate it from the divided stresses.
+constexpr double kBoundMargin = 1e-12;
 
 inline double sign_of(double v) { return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0); }
 
@@ -45,13 +48,16 @@ inline RelativeMotion relative_motion(const Velocities& v, std::uint32_t i, std:
 // The arrays a parallel bond's force update reads and writes.
 struct BondArrays {
   const double *stiff_n, *stiff_s, *stiff_m, *area, *inertia, *radius, *tensile, *shear;
-  double *fn, *fs, *m, *failure_ratio;
+  const double *inv_area, *r_over_inertia;
+  double *fn, *fs, *m;
+  std::uint8_t* at_strength;
   SlotLoad* load;
   explicit BondArrays(Bonds& bd)
       : stiff_n(bd.stiff_n.data()), stiff_s(bd.stiff_s.data()), stiff_m(bd.stiff_m.data()),
         area(bd.area.data()), inertia(bd.inertia.data()), radius(bd.radius.data()),
-        tensile(bd.tensile_strength.data()), shear(bd.shear_strength.data()), fn(bd.fn.data()),
-        fs(bd.fs.data()), m(bd.m.data()), failure_ratio(bd.failure_ratio.data()),
+        tensile(bd.tensile_strength.data()), shear(bd.shear_strength.data()),
+        inv_area(bd.inv_area.data()), r_over_inertia(bd.r_over_inertia.data()), fn(bd.fn.data()),
+        fs(bd.fs.data()), m(bd.m.data()), at_strength(bd.at_strength.data()),
         load(bd.load.data()) {}
 };
 
@@ -74,10 +80,23 @@ inline void update_bond(const BondArrays& b, std::size_t k, std::uint32_t i, std
   b.fs[k] = fs;
   b.m[k] = mk;
   b.load[k] = {fn * nx - fs * ny, fn * ny + fs * nx, -mk - la * fs, mk - lb * fs};
-  // Edge stresses, as bond_stress() computes them.
-  double sigma = -fn / b.area[k] + std::fabs(mk) * b.radius[k] / b.inertia[k];
-  double tau = std::fabs(fs) / b.area[k];
-  b.failure_ratio[k] = std::max(sigma / b.tensile[k], tau / b.shear[k]);
+  // Break test: sigma >= sigma_c or tau >= tau_c, with the edge stresses
+  // as bond_stress() computes them (for positive strengths the same as a
+  // ratio >= 1, without its two divisions). A bound from the reciprocals,
+  // with a margin far above their rounding, clears the bonds far from
+  // their strength; only the others pay the five divisions, so the
+  // outcome is exactly that of the divisions.
+  const double am = std::fabs(mk), afs = std::fabs(fs);
+  const double s_n = -fn * b.inv_area[k], s_m = am * b.r_over_inertia[k];
+  const bool near = s_n + s_m + kBoundMargin * (std::fabs(s_n) + s_m) >= b.tensile[k] ||
+                    afs * b.inv_area[k] * (1.0 + kBoundMargin) >= b.shear[k];
+  std::uint8_t at = 0;
+  if (near) {
+    double sigma = -fn / b.area[k] + am * b.radius[k] / b.inertia[k];
+    double tau = afs / b.area[k];
+    at = sigma >= b.tensile[k] || tau >= b.shear[k];
+  }
+  b.at_strength[k] = at;
 }
 
 // Adds one side of a particle's slot forces: slots [from, to) of a CSR
@@ -547,7 +566,7 @@ void World::break_bonds() {
   const Particles& p = particles;
   const double t = settings.thickness;
   for (std::size_t k = 0; k < bd.size(); ++k) {
-    if (!bd.intact[k] || !(bd.failure_ratio[k] >= 1.0)) continue;
+    if (!bd.intact[k] || !bd.at_strength[k]) continue;
     std::uint32_t i = bd.a[k], j = bd.b[k];
     double r = bd.radius[k];
     double area = 2.0 * r * t;
@@ -582,7 +601,7 @@ void World::break_bonds() {
     bd.intact[k] = 0;
     bd.fn[k] = bd.fs[k] = bd.m[k] = 0.0;
     bd.load[k] = SlotLoad{};
-    bd.failure_ratio[k] = 0.0;
+    bd.at_strength[k] = 0;
   }
 }
 
