@@ -1,7 +1,8 @@
 // `fracmap classify --study NAME [--db PATH] [--analysis SCENE] [--json]`:
 // the done runs of a study classified again from what the database holds
-// (their cracks and the final pore-pressure field, snapshot kind
-// final_fluid), without re-simulating, with each run's own thresholds or a
+// (their cracks, the final pore-pressure field, snapshot kind final_fluid,
+// and the most pressurised fields during the run, kind peak_fluid),
+// without re-simulating, with each run's own thresholds or a
 // scene file's; prints the stored class beside the new one. Read-only: the
 // stored outcomes do not change.
 #include <algorithm>
@@ -92,14 +93,29 @@ std::vector<Row> reclassify(report::ReportData& data, const std::string& study,
                     "WHERE run_id = {} ORDER BY prefracture",
                     sql_quote(info.run_id)));
     if (outcomes.rows.empty()) continue;
-    auto field = db::run_query(
+    // The final field (the last one stored) and the fields during the run.
+    auto fields = db::run_query(
         data.connection(),
-        fmt::format("SELECT payload FROM snapshots WHERE run_id = {} AND kind = {} AND "
-                    "encoding = 'binary' ORDER BY seq DESC LIMIT 1",
-                    sql_quote(info.run_id), sql_quote(db::kSnapshotKindFinalFluid)));
+        fmt::format("SELECT kind, time_s, payload FROM snapshots WHERE run_id = {} AND kind IN ({}, {}) "
+                    "AND encoding = 'binary' ORDER BY seq",
+                    sql_quote(info.run_id), sql_quote(db::kSnapshotKindFinalFluid),
+                    sql_quote(db::kSnapshotKindPeakFluid)));
     std::optional<db::StateSnapshot> end;
-    if (!field.rows.empty()) {
-      if (const auto* blob = std::get_if<db::Blob>(&field.rows[0][0])) end = db::decode_snapshot(blob->bytes);
+    double end_time = 0.0;
+    std::vector<engine::PressureField> during;
+    for (const auto& f : fields.rows) {
+      const auto* blob = std::get_if<db::Blob>(&f[2]);
+      if (!blob) continue;
+      db::StateSnapshot snap = db::decode_snapshot(blob->bytes);
+      if (value_text(f[0]) == db::kSnapshotKindFinalFluid) {
+        end = std::move(snap);
+        end_time = value_double(f[1]);
+        continue;
+      }
+      engine::PressureField pf;
+      pf.time = value_double(f[1]);
+      for (const db::FluidDomain& d : snap.extras.domains) pf.samples.push_back({d.x, d.y, d.pressure, d.area});
+      during.push_back(std::move(pf));
     }
     const auto& first = outcomes.rows[0];
     const bool complete = end && end->extras.has_centre &&
@@ -117,6 +133,8 @@ std::vector<Row> reclassify(report::ReportData& data, const std::string& study,
       for (const db::FluidDomain& d : end->extras.domains) {
         r.final_pressure.push_back({d.x, d.y, d.pressure, d.area});
       }
+      r.final_pressure_time = end_time;
+      r.peak_pressure = std::move(during);
       now = engine::classify_run(scene, r, end->extras.centre_x, end->extras.centre_y);
     }
     for (const auto& o : outcomes.rows) {
@@ -148,9 +166,12 @@ void print(const std::vector<Row>& rows, bool json) {
                               ? ""
                               : std::string(engine::to_string(r.now->subtype));
         out += fmt::format(",\"class\":\"{}\",\"subtype\":{},\"far_reach_m\":{},\"tip_cracks\":{},"
-                           "\"strands\":{},\"pressurised_fraction\":{},\"band_tensile\":{}}}",
+                           "\"strands\":{},\"pressurised_fraction\":{},\"pressurised_time_s\":{},"
+                           "\"band_tensile\":{}}}",
                            engine::to_string(r.now->cls), json_or_null(sub), m.far_reach, m.tip_cracks,
-                           m.strands, m.pressurised_fraction, m.band_tensile);
+                           m.strands, m.pressurised_fraction,
+                           m.pressurised_time ? fmt::format("{}", *m.pressurised_time) : "null",
+                           m.band_tensile);
       } else {
         out += ",\"class\":null}";
       }

@@ -111,12 +111,14 @@ int run_scene(const SceneArgs& a) {
       out += fmt::format(
           ",\"metrics\":{{\"reached\":{},\"time_reached_s\":{},\"far_cracks\":{},"
           "\"crossing_cracks\":{},\"tip_cracks\":{},\"far_reach_m\":{},\"strands\":{},\"offset_m\":{},"
-          "\"pressurised_fraction\":{},\"fluid_volume_m3\":{},\"max_band_pressure_Pa\":{},"
+          "\"pressurised_fraction\":{},\"pressurised_time_s\":{},\"final_pressurised_fraction\":{},"
+          "\"fluid_volume_m3\":{},\"max_band_pressure_Pa\":{},"
           "\"normal_stress_Pa\":{},\"shear_stress_Pa\":{},\"band_tensile\":{},\"band_shear\":{},"
           "\"slip_proxy_m\":{},\"hydraulic_cracks\":{},\"cracks_before_injection\":{}}}",
           m.reached, m.time_reached ? num(*m.time_reached) : "null", m.far_cracks,
           m.crossing_cracks, m.tip_cracks, num(m.far_reach), m.strands, m.offset ? num(*m.offset) : "null",
-          num(m.pressurised_fraction), num(m.fluid_volume), num(m.max_band_pressure),
+          num(m.pressurised_fraction), m.pressurised_time ? num(*m.pressurised_time) : "null",
+          num(m.final_pressurised_fraction), num(m.fluid_volume), num(m.max_band_pressure),
           num(m.normal_stress), num(m.shear_stress), m.band_tensile, m.band_shear,
           num(m.band_shear_length), m.hydraulic_cracks, m.cracks_before_injection);
     }

@@ -30,6 +30,9 @@ inline constexpr const char* kSnapshotKindState = "state";
 // particles and the domains section (pressure, pore volume per metre), so
 // `fracmap classify` can classify the stored run again.
 inline constexpr const char* kSnapshotKindFinalFluid = "final_fluid";
+// The same for a field during the run: where a pre-fracture's pressurised
+// fraction peaked (engine::SimulationResult::peak_pressure).
+inline constexpr const char* kSnapshotKindPeakFluid = "peak_fluid";
 inline constexpr std::uint32_t kSnapshotVersion = 1;
 
 // A malformed payload.

@@ -81,6 +81,46 @@ std::string_view to_string(CrossSubtype s) {
   return "unknown";
 }
 
+double normal_stress_on(const PreFracture& pf, double sigma_H, double sigma_h) {
+  const double st = std::sin(pf.theta);
+  return sigma_h + (sigma_H - sigma_h) * st * st;
+}
+
+BandPressure band_pressure(const std::vector<PressureSample>& field, const PreFracture& pf,
+                           double borehole_x, double borehole_y, double normal_stress,
+                           double d, const ClassifyThresholds& th) {
+  BandPressure out;
+  const double lh = pf.half_length;
+  if (!(lh > 0.0) || field.empty()) return out;
+  const double st = std::sin(pf.theta), ct = std::cos(pf.theta);
+  const double px = borehole_x + pf.distance, py = borehole_y;
+  const double bin_len = std::max(th.bin_diameters * d, 1e-12);
+  const std::size_t bins = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(2.0 * lh / bin_len)));
+  std::vector<double> pv(bins, 0.0), vol(bins, 0.0), psum(bins, 0.0);
+  std::vector<std::size_t> count(bins, 0);
+  const double reach_across = 0.5 * pf.thickness + th.band_margin_diameters * d;
+  for (const PressureSample& s : field) {
+    double al = (s.x - px) * ct + (s.y - py) * st, ac = -(s.x - px) * st + (s.y - py) * ct;
+    if (std::fabs(al) > lh || std::fabs(ac) > reach_across) continue;
+    double f = (al + lh) / (2.0 * lh) * static_cast<double>(bins);
+    std::size_t b = std::min(bins - 1, static_cast<std::size_t>(std::max(0.0, f)));
+    pv[b] += s.pressure * s.volume;
+    vol[b] += s.volume;
+    psum[b] += s.pressure;
+    count[b] += 1;
+    out.fluid_volume += s.volume;
+    out.max_pressure = std::max(out.max_pressure, s.pressure);
+  }
+  std::size_t pressurised = 0;
+  for (std::size_t b = 0; b < bins; ++b) {
+    if (count[b] == 0) continue;
+    double p = vol[b] > 0.0 ? pv[b] / vol[b] : psum[b] / static_cast<double>(count[b]);
+    if (p > normal_stress) pressurised += 1;
+  }
+  out.pressurised_fraction = static_cast<double>(pressurised) / static_cast<double>(bins);
+  return out;
+}
+
 PrefractureOutcome classify(const ClassifyInput& in, const ClassifyThresholds& th) {
   PrefractureOutcome out;
   PrefractureMetrics& m = out.metrics;
@@ -101,7 +141,7 @@ PrefractureOutcome classify(const ClassifyInput& in, const ClassifyThresholds& t
 
   const double st = std::sin(pf.theta), ct = std::cos(pf.theta);
   const double dsigma = in.sigma_H - in.sigma_h;
-  m.normal_stress = in.sigma_h + dsigma * st * st;
+  m.normal_stress = normal_stress_on(pf, in.sigma_H, in.sigma_h);
   m.shear_stress = 0.5 * dsigma * std::sin(2.0 * pf.theta);
 
   // Frame of the pre-fracture; `side` makes across positive on the borehole's side.
@@ -247,32 +287,36 @@ PrefractureOutcome classify(const ClassifyInput& in, const ClassifyThresholds& t
     }
   }
 
-  // Pressure along the band, in length bins.
+  // Pressure along the band: the most pressurised field decides.
   if (lh > 0.0) {
-    const double bin_len = std::max(th.bin_diameters * d, 1e-12);
-    const std::size_t bins = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(2.0 * lh / bin_len)));
-    std::vector<double> pv(bins, 0.0), vol(bins, 0.0), psum(bins, 0.0);
-    std::vector<std::size_t> count(bins, 0);
-    const double reach_across = half_t + th.band_margin_diameters * d;
-    for (const PressureSample& s : in.pressure) {
-      double al = along_of(s.x, s.y), ac = across_of(s.x, s.y);
-      if (std::fabs(al) > lh || std::fabs(ac) > reach_across) continue;
-      double f = (al + lh) / (2.0 * lh) * static_cast<double>(bins);
-      std::size_t b = std::min(bins - 1, static_cast<std::size_t>(std::max(0.0, f)));
-      pv[b] += s.pressure * s.volume;
-      vol[b] += s.volume;
-      psum[b] += s.pressure;
-      count[b] += 1;
-      m.fluid_volume += s.volume;
-      m.max_band_pressure = std::max(m.max_band_pressure, s.pressure);
+    auto look = [&](const std::vector<PressureSample>& field) {
+      return band_pressure(field, pf, in.borehole_x, in.borehole_y, m.normal_stress, d, th);
+    };
+    const BandPressure end = look(in.pressure);
+    m.final_pressurised_fraction = end.pressurised_fraction;
+    m.fluid_volume = end.fluid_volume;
+    m.max_band_pressure = end.max_pressure;
+    m.pressurised_fraction = -1.0;
+    std::vector<const PressureField*> during;
+    for (const PressureField& f : in.fields_during) during.push_back(&f);
+    std::stable_sort(during.begin(), during.end(),
+                     [](const PressureField* a, const PressureField* b) { return a->time < b->time; });
+    for (const PressureField* f : during) {
+      const BandPressure b = look(f->samples);
+      m.max_band_pressure = std::max(m.max_band_pressure, b.max_pressure);
+      if (b.pressurised_fraction > m.pressurised_fraction) {
+        m.pressurised_fraction = b.pressurised_fraction;
+        m.pressurised_time = f->time;
+      }
     }
-    std::size_t pressurised = 0;
-    for (std::size_t b = 0; b < bins; ++b) {
-      if (count[b] == 0) continue;
-      double p = vol[b] > 0.0 ? pv[b] / vol[b] : psum[b] / static_cast<double>(count[b]);
-      if (p > m.normal_stress) pressurised += 1;
+    if (end.pressurised_fraction > m.pressurised_fraction) {
+      m.pressurised_fraction = end.pressurised_fraction;
+      m.pressurised_time = in.final_time;
     }
-    m.pressurised_fraction = static_cast<double>(pressurised) / static_cast<double>(bins);
+    if (m.pressurised_fraction <= 0.0) {
+      m.pressurised_fraction = 0.0;
+      m.pressurised_time.reset();
+    }
   }
 
   // Decision.

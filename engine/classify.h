@@ -41,6 +41,28 @@ struct PressureSample {
   double volume = 0.0;      // m^3 per metre of thickness
 };
 
+// A whole pore-pressure field of the run at one time.
+struct PressureField {
+  double time = 0.0;                    // s since injection start
+  std::vector<PressureSample> samples;  // every fluid domain
+};
+
+// The pre-fracture's pressure along its length in one field: the band is
+// cut into length bins (bin_diameters*d long); a bin's pressure is the
+// volume-weighted mean of the samples in it, within thickness/2 +
+// band_margin_diameters*d of the mid-line.
+struct BandPressure {
+  double pressurised_fraction = 0.0; // -, of the bins with pressure > sigma_n
+  double fluid_volume = 0.0;         // m^3 per metre, pore volume of the samples in the band
+  double max_pressure = 0.0;         // Pa
+};
+BandPressure band_pressure(const std::vector<PressureSample>& field, const PreFracture& pf,
+                           double borehole_x, double borehole_y, double normal_stress,
+                           double particle_diameter, const ClassifyThresholds& thresholds);
+
+// sigma_n = sigma_h + dsigma*sin^2(theta) on a pre-fracture at theta.
+double normal_stress_on(const PreFracture& pf, double sigma_H, double sigma_h);
+
 struct ClassifyInput {
   std::vector<Crack> cracks;            // every crack of the run (time, position, type, in_band)
   double borehole_x = 0.0, borehole_y = 0.0;  // m, borehole centre
@@ -50,6 +72,12 @@ struct ClassifyInput {
   double particle_diameter = 0.0;       // m, mean particle diameter (the length unit of thresholds)
   double injection_start = -1.0e300;    // s, cracks before this (confinement) are only counted
   std::vector<PressureSample> pressure; // final fluid domains (may be empty)
+  double final_time = 0.0;              // s since injection start, of `pressure`
+  // Fields recorded during the run (the simulation keeps, per pre-fracture,
+  // the one where its pressurised fraction peaked): dilation is judged on
+  // the most pressurised of these and the final field, because a fracture
+  // that later grows past the pre-fracture drains it again.
+  std::vector<PressureField> fields_during;
   // m, shear slip along the pre-fracture if the caller measured it; the
   // classification never needs it (the shear cracks in the band are the
   // slip proxy that is always there).
@@ -77,9 +105,13 @@ struct PrefractureMetrics {
   // Fluid.
   double normal_stress = 0.0;        // Pa, sigma_n = sigma_h + dsigma*sin^2(theta)
   double shear_stress = 0.0;         // Pa, (dsigma/2)*sin(2 theta)
-  double pressurised_fraction = 0.0; // -, of the length bins with pressure > sigma_n
-  double fluid_volume = 0.0;         // m^3 per metre, pore volume of the samples in the band
-  double max_band_pressure = 0.0;    // Pa
+  // Of the length bins with pressure > sigma_n, in the most pressurised
+  // field (fields_during and the final one; the earliest on a tie).
+  double pressurised_fraction = 0.0; // -
+  std::optional<double> pressurised_time;  // s since injection start, of that field
+  double final_pressurised_fraction = 0.0; // -, the same in the final field
+  double fluid_volume = 0.0;         // m^3 per metre, pore volume of the band's samples, final field
+  double max_band_pressure = 0.0;    // Pa, highest band pressure in any field
   // Band cracks (since injection start).
   std::size_t band_tensile = 0, band_shear = 0;
   double band_shear_length = 0.0;    // m, summed size of the shear cracks: the slip proxy
@@ -97,8 +129,8 @@ struct PrefractureOutcome {
 // Decision, in order: cross if the hydraulic fracture reached the band and
 // a far-side path rooted at the band edge reaches the crossing distance
 // with enough cracks, all within the band's shadow (|along| <= L_h); else
-// dilate if the pressurised fraction and the band tensile cracks meet
-// their thresholds (fluid may arrive through the band without a crack path
+// dilate if the pressurised fraction (at its peak over the stored fields)
+// and the band tensile cracks meet their thresholds (fluid may arrive through the band without a crack path
 // touching it); else arrest if it reached; else not_reached. time_reached is the time of the first crack of the
 // hydraulic fracture outside the band within the link distance of its
 // near edge (|along| <= L_h + link); when the path enters the band

@@ -125,6 +125,8 @@ std::vector<PrefractureOutcome> classify_run(const Scene& scene, const Simulatio
     in.particle_diameter = r.particle_diameter;
     in.injection_start = r.injection_start;
     in.pressure = r.final_pressure;
+    in.final_time = r.final_pressure_time;
+    in.fields_during = r.peak_pressure;
     out.push_back(classify(in, scene.analysis.classify));
   }
   return out;
@@ -191,12 +193,41 @@ SimulationResult simulate(const Scene& scene, const Specimen& specimen,
   auto borehole_pressure = [&] {
     return net.borehole >= 0 ? net.pressure[static_cast<std::size_t>(net.borehole)] : 0.0;
   };
+  // Dilation is judged on the band's most pressurised field (classify.h):
+  // at each time-series sample, each pre-fracture keeps the field where its
+  // pressurised fraction peaked.
+  double sum_r = 0.0;  // the classification's length unit, as computed at the end
+  for (double rad : w->particles.radius) sum_r += rad;
+  const double diameter =
+      w->particles.size() ? 2.0 * sum_r / static_cast<double>(w->particles.size()) : 0.0;
+  std::vector<double> peak_fraction(scene.prefractures.size(), 0.0);
+  std::vector<PressureField> peak_field(scene.prefractures.size());
+  std::vector<PressureSample> field;
+  auto current_field = [&](std::vector<PressureSample>& out) {
+    out.clear();
+    out.reserve(net.domain_count());
+    for (std::size_t d = 0; d < net.domain_count(); ++d) {
+      out.push_back({net.cx[d], net.cy[d], net.pressure[d], net.volume[d]});
+    }
+  };
   auto record = [&] {
     TimeSample ts = sample(*w, t0, scale);
     ts.injection_pressure = borehole_pressure();
     ts.injected_volume = net.injected;
     ts.events = static_cast<std::uint32_t>(tracker.event_count());
     r.timeseries.push_back(ts);
+    if (!w->fluid) return;
+    current_field(field);
+    for (std::size_t k = 0; k < scene.prefractures.size(); ++k) {
+      const PreFracture& pf = scene.prefractures[k];
+      const double sn = normal_stress_on(pf, scene.sigma_H, scene.sigma_h);
+      const double f =
+          band_pressure(field, pf, cx, cy, sn, diameter, scene.analysis.classify).pressurised_fraction;
+      if (f > peak_fraction[k]) {
+        peak_fraction[k] = f;
+        peak_field[k] = {ts.time, field};
+      }
+    }
   };
   record();
   if (w->fluid) {
@@ -252,8 +283,10 @@ SimulationResult simulate(const Scene& scene, const Specimen& specimen,
     r.fluid_rebuilds = net.rebuilds;
     r.fluid_implicit_steps = net.implicit_steps;
     r.fluid_explicit_steps = net.explicit_substeps;
-    for (std::size_t d = 0; d < net.domain_count(); ++d) {
-      r.final_pressure.push_back({net.cx[d], net.cy[d], net.pressure[d], net.volume[d]});
+    current_field(r.final_pressure);
+    r.final_pressure_time = injected_time();
+    for (PressureField& f : peak_field) {
+      if (!f.samples.empty()) r.peak_pressure.push_back(std::move(f));
     }
     w->fluid = nullptr;
   }

@@ -79,6 +79,10 @@ struct SimulationResult {
   std::vector<SeismicEvent> events;       // induced seismicity of the injection phase
   std::vector<PrefractureOutcome> outcomes;  // one per pre-fracture
   std::vector<PressureSample> final_pressure;  // fluid domains at the end (empty without fluid)
+  double final_pressure_time = 0.0;       // s since injection start, of final_pressure
+  // Per pre-fracture, the field at the time-series sample where its
+  // pressurised fraction (scene thresholds) peaked; none while it stays 0.
+  std::vector<PressureField> peak_pressure;
   double particle_diameter = 0.0;         // m, mean, the length unit of the classification
   double injection_start = 0.0;           // s, simulated time when injection began
 };

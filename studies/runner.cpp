@@ -332,13 +332,15 @@ db::RunRecord Runner::make_record(const Job& job, const engine::SimulationResult
         "{{\"far_cracks\":{},\"tip_cracks\":{},\"hydraulic_cracks\":{},\"reached\":{},\"normal_stress_Pa\":{},"
         "\"shear_stress_Pa\":{},\"max_band_pressure_Pa\":{},\"band_shear_length_m\":{},"
         "\"cracks_before_injection\":{},\"events\":{},\"events_zero_moment\":{},"
-        "\"particle_diameter_m\":{},\"injection_start_s\":{}}}",
+        "\"particle_diameter_m\":{},\"injection_start_s\":{},\"final_pressurised_fraction\":{},"
+        "\"pressurised_time_s\":{}}}",
         m.far_cracks, m.tip_cracks, m.hydraulic_cracks, m.reached ? "true" : "false", m.normal_stress,
         m.shear_stress, m.max_band_pressure, m.band_shear_length, m.cracks_before_injection,
         r.events.size(),
         std::count_if(r.events.begin(), r.events.end(),
                       [](const engine::SeismicEvent& e) { return !std::isfinite(e.mw); }),
-        r.particle_diameter, r.injection_start);
+        r.particle_diameter, r.injection_start, m.final_pressurised_fraction,
+        m.pressurised_time ? fmt::format("{}", *m.pressurised_time) : std::string("null"));
     rec.outcomes.push_back(std::move(out));
   }
   for (const engine::SeismicEvent& e : r.events) {
@@ -371,27 +373,42 @@ db::RunRecord Runner::make_record(const Job& job, const engine::SimulationResult
     }
     rec.snapshots.push_back(db::snapshot_record(s, extras));
   }
-  if (!r.final_pressure.empty()) {
-    // The final pore-pressure field, for reclassification (fracmap classify).
-    engine::Snapshot end;
-    end.time = r.timeseries.empty() ? 0.0 : r.timeseries.back().time;
-    end.cracks = r.cracks.size();
+  // Pore-pressure fields, for reclassification (fracmap classify): the
+  // final one and each pre-fracture's most pressurised one (once per time).
+  auto store_field = [&](const std::vector<engine::PressureSample>& samples, double time,
+                         const char* kind) {
+    engine::Snapshot at;
+    at.time = time;
+    at.cracks = static_cast<std::size_t>(
+        std::count_if(r.cracks.begin(), r.cracks.end(),
+                      [&](const engine::Crack& c) { return c.time - r.injection_start <= time; }));
     db::SnapshotExtras field;
     field.centre_x = extras.centre_x;
     field.centre_y = extras.centre_y;
     field.has_centre = extras.has_centre;
-    field.domains.reserve(r.final_pressure.size());
-    for (const engine::PressureSample& d : r.final_pressure) {
+    field.domains.reserve(samples.size());
+    for (const engine::PressureSample& d : samples) {
       if (!std::isfinite(d.x) || !std::isfinite(d.y) || !std::isfinite(d.pressure) ||
           !std::isfinite(d.volume)) {
-        error = "non-finite values in the final pressure field";
-        return rec;
+        error = fmt::format("non-finite values in the pressure field at t = {} s", time);
+        return false;
       }
       field.domains.push_back({d.x, d.y, d.pressure, d.volume});
     }
-    db::SnapshotRecord fr = db::snapshot_record(end, field);
-    fr.kind = db::kSnapshotKindFinalFluid;
+    db::SnapshotRecord fr = db::snapshot_record(at, field);
+    fr.kind = kind;
     rec.snapshots.push_back(std::move(fr));
+    return true;
+  };
+  if (!r.final_pressure.empty()) {
+    if (!store_field(r.final_pressure, r.final_pressure_time, db::kSnapshotKindFinalFluid)) return rec;
+  }
+  std::vector<double> stored_times;
+  for (const engine::PressureField& f : r.peak_pressure) {
+    if (f.time == r.final_pressure_time && !r.final_pressure.empty()) continue;
+    if (std::find(stored_times.begin(), stored_times.end(), f.time) != stored_times.end()) continue;
+    stored_times.push_back(f.time);
+    if (!store_field(f.samples, f.time, db::kSnapshotKindPeakFluid)) return rec;
   }
   return rec;
 }

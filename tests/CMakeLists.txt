@@ -36,11 +36,10 @@ set_tests_properties(scene_cli_rate100 PROPERTIES TIMEOUT 300)
 add_test(NAME scene_cli_water COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scenes/scene_cli.sh $<TARGET_FILE:fracmap> ${CMAKE_CURRENT_SOURCE_DIR}/scenes/tiny_water.toml)
 set_tests_properties(scene_cli_water PROPERTIES TIMEOUT 600)
 
-# End-to-end runs of the laboratory scene (issue 5). scenes/lab_dilate.toml
-# (beta 4, theta 30, (8, 5) MPa) should dilate; the model follows the band
-# without crossing it but keeps its pressure below sigma_n over most of its
-# length (arrest), so its test asks only that it does not cross.
-foreach(case IN ITEMS "cross;cross" "weak;!cross" "dilate;!cross")
+# End-to-end runs of the laboratory scene (issue 5): theta 90 at (13, 3)
+# MPa crosses, a very weak pre-fracture is not crossed, a very permeable
+# one dilates (scenes/lab_dilate.toml says why its beta is 10, not 4).
+foreach(case IN ITEMS "cross;cross" "weak;!cross" "dilate;dilate")
   list(GET case 0 name)
   list(GET case 1 expect)
   add_test(NAME lab_outcome_${name}

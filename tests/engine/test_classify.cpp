@@ -117,6 +117,47 @@ TEST(Classify, DilateWhenFluidOpensTheBand) {
   EXPECT_EQ(fe::classify(in).cls, fe::InteractionClass::arrest);
 }
 
+TEST(Classify, DilationIsJudgedOnTheMostPressurisedField) {
+  // The band was above sigma_n = 13 MPa all along at 0.05 s, and half of
+  // it at 0.03 s; by the end the fracture has drained it to 12 MPa.
+  fe::ClassifyInput in = base();
+  hydraulic(in, 37.0);
+  line(in, 40.0, -30.0, 40.0, 30.0, 0.04, fe::CrackType::tensile, true);
+  band_pressure(in, -40.0, 40.0, 12e6);
+  in.final_time = 0.1;
+  fe::PressureField full, half;
+  full.time = 0.05;
+  half.time = 0.03;
+  for (double y = -40.0; y <= 40.0 + 1e-9; y += 1.0) {
+    full.samples.push_back({40 * kMm, y * kMm, 15e6, 1e-7});
+    half.samples.push_back({40 * kMm, y * kMm, y < 0.0 ? 16e6 : 12e6, 1e-7});
+  }
+  in.fields_during = {full, half};
+  fe::PrefractureOutcome o = fe::classify(in);
+  EXPECT_EQ(o.cls, fe::InteractionClass::dilate);
+  EXPECT_NEAR(o.metrics.pressurised_fraction, 1.0, 1e-12);
+  ASSERT_TRUE(o.metrics.pressurised_time.has_value());
+  EXPECT_DOUBLE_EQ(*o.metrics.pressurised_time, 0.05);
+  EXPECT_EQ(o.metrics.final_pressurised_fraction, 0.0);
+  EXPECT_DOUBLE_EQ(o.metrics.max_band_pressure, 16e6);
+  EXPECT_NEAR(o.metrics.fluid_volume, 81 * 1e-7, 1e-15);  // the final field's
+  // Only the half-pressurised field: 50 % is the default threshold, met.
+  in.fields_during = {half};
+  o = fe::classify(in);
+  EXPECT_NEAR(o.metrics.pressurised_fraction, 0.5, 1e-12);
+  EXPECT_DOUBLE_EQ(*o.metrics.pressurised_time, 0.03);
+  EXPECT_EQ(o.cls, fe::InteractionClass::dilate);
+  // band_pressure() is the measure on one field.
+  fe::BandPressure b = fe::band_pressure(full.samples, in.prefracture, 0.0, 0.0, 13e6, 2 * kMm, {});
+  EXPECT_NEAR(b.pressurised_fraction, 1.0, 1e-12);
+  // No field above sigma_n: no time, arrest.
+  in.fields_during.clear();
+  o = fe::classify(in);
+  EXPECT_EQ(o.metrics.pressurised_fraction, 0.0);
+  EXPECT_FALSE(o.metrics.pressurised_time.has_value());
+  EXPECT_EQ(o.cls, fe::InteractionClass::arrest);
+}
+
 TEST(Classify, CrossSingleStraightThrough) {
   fe::ClassifyInput in = base();
   hydraulic(in, 37.0);

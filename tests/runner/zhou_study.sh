@@ -52,20 +52,25 @@ check "third pass exit code" "$?" 0
 check "third pass computes nothing" "$(grep -c ' 12 already done, 0 done now' run3.out)" 1
 q "$stamps" > after.txt
 check "rows unchanged" "$(cmp -s before.txt after.txt && echo same)" same
-# classify: the stored cracks and final pore-pressure field reproduce every
-# stored class with the default thresholds; thresholds no crack count can
-# meet leave no crossing or dilation. The database is not written.
+# classify: the stored cracks and pore-pressure fields (final, and each
+# band's most pressurised one) reproduce every stored class and pressurised
+# fraction with the default thresholds; thresholds no crack count can meet
+# leave no crossing or dilation. The database is not written.
+check "most pressurised fields stored" "$(q "SELECT count(*) > 0 FROM snapshots WHERE kind = 'peak_fluid'")" 1
+q "SELECT run_id || ' ' || pressurised_fraction FROM outcomes" > fractions.txt
 "$fracmap" classify --db z.db --study zhou2008@draft --json > same.json
 check "classify exit code" "$?" 0
 printf 'preset = "zhou2008-lab"\n[analysis]\ncross_min_cracks = 1000000000\ndilate_min_tensile = 1000000000\n' > strict.toml
 "$fracmap" classify --db z.db --study zhou2008@draft --analysis strict.toml --json > strict.json
 check "classify --analysis exit code" "$?" 0
-python3 - same.json strict.json <<'PY' || fail=1
+python3 - same.json strict.json fractions.txt <<'PY' || fail=1
 import json, sys
 same, strict = (json.load(open(f)) for f in sys.argv[1:3])
+stored = dict(line.split() for line in open(sys.argv[3]) if line.strip())
 assert len(same) == 12 and len(strict) == 12, (len(same), len(strict))
 for r in same:
     assert (r["class"], r["subtype"]) == (r["stored_class"], r["stored_subtype"]), r
+    assert abs(r["pressurised_fraction"] - float(stored[r["run_id"]])) < 1e-12, r
 assert all(r["class"] in ("arrest", "not_reached") for r in strict), strict
 print("classify ok:", sum(r["stored_class"] == "cross" for r in same), "crossings reproduced, none with strict thresholds")
 PY

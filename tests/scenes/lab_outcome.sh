@@ -15,7 +15,7 @@ r, expect = json.loads(sys.argv[1]), sys.argv[2]
 m = r["metrics"]
 print(f"class {r['class']} ({r['subtype']}): reached {m['reached']} at {m['time_reached_s']} s, "
       f"far cracks {m['far_cracks']} reaching {m['far_reach_m']} m, tip cracks {m['tip_cracks']}, pressurised fraction "
-      f"{m['pressurised_fraction']:.2f}, band tensile {m['band_tensile']} shear {m['band_shear']}; "
+      f"{m['pressurised_fraction']:.2f} at {m['pressurised_time_s']} s (final {m['final_pressurised_fraction']:.2f}), band tensile {m['band_tensile']} shear {m['band_shear']}; "
       f"breakdown {r['breakdown_pressure_Pa'] / 1e6:.2f} MPa, {r['cracks_tensile']} tensile and "
       f"{r['cracks_shear']} shear cracks, {r['wall_s']:.0f} s wall")
 assert r["status"] == "ok", r["status"]
