@@ -10,3 +10,8 @@ add_executable(coupled_bench coupled_bench.cpp)
 target_link_libraries(coupled_bench PRIVATE fracmap::study fracmap::engine fmt::fmt)
 target_include_directories(coupled_bench PRIVATE ${PROJECT_SOURCE_DIR})
 fracmap_set_warnings(coupled_bench)
+# Measurement, not speed: how much a pre-fracture band channels fluid.
+add_executable(band_conductance band_conductance.cpp)
+target_link_libraries(band_conductance PRIVATE fracmap::study fracmap::engine)
+target_include_directories(band_conductance PRIVATE ${PROJECT_SOURCE_DIR})
+fracmap_set_warnings(band_conductance)
