@@ -51,7 +51,8 @@ struct ClassifyThresholds {
   double offset_diameters = 3.0;
   double offset_fraction = 0.1;
   // Dilation: pressure above sigma_n over at least this fraction of the
-  // length, and at least dilate_min_tensile tensile cracks in the band.
+  // length in the band's most pressurised field (time-series samples and
+  // the end), and at least dilate_min_tensile tensile cracks in the band.
   double dilate_fraction = 0.5;
   std::size_t dilate_min_tensile = 1;
   // Length bins for the pressurised fraction, each bin_diameters*d long.

@@ -306,7 +306,7 @@ std::vector<FieldSpec> build_fields() {
        closed(0, 1e3), "offset crossing: and at least this fraction of L_h"}));
   f.push_back(scene_field<&Scene::analysis, &Analysis::classify, &ClassifyThresholds::dilate_fraction>(
       {"analysis.dilate_fraction", "analysis.dilate_fraction", K::number, U::none,
-       closed(0, 1), "dilation: fraction of the band's length with pressure above sigma_n"}));
+       closed(0, 1), "dilation: fraction of the band's length with pressure above sigma_n, at its peak"}));
   f.push_back(scene_field<&Scene::analysis, &Analysis::classify, &ClassifyThresholds::dilate_min_tensile>(
       {"analysis.dilate_min_tensile", "analysis.dilate_min_tensile", K::integer, U::none,
        closed(0, 1e9), "dilation: fewest tensile cracks in the band"}));
