@@ -296,7 +296,7 @@ PrefractureOutcome classify(const ClassifyInput& in, const ClassifyThresholds& t
     m.final_pressurised_fraction = end.pressurised_fraction;
     m.fluid_volume = end.fluid_volume;
     m.max_band_pressure = end.max_pressure;
-    m.pressurised_fraction = -1.0;
+    // Strictly higher wins: the earliest field on a tie, and no time while 0.
     std::vector<const PressureField*> during;
     for (const PressureField& f : in.fields_during) during.push_back(&f);
     std::stable_sort(during.begin(), during.end(),
@@ -312,10 +312,6 @@ PrefractureOutcome classify(const ClassifyInput& in, const ClassifyThresholds& t
     if (end.pressurised_fraction > m.pressurised_fraction) {
       m.pressurised_fraction = end.pressurised_fraction;
       m.pressurised_time = in.final_time;
-    }
-    if (m.pressurised_fraction <= 0.0) {
-      m.pressurised_fraction = 0.0;
-      m.pressurised_time.reset();
     }
   }
 

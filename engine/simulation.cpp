@@ -196,10 +196,15 @@ SimulationResult simulate(const Scene& scene, const Specimen& specimen,
   // Dilation is judged on the band's most pressurised field (classify.h):
   // at each time-series sample, each pre-fracture keeps the field where its
   // pressurised fraction peaked.
-  double sum_r = 0.0;  // the classification's length unit, as computed at the end
+  // The classification's length unit: the mean diameter (no disk changes
+  // size or leaves during injection).
+  double sum_r = 0.0;
   for (double rad : w->particles.radius) sum_r += rad;
-  const double diameter =
-      w->particles.size() ? 2.0 * sum_r / static_cast<double>(w->particles.size()) : 0.0;
+  r.particle_diameter = w->particles.size() ? 2.0 * sum_r / static_cast<double>(w->particles.size()) : 0.0;
+  std::vector<double> normal_stress;
+  for (const PreFracture& pf : scene.prefractures) {
+    normal_stress.push_back(normal_stress_on(pf, scene.sigma_H, scene.sigma_h));
+  }
   std::vector<double> peak_fraction(scene.prefractures.size(), 0.0);
   std::vector<PressureField> peak_field(scene.prefractures.size());
   std::vector<PressureSample> field;
@@ -219,10 +224,9 @@ SimulationResult simulate(const Scene& scene, const Specimen& specimen,
     if (!w->fluid) return;
     current_field(field);
     for (std::size_t k = 0; k < scene.prefractures.size(); ++k) {
-      const PreFracture& pf = scene.prefractures[k];
-      const double sn = normal_stress_on(pf, scene.sigma_H, scene.sigma_h);
-      const double f =
-          band_pressure(field, pf, cx, cy, sn, diameter, scene.analysis.classify).pressurised_fraction;
+      const double f = band_pressure(field, scene.prefractures[k], cx, cy, normal_stress[k],
+                                     r.particle_diameter, scene.analysis.classify)
+                           .pressurised_fraction;
       if (f > peak_fraction[k]) {
         peak_fraction[k] = f;
         peak_field[k] = {ts.time, field};
@@ -315,9 +319,6 @@ SimulationResult simulate(const Scene& scene, const Specimen& specimen,
     e.time = to_injected(e.time);
     e.peak_time = to_injected(e.peak_time);
   }
-  double mean_r = 0.0;
-  for (double rad : w->particles.radius) mean_r += rad;
-  r.particle_diameter = w->particles.size() ? 2.0 * mean_r / static_cast<double>(w->particles.size()) : 0.0;
   r.outcomes = classify_run(scene, r, cx, cy);
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return r;
