@@ -65,7 +65,8 @@ struct BondArrays {
 // (floored above 0), (nx, ny) = (dx, dy)/d. Shared by the contact loop
 // (bonded pairs in the pair list, whose contact reuses the normal) and
 // bond_forces (the rest), so both give the same bits.
-inline void update_bond(const BondArrays& b, std::size_t k, std::uint32_t i, std::uint32_t j,
+// Returns whether the bond reached its strength (break_bonds breaks it).
+inline bool update_bond(const BondArrays& b, std::size_t k, std::uint32_t i, std::uint32_t j,
                         double nx, double ny, double d, double ri, double rj,
                         const Velocities& vel, double h) {
   double gap = d - ri - rj;
@@ -97,6 +98,7 @@ inline void update_bond(const BondArrays& b, std::size_t k, std::uint32_t i, std
     at = sigma >= b.tensile[k] || tau >= b.shear[k];
   }
   b.at_strength[k] = at;
+  return at;
 }
 
 // Adds one side of a particle's slot forces: slots [from, to) of a CSR
@@ -332,7 +334,12 @@ void World::update_contacts(std::vector<std::uint32_t>& old_a, std::vector<std::
   }
   contacts.fn.assign(m, 0.0);
   contacts.load.assign(m, SlotLoad{});
-  contacts.slip_work.assign(m, 0.0);
+  contacts.kn.resize(m);
+  const double t = settings.thickness, ec = material.contact_modulus;
+  for (std::size_t k = 0; k < m; ++k) {
+    double ri = particles.radius[contacts.a[k]], rj = particles.radius[contacts.b[k]];
+    contacts.kn[k] = 2.0 * std::min(ri, rj) * t * ec / (ri + rj);
+  }
   build_incidence(particles.size(), contacts.a, contacts.b, contacts.first_a, contacts.first_b,
                   contacts.as_b);
 }
@@ -353,7 +360,7 @@ void World::compute_timestep() {
     double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
     double gap = std::sqrt(dx * dx + dy * dy) - ri - rj;
     if (gap > 0.5 * skin_) continue;
-    double kn = 2.0 * std::min(ri, rj) * t * ec / (ri + rj);
+    double kn = contacts.kn[k];
     double ks = kn / kap;
     kt[i] += kn * shear_factor;
     kt[j] += kn * shear_factor;
@@ -440,8 +447,6 @@ void World::contact_forces() {
   StageTimer timer(profile, Stage::contact_forces);
   const Particles& p = particles;
   Contacts& c = contacts;
-  const double t = settings.thickness;
-  const double ec = material.contact_modulus;
   const double inv_kappa = 1.0 / material.stiffness_ratio;
   const double mu = material.friction;
   const double h = dt;
@@ -449,11 +454,13 @@ void World::contact_forces() {
   std::atomic<std::uint64_t> over{0};
   std::atomic<bool> over_any{false};
   std::atomic<bool> changed{false};
-  // Raw, non-aliasing pointers: a store through std::vector<uint8_t> may
-  // alias anything, so without them every touching[] write reloads every
-  // array. The arithmetic is unchanged (same bits).
+  std::atomic<bool> at_strength{false};
   const BondArrays bond_arrays(bonds);
-  parallel_for_range(c.size(), settings.threads, [&](std::size_t begin, std::size_t end) {
+  // Pairs [begin, end); returns their friction work, summed in pair order.
+  auto pairs = [&](std::size_t begin, std::size_t end) -> double {
+    // Raw, non-aliasing pointers: a store through std::vector<uint8_t> may
+    // alias anything, so without them every touching[] write reloads every
+    // array. The arithmetic is unchanged (same bits).
     const BondArrays bond_out = bond_arrays;
     const double* __restrict rad = p.radius.data();
     const double* __restrict px = p.x.data();
@@ -462,14 +469,15 @@ void World::contact_forces() {
     const std::uint32_t* __restrict ca = c.a.data();
     const std::uint32_t* __restrict cb = c.b.data();
     const std::int32_t* __restrict cbond = c.bond.data();
+    const double* __restrict ckn = c.kn.data();
     const std::uint8_t* __restrict intact = bonds.intact.data();
     std::uint8_t* __restrict touching = c.touching.data();
     double* __restrict cfn = c.fn.data();
     double* __restrict cfs = c.fs.data();
     SlotLoad* __restrict cload = c.load.data();
-    double* __restrict cslip = c.slip_work.data();
-    bool local_changed = false;
+    bool local_changed = false, local_at = false;
     std::uint64_t local_over = 0;
+    double slip = 0.0;
     for (std::size_t k = begin; k < end; ++k) {
       std::uint32_t i = ca[k], j = cb[k];
       double ri = rad[i], rj = rad[j];
@@ -487,7 +495,8 @@ void World::contact_forces() {
         const double db = d > 0.0 ? d : 1e-300;
         nx = dx / db;
         ny = dy / db;
-        update_bond(bond_out, static_cast<std::size_t>(cbond[k]), i, j, nx, ny, db, ri, rj, vel, h);
+        local_at |= update_bond(bond_out, static_cast<std::size_t>(cbond[k]), i, j, nx, ny, db,
+                                ri, rj, vel, h);
       }
       if (apart) {
         // A pair apart with no shear history already holds zeros.
@@ -497,7 +506,6 @@ void World::contact_forces() {
         cfn[k] = 0.0;
         cfs[k] = 0.0;
         cload[k] = SlotLoad{};
-        cslip[k] = 0.0;
         continue;
       }
       double overlap = reach - d;
@@ -512,30 +520,47 @@ void World::contact_forces() {
       }
       double la = ri - 0.5 * overlap, lb = rj - 0.5 * overlap;
       RelativeMotion rm = relative_motion(vel, i, j, nx, ny, la, lb);
-      ContactLaw law{2.0 * rmin * t * ec / reach, 0.0, mu};
-      law.ks = law.kn * inv_kappa;
+      ContactLaw law{ckn[k], ckn[k] * inv_kappa, mu};
       ContactResult r = contact_law(law, overlap, rm.vt, cfs[k], h);
       if (!touching[k] && unbonded) local_changed = true;
       touching[k] = 1;
       cfn[k] = r.fn;
       cfs[k] = r.fs;
-      cslip[k] = r.slip_work;
+      // Slip work is >= 0, so the pairs skipped above (adding 0) change nothing.
+      slip += r.slip_work;
       cload[k] = {r.fn * nx - r.fs * ny, r.fn * ny + r.fs * nx, -la * r.fs, -lb * r.fs};
     }
     if (local_changed) changed.store(true, std::memory_order_relaxed);
+    if (local_at) at_strength.store(true, std::memory_order_relaxed);
     if (local_over) {
       over.fetch_add(local_over, std::memory_order_relaxed);
       over_any.store(true, std::memory_order_relaxed);
     }
-  }, settings.grain);
+    return slip;
+  };
+  const std::size_t n = c.size();
+  if (settings.track_energy) {
+    // Friction work per reduction block, combined in block order: the
+    // same bits as deterministic_sum, at any thread count.
+    std::size_t blocks = (n + kReduceBlock - 1) / kReduceBlock;
+    std::vector<double>& partial = slip_blocks_;
+    partial.assign(blocks, 0.0);
+    parallel_for_each(blocks, settings.threads, [&](std::size_t b) {
+      partial[b] = pairs(b * kReduceBlock, std::min(n, (b + 1) * kReduceBlock));
+    }, 1);
+    double sum = 0.0;
+    for (double v : partial) sum += v;
+    energy.friction += sum;
+  } else {
+    parallel_for_range(n, settings.threads, [&](std::size_t begin, std::size_t end) {
+      pairs(begin, end);
+    }, settings.grain);
+  }
+  bonds_at_strength_ = at_strength.load();
   if (changed.load()) topology_changed_ = true;
   if (over_any.load()) {
     health.excessive_overlap += over.load();
     health.fail(RunStatus::excessive_overlap, steps, limit);
-  }
-  if (settings.track_energy) {
-    energy.friction += deterministic_sum(c.size(), settings.threads,
-                                         [&](std::size_t k) { return c.slip_work[k]; });
   }
 }
 
@@ -550,18 +575,22 @@ void World::bond_forces() {
   const double h = dt;
   const BondArrays arrays(bd);
   const Velocities vel{p.vx.data(), p.vy.data(), p.omega.data()};
+  bool at = false;
   for (std::uint32_t k : bonds_outside_pairs_) {
     if (!bd.intact[k]) continue;
     std::uint32_t i = bd.a[k], j = bd.b[k];
     double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
     double d = std::sqrt(dx * dx + dy * dy);
     if (!(d > 0.0)) d = 1e-300;
-    update_bond(arrays, k, i, j, dx / d, dy / d, d, p.radius[i], p.radius[j], vel, h);
+    at |= update_bond(arrays, k, i, j, dx / d, dy / d, d, p.radius[i], p.radius[j], vel, h);
   }
+  if (at) bonds_at_strength_ = true;
 }
 
 void World::break_bonds() {
   StageTimer timer(profile, Stage::break_bonds);
+  // Most steps break nothing: the bond updates said whether any bond is at strength.
+  if (!bonds_at_strength_) return;
   Bonds& bd = bonds;
   const Particles& p = particles;
   const double t = settings.thickness;
@@ -839,12 +868,10 @@ void World::evaluate_energy() {
   const Contacts& c = contacts;
   const double t = settings.thickness;
   const Particles& p = particles;
-  const double ec = material.contact_modulus;
   const double kap = material.stiffness_ratio;
   energy.strain_contacts = deterministic_sum(c.size(), settings.threads, [&](std::size_t k) {
     if (!c.touching[k]) return 0.0;
-    double ri = p.radius[c.a[k]], rj = p.radius[c.b[k]];
-    double kn = 2.0 * std::min(ri, rj) * t * ec / (ri + rj);
+    double kn = c.kn[k];
     return 0.5 * c.fn[k] * c.fn[k] / kn + 0.5 * c.fs[k] * c.fs[k] / (kn / kap);
   });
   // Walls are rigid with contact springs: their strain counts as contact strain.
