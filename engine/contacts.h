@@ -16,9 +16,10 @@ struct Contacts {
   std::vector<std::uint32_t> a, b;   // particle indices, a < b
   std::vector<double> fs;            // N, shear force along t = (-n_y, n_x), history
   std::vector<double> fn;            // N, normal force this step (compression > 0; 0 apart)
-  std::vector<double> kn;            // N/m, normal stiffness K_n = A*E_c/L (fixed between
-                                     // rebuilds: radii change only with one)
+  std::vector<double> kn;            // N/m, K_n = A*E_c/L, set at the rebuild (radii
+                                     // change only with one)
   std::vector<SlotLoad> load;        // force on b (on a: minus) and moments, this step
+  std::vector<double> slip_work;     // J, friction dissipated this step
   std::vector<std::uint8_t> touching;// 1 while overlapping (carried across rebuilds)
   std::vector<std::int32_t> bond;    // index of the pair's bond in Bonds, -1 if none
 

@@ -334,6 +334,7 @@ void World::update_contacts(std::vector<std::uint32_t>& old_a, std::vector<std::
   }
   contacts.fn.assign(m, 0.0);
   contacts.load.assign(m, SlotLoad{});
+  contacts.slip_work.assign(m, 0.0);
   contacts.kn.resize(m);
   const double t = settings.thickness, ec = material.contact_modulus;
   for (std::size_t k = 0; k < m; ++k) {
@@ -455,12 +456,11 @@ void World::contact_forces() {
   std::atomic<bool> over_any{false};
   std::atomic<bool> changed{false};
   std::atomic<bool> at_strength{false};
+  // Raw, non-aliasing pointers: a store through std::vector<uint8_t> may
+  // alias anything, so without them every touching[] write reloads every
+  // array. The arithmetic is unchanged (same bits).
   const BondArrays bond_arrays(bonds);
-  // Pairs [begin, end); returns their friction work, summed in pair order.
-  auto pairs = [&](std::size_t begin, std::size_t end) -> double {
-    // Raw, non-aliasing pointers: a store through std::vector<uint8_t> may
-    // alias anything, so without them every touching[] write reloads every
-    // array. The arithmetic is unchanged (same bits).
+  parallel_for_range(c.size(), settings.threads, [&](std::size_t begin, std::size_t end) {
     const BondArrays bond_out = bond_arrays;
     const double* __restrict rad = p.radius.data();
     const double* __restrict px = p.x.data();
@@ -475,9 +475,9 @@ void World::contact_forces() {
     double* __restrict cfn = c.fn.data();
     double* __restrict cfs = c.fs.data();
     SlotLoad* __restrict cload = c.load.data();
+    double* __restrict cslip = c.slip_work.data();
     bool local_changed = false, local_at = false;
     std::uint64_t local_over = 0;
-    double slip = 0.0;
     for (std::size_t k = begin; k < end; ++k) {
       std::uint32_t i = ca[k], j = cb[k];
       double ri = rad[i], rj = rad[j];
@@ -506,6 +506,7 @@ void World::contact_forces() {
         cfn[k] = 0.0;
         cfs[k] = 0.0;
         cload[k] = SlotLoad{};
+        cslip[k] = 0.0;
         continue;
       }
       double overlap = reach - d;
@@ -526,8 +527,7 @@ void World::contact_forces() {
       touching[k] = 1;
       cfn[k] = r.fn;
       cfs[k] = r.fs;
-      // Slip work is >= 0, so the pairs skipped above (adding 0) change nothing.
-      slip += r.slip_work;
+      cslip[k] = r.slip_work;
       cload[k] = {r.fn * nx - r.fs * ny, r.fn * ny + r.fs * nx, -la * r.fs, -lb * r.fs};
     }
     if (local_changed) changed.store(true, std::memory_order_relaxed);
@@ -536,25 +536,10 @@ void World::contact_forces() {
       over.fetch_add(local_over, std::memory_order_relaxed);
       over_any.store(true, std::memory_order_relaxed);
     }
-    return slip;
-  };
-  const std::size_t n = c.size();
+  }, settings.grain);
   if (settings.track_energy) {
-    // Friction work per reduction block, combined in block order: the
-    // same bits as deterministic_sum, at any thread count.
-    std::size_t blocks = (n + kReduceBlock - 1) / kReduceBlock;
-    std::vector<double>& partial = slip_blocks_;
-    partial.assign(blocks, 0.0);
-    parallel_for_each(blocks, settings.threads, [&](std::size_t b) {
-      partial[b] = pairs(b * kReduceBlock, std::min(n, (b + 1) * kReduceBlock));
-    }, 1);
-    double sum = 0.0;
-    for (double v : partial) sum += v;
-    energy.friction += sum;
-  } else {
-    parallel_for_range(n, settings.threads, [&](std::size_t begin, std::size_t end) {
-      pairs(begin, end);
-    }, settings.grain);
+    energy.friction += deterministic_sum(c.size(), settings.threads,
+                                         [&](std::size_t k) { return c.slip_work[k]; });
   }
   bonds_at_strength_ = at_strength.load();
   if (changed.load()) topology_changed_ = true;

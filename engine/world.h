@@ -123,7 +123,6 @@ class World {
   std::vector<double> stiffness_scratch_;// N/m per particle, with pore fluid
   std::vector<double> edge_scratch_;     // m, edge lengths of one fluid domain
   std::vector<std::uint32_t> bonds_outside_pairs_;  // bonds whose pair is not in the pair list
-  std::vector<double> slip_blocks_;      // J, friction work per reduction block of pairs
   bool bonds_at_strength_ = false;       // some bond reached its strength this step
   double rotation_critical_ = 0.0;       // s, rotational critical step
   double skin_ = 0.0;
