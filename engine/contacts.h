@@ -4,6 +4,7 @@
 // overlap; its shear force is the history carried across steps and across
 // list rebuilds. Forces are written per slot (force on b; a gets minus it)
 // and gathered per particle in a fixed order.
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -55,9 +56,12 @@ inline ContactResult contact_law(const ContactLaw& law, double overlap, double v
   r.fn = law.kn * overlap;
   double trial = fs_old - law.ks * vt * dt;
   double cap = law.friction * r.fn;
-  double mag = trial < 0.0 ? -trial : trial;
+  // fabs and copysign, not a test of the sign: the sign of the shear force
+  // is a coin toss, and a mispredicted branch costs more than the pair's
+  // arithmetic. Same values (mag only matters where it exceeds cap >= 0).
+  double mag = std::fabs(trial);
   if (mag > cap) {
-    r.fs = trial < 0.0 ? -cap : cap;
+    r.fs = std::copysign(cap, trial);
     r.slip_work = cap * (mag - cap) / law.ks;
   } else {
     r.fs = trial;

@@ -6,8 +6,8 @@
 namespace fracmap::engine {
 
 struct SlotLoad {
-  double fx = 0.0, fy = 0.0;  // N, force on the pair's b (on a: minus it)
-  double ma = 0.0, mb = 0.0;  // N*m, moments on a and b
+  double fx = 0.0, fy = 0.0;   // N, force on the pair's b (on a: minus it)
+  double m[2] = {0.0, 0.0};    // N*m, moments on a ([0]) and b ([1])
 };
 
 }  // namespace fracmap::engine

@@ -19,7 +19,10 @@ constexpr double kPi = 3.141592653589793;
 // roundings that separate it from the divided stresses.
 constexpr double kBoundMargin = 1e-12;
 
-inline double sign_of(double v) { return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0); }
+// 1, -1 or 0, without a branch: a velocity's sign is unpredictable.
+inline double sign_of(double v) {
+  return static_cast<double>(v > 0.0) - static_cast<double>(v < 0.0);
+}
 
 // Relative velocity of b against a at the contact point, split into the
 // normal (separating > 0) and tangential components.
@@ -80,7 +83,7 @@ inline bool update_bond(const BondArrays& b, std::size_t k, std::uint32_t i, std
   b.fn[k] = fn;
   b.fs[k] = fs;
   b.m[k] = mk;
-  b.load[k] = {fn * nx - fs * ny, fn * ny + fs * nx, -mk - la * fs, mk - lb * fs};
+  b.load[k] = {fn * nx - fs * ny, fn * ny + fs * nx, {-mk - la * fs, mk - lb * fs}};
   // Break test: sigma >= sigma_c or tau >= tau_c, with the edge stresses
   // as bond_stress() computes them (for positive strengths the same as a
   // ratio >= 1, without its two divisions). A bound from the reciprocals,
@@ -99,26 +102,6 @@ inline bool update_bond(const BondArrays& b, std::size_t k, std::uint32_t i, std
   }
   b.at_strength[k] = at;
   return at;
-}
-
-// Adds one side of a particle's slot forces: slots [from, to) of a CSR
-// range, through `index` when the particle is the pair's b (nullptr: the
-// slots themselves, when it is a). On a the force counts negative.
-template <bool OnA>
-inline void add_slots(const std::uint32_t* __restrict index, std::uint32_t from, std::uint32_t to,
-                      const SlotLoad* __restrict load, double& fx, double& fy, double& m) {
-  for (std::uint32_t s = from; s < to; ++s) {
-    const SlotLoad& l = load[OnA ? s : index[s]];
-    if (OnA) {
-      fx -= l.fx;
-      fy -= l.fy;
-      m += l.ma;
-    } else {
-      fx += l.fx;
-      fy += l.fy;
-      m += l.mb;
-    }
-  }
 }
 
 inline void hash_bytes(std::uint64_t& h, const void* data, std::size_t n) {
@@ -274,6 +257,7 @@ void World::refresh_neighbors() {
   find_pairs(particles, skin_, settings.threads, contacts.a, contacts.b);
   update_contacts(old_a, old_b, old_fs, old_touching);
   bonds.build_incidence(n);
+  build_gather_list();
 
   for (std::size_t i = 0; i < n; ++i) {
     particles.x_ref[i] = particles.x[i];
@@ -528,7 +512,7 @@ void World::contact_forces() {
       cfn[k] = r.fn;
       cfs[k] = r.fs;
       cslip[k] = r.slip_work;
-      cload[k] = {r.fn * nx - r.fs * ny, r.fn * ny + r.fs * nx, -la * r.fs, -lb * r.fs};
+      cload[k] = {r.fn * nx - r.fs * ny, r.fn * ny + r.fs * nx, {-la * r.fs, -lb * r.fs}};
     }
     if (local_changed) changed.store(true, std::memory_order_relaxed);
     if (local_at) at_strength.store(true, std::memory_order_relaxed);
@@ -669,38 +653,65 @@ void World::wall_forces() {
 
 // ---- gather_forces --------------------------------------------------------
 
+// Each particle's slots in the gather's order: its contacts as a, as b,
+// then its bonds as a, as b (the order of the sums, so of their bits).
+void World::build_gather_list() {
+  const std::size_t n = particles.size();
+  const Contacts& c = contacts;
+  const Bonds& bd = bonds;
+  gather_first_.assign(n + 1, 0);
+  gather_slot_.clear();
+  gather_slot_.reserve(2 * (c.size() + bd.size()));
+  auto add = [&](std::uint32_t slot, std::uint32_t flags) {
+    gather_slot_.push_back(slot << 2 | flags);
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    gather_first_[i] = static_cast<std::uint32_t>(gather_slot_.size());
+    for (std::uint32_t s = c.first_a[i]; s < c.first_a[i + 1]; ++s) add(s, 0);
+    for (std::uint32_t s = c.first_b[i]; s < c.first_b[i + 1]; ++s) add(c.as_b[s], kGatherOnB);
+    for (std::uint32_t s = bd.first_a[i]; s < bd.first_a[i + 1]; ++s) add(s, kGatherBond);
+    for (std::uint32_t s = bd.first_b[i]; s < bd.first_b[i + 1]; ++s) {
+      add(bd.as_b[s], kGatherBond | kGatherOnB);
+    }
+  }
+  gather_first_[n] = static_cast<std::uint32_t>(gather_slot_.size());
+}
+
 void World::gather_forces() {
   StageTimer timer(profile, Stage::gather_forces);
   Particles& p = particles;
-  const Contacts& c = contacts;
-  const Bonds& bd = bonds;
   const bool has_walls = !walls.particle_fx.empty();
   parallel_for_range(p.size(), settings.threads, [&](std::size_t begin, std::size_t end) {
     const double* __restrict ext_fx = p.ext_fx.data();
     const double* __restrict ext_fy = p.ext_fy.data();
     const double* __restrict wall_fx = walls.particle_fx.data();
     const double* __restrict wall_fy = walls.particle_fy.data();
-    const std::uint32_t* __restrict c_first_a = c.first_a.data();
-    const std::uint32_t* __restrict c_first_b = c.first_b.data();
-    const std::uint32_t* __restrict c_as_b = c.as_b.data();
-    const SlotLoad* __restrict cload = c.load.data();
-    const std::uint32_t* __restrict b_first_a = bd.first_a.data();
-    const std::uint32_t* __restrict b_first_b = bd.first_b.data();
-    const std::uint32_t* __restrict b_as_b = bd.as_b.data();
-    const SlotLoad* __restrict bload = bd.load.data();
+    const std::uint32_t* __restrict first = gather_first_.data();
+    const std::uint32_t* __restrict slot = gather_slot_.data();
+    const SlotLoad* __restrict cload = contacts.load.data();
+    const SlotLoad* __restrict bload = bonds.load.data();
     double* __restrict out_fx = p.fx.data();
     double* __restrict out_fy = p.fy.data();
     double* __restrict out_m = p.moment.data();
+    // One loop over a particle's slots, the side picked by arithmetic, not
+    // by a branch: four short loops of varying length cost 2.3 mispredicted
+    // branches per particle. On a the force counts negative; fx + (-1 * f)
+    // is exactly fx - f.
+    const double side_sign[2] = {-1.0, 1.0};
     for (std::size_t i = begin; i < end; ++i) {
       double fx = ext_fx[i], fy = ext_fy[i], m = 0.0;
       if (has_walls) {
         fx += wall_fx[i];
         fy += wall_fy[i];
       }
-      add_slots<true>(nullptr, c_first_a[i], c_first_a[i + 1], cload, fx, fy, m);
-      add_slots<false>(c_as_b, c_first_b[i], c_first_b[i + 1], cload, fx, fy, m);
-      add_slots<true>(nullptr, b_first_a[i], b_first_a[i + 1], bload, fx, fy, m);
-      add_slots<false>(b_as_b, b_first_b[i], b_first_b[i + 1], bload, fx, fy, m);
+      for (std::uint32_t s = first[i]; s < first[i + 1]; ++s) {
+        const std::uint32_t e = slot[s];
+        const SlotLoad& l = ((e & kGatherBond) ? bload : cload)[e >> 2];
+        const std::uint32_t on_b = e & kGatherOnB;
+        fx += side_sign[on_b] * l.fx;
+        fy += side_sign[on_b] * l.fy;
+        m += l.m[on_b];
+      }
       out_fx[i] = fx;
       out_fy[i] = fy;
       out_m[i] = m;

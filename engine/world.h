@@ -114,6 +114,7 @@ class World {
   void break_bonds();
   void wall_forces();
   void fluid_step();
+  void build_gather_list();
   void gather_forces();
   void integrate();
 
@@ -123,6 +124,12 @@ class World {
   std::vector<double> stiffness_scratch_;// N/m per particle, with pore fluid
   std::vector<double> edge_scratch_;     // m, edge lengths of one fluid domain
   std::vector<std::uint32_t> bonds_outside_pairs_;  // bonds whose pair is not in the pair list
+  // Gather list (CSR, rebuilt with the pair list): particle i's slots are
+  // gather_slot_[gather_first_[i] .. gather_first_[i+1]), each a slot index
+  // shifted left by 2 with the flags below.
+  static constexpr std::uint32_t kGatherOnB = 1;   // the particle is the pair's b
+  static constexpr std::uint32_t kGatherBond = 2;  // a bond slot, not a contact
+  std::vector<std::uint32_t> gather_first_, gather_slot_;
   bool bonds_at_strength_ = false;       // some bond reached its strength this step
   double rotation_critical_ = 0.0;       // s, rotational critical step
   double skin_ = 0.0;
