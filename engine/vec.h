@@ -1,13 +1,24 @@
 #pragma once
 // Small 2D helpers of the hot loops.
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
 namespace fracmap::engine {
 
 // |(x, y)|. std::hypot also guards against overflow beyond ~1e154 m, which
 // no scene reaches, and was ~30 % of the fluid stage.
 inline double length(double x, double y) { return std::sqrt(x * x + y * y); }
+
+// c ? a : b by masking bits, without a jump: GCC compiles some such
+// ternaries on doubles to branches, which mispredict on data such as the
+// signs of edge vectors.
+inline double select(bool c, double a, double b) {
+  const std::uint64_t m = std::uint64_t{0} - static_cast<std::uint64_t>(c);
+  return std::bit_cast<double>((std::bit_cast<std::uint64_t>(a) & m) |
+                               (std::bit_cast<std::uint64_t>(b) & ~m));
+}
 
 // atan2(y, x) to within 1.4e-10 rad (an approximation: std::atan2 is
 // correctly rounded). atan(a) on [0, 1] is a * P(a^2), P of degree 10,
@@ -32,8 +43,8 @@ inline double fast_atan2(double y, double x) {
   const double q1 = (c4 + c5 * s) + (c6 + c7 * s) * s2;
   const double q2 = (c8 + c9 * s) + c10 * s2;
   double r = a * (q0 + q1 * s4 + q2 * s8);
-  r = ay > ax ? 1.5707963267948966 - r : r;
-  r = std::signbit(x) ? 3.141592653589793 - r : r;
+  r = select(ay > ax, 1.5707963267948966 - r, r);
+  r = select(std::signbit(x), 3.141592653589793 - r, r);
   return std::copysign(r, y);
 }
 

@@ -393,28 +393,29 @@ void World::update_fluid_timestep() {
     const FluidNetwork& net = *fluid;
     const double kf = net.params.bulk_modulus;
     const double t = settings.thickness;
-    std::vector<double>& edge = edge_scratch_;
     for (std::size_t d = 0; d < net.domain_count(); ++d) {
-      std::uint32_t b0 = net.first[d], nv = net.first[d + 1] - b0;
-      // Edge k joins vertices k and k+1; each length is computed once and
-      // serves both of its ends.
-      edge.resize(nv);
+      const std::uint32_t* vert = net.vertex.data() + net.first[d];
+      const std::uint32_t nv = net.first[d + 1] - net.first[d];
+      if (nv == 0) continue;
+      // Edge k joins vertices k and k+1; l_in of vertex k is edge k-1, the
+      // l_out of the vertex before it (no modulo: it divides).
+      double prev = length(p.x[vert[0]] - p.x[vert[nv - 1]], p.y[vert[0]] - p.y[vert[nv - 1]]);
       for (std::uint32_t k = 0; k < nv; ++k) {
-        std::uint32_t v = net.vertex[b0 + k], x = net.vertex[b0 + (k + 1) % nv];
-        edge[k] = length(p.x[x] - p.x[v], p.y[x] - p.y[v]);
-      }
-      for (std::uint32_t k = 0; k < nv; ++k) {
-        std::uint32_t v = net.vertex[b0 + k];
-        double lin = std::min(p.radius[v], edge[(k + nv - 1) % nv]);
-        double lout = std::min(p.radius[v], edge[k]);
+        std::uint32_t v = vert[k], x = vert[k + 1 < nv ? k + 1 : 0];
+        const double edge = length(p.x[x] - p.x[v], p.y[x] - p.y[v]);
+        double lin = std::min(p.radius[v], prev);
+        double lout = std::min(p.radius[v], edge);
         double arm = t * (lin + lout);
         kt[v] += kf * arm * arm / net.volume[d];
+        prev = edge;
       }
     }
   }
-  double crit = rotation_critical_;
-  for (std::size_t i = 0; i < n; ++i) crit = std::min(crit, std::sqrt(p.mass[i] / kt[i]));
-  critical_dt = crit;
+  // The square root is monotonic and correctly rounded, so the root of the
+  // smallest m/k is the smallest root: one instead of one per particle.
+  double ratio = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < n; ++i) ratio = std::min(ratio, p.mass[i] / kt[i]);
+  critical_dt = std::min(rotation_critical_, std::sqrt(ratio));
   if (settings.fixed_timestep > 0.0) {
     dt = settings.fixed_timestep;
     if (dt > critical_dt) {

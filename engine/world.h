@@ -122,7 +122,6 @@ class World {
   bool topology_changed_ = false;
   std::vector<double> stiffness_mech_;   // N/m per particle, contacts+bonds+walls+margin
   std::vector<double> stiffness_scratch_;// N/m per particle, with pore fluid
-  std::vector<double> edge_scratch_;     // m, edge lengths of one fluid domain
   std::vector<std::uint32_t> bonds_outside_pairs_;  // bonds whose pair is not in the pair list
   // Gather list (CSR, rebuilt with the pair list): particle i's slots are
   // gather_slot_[gather_first_[i] .. gather_first_[i+1]), each a slot index
