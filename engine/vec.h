@@ -24,7 +24,7 @@ inline double select(bool c, double a, double b) {
 // correctly rounded). atan(a) on [0, 1] is a * P(a^2), P of degree 10,
 // fitted for least maximum error (Lawson iterations on 4,000 Chebyshev
 // nodes); the octant symmetries give the rest, with std::atan2's signs of
-// zero. About 2x faster than libm here, branch-free; it was a quarter of a
+// zero. About 2x faster than libm here, without jumps (select); it was a quarter of a
 // coupled run (the pore volumes' sector angles). A sector's area is off by
 // at most 7e-11 r^2: ~1e-9 of a typical pore, 3e-7 of the floored smallest.
 inline double fast_atan2(double y, double x) {

@@ -61,6 +61,21 @@ TEST(ContactLaw, ShearIsIncrementalAndCappedByCoulomb) {
   EXPECT_NEAR(s.slip_work, 1e-6, 1e-18);
 }
 
+// The cap takes the trial force's sign in both directions (copysign, not a
+// test of the sign), and a zero trial stays below any cap.
+TEST(ContactLaw, CappedShearKeepsTheSignOfTheTrial) {
+  fe::ContactLaw law{1.0e6, 0.5e6, 0.5};
+  fe::ContactResult up = fe::contact_law(law, 1e-6, -3.0, 0.0, 1e-6);
+  EXPECT_DOUBLE_EQ(up.fs, 0.5);
+  EXPECT_NEAR(up.slip_work, 0.5 * 1.0 / 0.5e6, 1e-18);
+  fe::ContactResult down = fe::contact_law(law, 1e-6, 3.0, 0.0, 1e-6);
+  EXPECT_DOUBLE_EQ(down.fs, -0.5);
+  EXPECT_DOUBLE_EQ(up.slip_work, down.slip_work);
+  fe::ContactResult zero = fe::contact_law(law, 1e-6, 0.0, -0.0, 1e-6);
+  EXPECT_EQ(zero.fs, 0.0);
+  EXPECT_EQ(zero.slip_work, 0.0);
+}
+
 TEST(ContactLaw, PairInWorldGivesEqualAndOppositeForces) {
   fe::World w(test_material(), quiet());
   const double r = 1e-3, overlap = 1e-6;

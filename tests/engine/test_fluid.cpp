@@ -1,6 +1,8 @@
 // Fluid network: 1D diffusion against the analytic solution, Darcy
 // permeability, mass balance through fracturing, stability at the extremes.
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <memory>
 
@@ -248,6 +250,17 @@ TEST(Fluid, CoupledRunGivesSameBitsAtOneTwoAndFourThreads) {
     EXPECT_EQ(other.world->state_hash(), one.world->state_hash()) << threads;
     EXPECT_EQ(other.net->mass, one.net->mass) << threads;
     EXPECT_EQ(other.net->pressure, one.net->pressure) << threads;
+  }
+}
+
+// select(c, a, b) is c ? a : b to the bit: signed zeros and NaN included.
+TEST(Fluid, SelectIsTheTernaryToTheBit) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (double a : {1.5, -0.0, 0.0, -2.0, nan}) {
+    for (double b : {-0.0, 0.0, 3.0, std::numeric_limits<double>::infinity()}) {
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(fe::select(true, a, b)), std::bit_cast<std::uint64_t>(a));
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(fe::select(false, a, b)), std::bit_cast<std::uint64_t>(b));
+    }
   }
 }
 
