@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "engine/fluid.h"
 #include "engine/neighbors.h"
@@ -660,6 +661,11 @@ void World::build_gather_list() {
   const std::size_t n = particles.size();
   const Contacts& c = contacts;
   const Bonds& bd = bonds;
+  // Two bits of each entry are flags: 2^30 slots of each kind at most (a
+  // pair list of ~70 GB).
+  if (c.size() >= (std::size_t{1} << 30) || bd.size() >= (std::size_t{1} << 30)) {
+    throw std::length_error("fracmap: more than 2^30 contacts or bonds");
+  }
   gather_first_.assign(n + 1, 0);
   gather_slot_.clear();
   gather_slot_.reserve(2 * (c.size() + bd.size()));
