@@ -36,7 +36,7 @@ struct Specimen {
 
 struct GenesisOptions {
   int threads = 1;
-  std::size_t grain = 2048;            // items per parallel task
+  std::size_t grain = 512;             // items per parallel task
   double equilibrium_ratio = 1e-3;     // -, unbalanced force ratio counted as equilibrium
   double stress_tolerance = 0.02;      // -, relative servo tolerance
   std::uint64_t max_steps = 400000;    // cycles budget for the whole genesis

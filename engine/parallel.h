@@ -11,7 +11,9 @@
 
 namespace fracmap::engine {
 
-inline constexpr std::size_t kGrain = 2048;       // items per TBB task, at least
+// Items per TBB task, at least. 512, not 2048: at fast level (~2,800 disks)
+// 2048 left every per-particle loop serial (decision 0014).
+inline constexpr std::size_t kGrain = 512;
 inline constexpr std::size_t kReduceBlock = 4096; // items per reduction block
 
 // Runs body(i) for i in [0, n). Serial below one grain or with one thread.

@@ -29,7 +29,7 @@ struct WorldSettings {
   double skin_ratio = 0.3;       // -, Verlet skin = ratio*r_min
   double overlap_limit = 0.5;    // -, overlap/min radius that stops the run
   int threads = 1;               // intra-run threads; results do not depend on it
-  std::size_t grain = 2048;      // items per parallel task (tests lower it to exercise threads)
+  std::size_t grain = 512;       // items per parallel task (tests lower it to exercise threads)
   bool track_energy = true;      // accumulate damping/friction/boundary work
 };
 
