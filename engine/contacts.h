@@ -4,6 +4,7 @@
 // overlap; its shear force is the history carried across steps and across
 // list rebuilds. Forces are written per slot (force on b; a gets minus it)
 // and gathered per particle in a fixed order.
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -40,6 +41,11 @@ struct ContactLaw {
   double ks;        // N/m, K_s = K_n/kappa
   double friction;  // -, mu
 };
+
+// K_n = A*E_c/L of two disks: A = 2 min(r_a, r_b) t, L = r_a + r_b.
+inline double contact_stiffness(double ra, double rb, double thickness, double modulus) {
+  return 2.0 * std::min(ra, rb) * thickness * modulus / (ra + rb);
+}
 
 struct ContactResult {
   double fn;         // N

@@ -284,7 +284,7 @@ void pair_state(const World& w, std::uint32_t a, std::uint32_t b, std::int64_t b
   double d = std::sqrt(dx * dx + dy * dy);
   double ra = p.radius[a], rb = p.radius[b];
   double gap = d - ra - rb;
-  double kn = 2.0 * std::min(ra, rb) * w.settings.thickness * w.material.contact_modulus / (ra + rb);
+  double kn = contact_stiffness(ra, rb, w.settings.thickness, w.material.contact_modulus);
   force = select(gap < 0.0, -gap * kn, 0.0);
   opening = 0.0;
   if (bond >= 0 && w.bonds.intact[static_cast<std::size_t>(bond)]) {
@@ -334,11 +334,10 @@ void update_geometry(const World& w, FluidNetwork& net) {
       const std::uint32_t* v = net.vertex.data() + net.first[d];
       std::size_t n = net.first[d + 1] - net.first[d];
       double a = 0.0, sx = 0.0, sy = 0.0, sectors = 0.0;
-      // u, i, j: vertices k-1, k, k+1 around the polygon (no modulo: it
-      // divides).
+      // u, i, j: vertices k-1, k, k+1 around the polygon.
       std::uint32_t u = n ? v[n - 1] : 0, i = n ? v[0] : 0;
       for (std::size_t k = 0; k < n; ++k) {
-        const std::uint32_t j = v[k + 1 < n ? k + 1 : 0];
+        const std::uint32_t j = v[next_around(k, n)];
         double cr = p.x[i] * p.y[j] - p.x[j] * p.y[i];
         a += cr;
         sx += (p.x[i] + p.x[j]) * cr;
@@ -502,7 +501,7 @@ void pressure_forces(World& w, FluidNetwork& net) {
     std::uint32_t b0 = net.first[d], b1 = net.first[d + 1];
     std::uint32_t n = b1 - b0;
     for (std::uint32_t k = 0; k < n; ++k) {
-      std::uint32_t v = net.vertex[b0 + k], wv = net.vertex[b0 + (k + 1 < n ? k + 1 : 0)];
+      std::uint32_t v = net.vertex[b0 + k], wv = net.vertex[b0 + next_around(k, n)];
       double ex = p.x[wv] - p.x[v], ey = p.y[wv] - p.y[v];
       double len = std::sqrt(ex * ex + ey * ey);
       if (!(len > 0.0)) continue;

@@ -11,6 +11,13 @@ namespace fracmap::engine {
 // no scene reaches, and was ~30 % of the fluid stage.
 inline double length(double x, double y) { return std::sqrt(x * x + y * y); }
 
+// The index after k around a polygon of n vertices: a compare, where
+// (k + 1) % n is an integer division.
+template <class I>
+constexpr I next_around(I k, I n) {
+  return k + 1 < n ? k + 1 : I{0};
+}
+
 // c ? a : b by masking bits, without a jump: GCC compiles some such
 // ternaries on doubles to branches, which mispredict on data such as the
 // signs of edge vectors.

@@ -323,8 +323,8 @@ void World::update_contacts(std::vector<std::uint32_t>& old_a, std::vector<std::
   contacts.kn.resize(m);
   const double t = settings.thickness, ec = material.contact_modulus;
   for (std::size_t k = 0; k < m; ++k) {
-    double ri = particles.radius[contacts.a[k]], rj = particles.radius[contacts.b[k]];
-    contacts.kn[k] = 2.0 * std::min(ri, rj) * t * ec / (ri + rj);
+    contacts.kn[k] = contact_stiffness(particles.radius[contacts.a[k]],
+                                       particles.radius[contacts.b[k]], t, ec);
   }
   build_incidence(particles.size(), contacts.a, contacts.b, contacts.first_a, contacts.first_b,
                   contacts.as_b);
@@ -399,10 +399,10 @@ void World::update_fluid_timestep() {
       const std::uint32_t nv = net.first[d + 1] - net.first[d];
       if (nv == 0) continue;
       // Edge k joins vertices k and k+1; l_in of vertex k is edge k-1, the
-      // l_out of the vertex before it (no modulo: it divides).
+      // l_out of the vertex before it.
       double prev = length(p.x[vert[0]] - p.x[vert[nv - 1]], p.y[vert[0]] - p.y[vert[nv - 1]]);
       for (std::uint32_t k = 0; k < nv; ++k) {
-        std::uint32_t v = vert[k], x = vert[k + 1 < nv ? k + 1 : 0];
+        std::uint32_t v = vert[k], x = vert[next_around(k, nv)];
         const double edge = length(p.x[x] - p.x[v], p.y[x] - p.y[v]);
         double lin = std::min(p.radius[v], prev);
         double lout = std::min(p.radius[v], edge);
