@@ -242,6 +242,8 @@ std::vector<std::pair<std::uint64_t, std::int64_t>> assemble(const World& w, Flu
     if (band >= 0) net.pipe_w0.back() *= net.params.bands[static_cast<std::size_t>(band)].aperture_ratio;
   }
   net.pipe_conductance.assign(net.pipe_p.size(), 0.0);
+  net.pipe_length.assign(net.pipe_p.size(), 0.0);
+  net.pipe_aperture.assign(net.pipe_p.size(), 0.0);
   update_geometry(w, net);
   std::vector<std::pair<std::uint64_t, std::int64_t>> map;
   map.reserve(g.nbr.size());
@@ -319,6 +321,8 @@ void update_conductances(const World& w, FluidNetwork& net) {
         len = 2.0 * length(net.cx[a] - mx, net.cy[a] - my);
       }
       len = std::max(len, min_len);
+      net.pipe_length[k] = len;
+      net.pipe_aperture[k] = aperture;
       net.pipe_conductance[k] = aperture * aperture * aperture / (12.0 * mu * len);
     }
   }, w.settings.grain);
@@ -560,6 +564,17 @@ double FluidNetwork::network_permeability(const World& w, bool along_x) const {
     // conductance * 12 mu L = w^3
     double w3 = pipe_conductance[k] * 12.0 * params.viscosity * len;
     s += len * w3 * c * c;
+  }
+  return area_total > 0.0 ? s / (12.0 * area_total) : 0.0;
+}
+
+double FluidNetwork::formula_permeability() const {
+  double area_total = network_area();
+  double s = 0.0;
+  for (std::size_t k = 0; k < pipe_p.size(); ++k) {
+    if (pipe_b[k] < 0) continue;
+    double wk = pipe_aperture[k];
+    s += pipe_length[k] * wk * wk * wk;
   }
   return area_total > 0.0 ? s / (12.0 * area_total) : 0.0;
 }

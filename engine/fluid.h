@@ -58,6 +58,8 @@ struct FluidNetwork {
   std::vector<double> pipe_w0;                   // m, residual aperture (beta applied)
   std::vector<std::int64_t> pipe_bond;           // bond of the edge's pair, -1 if none
   std::vector<double> pipe_conductance;          // m^3/(Pa s), w^3/(12 mu L), this step
+  std::vector<double> pipe_length;               // m, L of the cubic law, this step
+  std::vector<double> pipe_aperture;             // m, w, this step
 
   // Bookkeeping, m^3 per metre at zero pressure.
   double injected = 0.0;        // into the borehole
@@ -85,6 +87,10 @@ struct FluidNetwork {
   // Macro permeability (1/(12 A)) sum L w^3 cos^2 along x or y, m^2, with
   // A the network's own area (the affine estimate of a pipe network).
   double network_permeability(const World& w, bool along_x) const;
+  // The reference's formula k = (1/(12 A)) sum L w^3 over the pipes between
+  // two domains, m^2, A the network's area (PHYSICS.md 2; no orientation
+  // average: Darcy flow through an isotropic network gives about half).
+  double formula_permeability() const;
 };
 
 // Builds the network on the world's current graph. The residual aperture
