@@ -3,7 +3,9 @@ add_library(fracmap_engine
   bonds.cpp
   calibrate.cpp
   classify.cpp
-  fluid.cpp
+  fluid_flow.cpp
+  fluid_graph.cpp
+  fluid_network.cpp
   genesis.cpp
   labtest.cpp
   materials.cpp

@@ -1,14 +1,22 @@
 #pragma once
-// Fluid network (Cundall's scheme, PHYSICS.md 2). Domains are the faces of
-// the planar graph whose vertices are particle centres and whose edges join
-// bonded or touching pairs; pipes join the two domains an edge separates.
+// Fluid network (Cundall's scheme, PHYSICS.md 2). Domains are the pores:
+// the faces of the planar graph whose vertices are particle centres and
+// whose edges join bonded, touching or just-opened pairs (fluid_graph.h).
+// Pipes join the two domains an edge separates. A pipe whose pair is open
+// (no intact bond, disks apart) has infinite conductance: the pores on its
+// two sides keep their own geometry and join one pressure cluster.
+//
 // Fluid mass per domain is carried as its volume at zero pressure,
 // m = V (1 + P/K_f) = base + excess, split so that flow and injection move
 // only the small `excess` (round-off relative to what moved, not to the
 // pore volume): mass is conserved to round-off through flow, mechanical
-// volume change and network rebuilds, and P = max(0, K_f (m/V - 1)) (a
-// domain whose pores grow faster than fluid arrives cavitates at P = 0).
-// The pressure update is the mass form of dP = (K_f/V)(sum Q dt - dV).
+// volume change and network rebuilds, and P = K_f (m/V - 1) per cluster
+// (clamped at 0 only where the scene asks for cavitation). The pressure
+// update is the mass form of dP = (K_f/V)(sum Q dt - dV).
+//
+// Files: fluid_graph.cpp (graph and faces), fluid_network.cpp (build,
+// rebuild and mass carry-over, geometry, permeability), fluid_flow.cpp
+// (apertures, clusters, flow, injection, pressure forces, time step).
 #include <cstdint>
 #include <vector>
 
@@ -24,8 +32,9 @@ struct FluidParams {
   double viscosity = 0.135;         // Pa*s, mu
   double bulk_modulus = 10.0e9;     // Pa, K_f
   double residual_aperture = 0.0;   // m, w0 (set by build from the target permeability)
-  double aperture_force = 0.0;      // N, F0 of w = w0 F0/(F + F0)
+  double aperture_force = 0.0;      // N, F0 of w = w0 F0/(F + F0); 0: set by build
   bool drained = false;             // outer boundary at P = 0 (else sealed)
+  bool cavitation = false;          // pressure clamped at 0 (else suction is kept)
   InjectionMode mode = InjectionMode::rate;
   double rate = 0.0;                // m^3/s per metre of thickness into the borehole
   double pressure = 0.0;            // Pa, borehole pressure in pressure mode
@@ -41,10 +50,11 @@ struct FluidNetwork {
   // vertex[first[d] .. first[d+1]) in counter-clockwise order.
   std::vector<std::uint32_t> first;    // size domains + 1
   std::vector<std::uint32_t> vertex;   // particle ids
-  std::vector<double> pressure;        // Pa
+  std::vector<double> pressure;        // Pa, its cluster's pressure
   std::vector<double> base;            // m^3, share of the saturated pore fluid at build
   std::vector<double> mass;            // m^3, fluid added since build (excess); m = base + mass
   std::vector<double> volume;          // m^3, current pore volume (floored)
+  std::vector<double> area;            // m^2, polygon area (grains included)
   std::vector<double> cx, cy;          // m, polygon centroid
   std::vector<DomainKind> kind;
   // Held pressure per domain (Pa), NaN where free: boundary conditions of
@@ -60,18 +70,33 @@ struct FluidNetwork {
   std::vector<double> pipe_conductance;          // m^3/(Pa s), w^3/(12 mu L), this step
   std::vector<double> pipe_length;               // m, L of the cubic law, this step
   std::vector<double> pipe_aperture;             // m, w, this step
+  std::vector<std::uint8_t> pipe_open;           // 1: pair open, infinite conductance
+  // Pressure clusters (domains joined by open pipes), renewed every fluid
+  // step: cluster of each domain; members of cluster c are
+  // cluster_member[cluster_first[c] .. cluster_first[c+1]).
+  std::vector<std::uint32_t> cluster_of;
+  std::vector<std::uint32_t> cluster_first, cluster_member;
+  std::vector<double> cluster_volume;            // m^3, sum of the members' V
+  std::vector<double> cluster_base_minus_volume; // m^3, sum of (base - V)
+  std::vector<double> cluster_mass;              // m^3, sum of excess (work array)
+  std::vector<double> cluster_pressure;          // Pa
+  std::vector<double> cluster_held;              // Pa, NaN where free
+  std::vector<std::uint8_t> cluster_outer;       // 1: an open pipe reaches the outer boundary
+  bool open_edge_lost = false;  // a broken pair moved past kOpenEdgeGap: rebuild
 
   // Bookkeeping, m^3 per metre at zero pressure.
   double injected = 0.0;        // into the borehole
   double outflow = 0.0;         // through a drained boundary
+  double enclosed = 0.0;        // pores closed off from the outer region at rebuilds (at P = 0)
+  double at_walls = 0.0;        // sealed: fluid of pores that joined the gap at the walls
   double initial_mass = 0.0;    // sum of base at build
   double fluid_work = 0.0;      // J, work of pressure forces on the particles
   std::uint64_t rebuilds = 0;
   std::uint64_t implicit_steps = 0, explicit_substeps = 0;
-
-  std::vector<double> area;            // m^2, polygon area (grains included)
+  std::uint64_t borehole_relocations = 0;  // rebuilds that found the borehole by its centre
 
   std::size_t domain_count() const { return pressure.size(); }
+  std::size_t cluster_count() const { return cluster_volume.size(); }
   // Area the network covers, m^2: the sum of the domain polygons.
   double network_area() const;
   // Mechanical steps per fluid step. Stability does not depend on it (the
@@ -80,12 +105,14 @@ struct FluidNetwork {
   std::uint32_t interval = 1;
   std::uint32_t since = 0;      // mechanical steps since the last fluid step
   std::uint64_t fluid_steps = 0;
-  std::vector<double> scratch;  // per-domain work array of fluid_step
+  std::vector<double> scratch;  // per-cluster work array of fluid_step
   double total_mass() const;    // base + excess, m^3
-  // (injected - outflow) against the change of stored mass, relative.
+  // (injected + enclosed - outflow) against the change of stored mass, relative.
   double mass_balance_error() const;
-  // Macro permeability (1/(12 A)) sum L w^3 cos^2 along x or y, m^2, with
-  // A the network's own area (the affine estimate of a pipe network).
+  // Macro permeability (1/(12 A)) sum w^3 dx^2 / L along x or y, m^2, dx
+  // the pipe's span between its domains' centroids, A the network's area:
+  // the affine estimate of a pipe network, which Darcy flow through it
+  // matches (sum L w^3 cos^2 where L is the centroid distance).
   double network_permeability(const World& w, bool along_x) const;
   // The reference's formula k = (1/(12 A)) sum L w^3 over the pipes between
   // two domains, m^2, A the network's area (PHYSICS.md 2; no orientation
@@ -94,16 +121,39 @@ struct FluidNetwork {
 };
 
 // Builds the network on the world's current graph. The residual aperture
-// follows from the target permeability k: w0 = (24 k A / sum L)^(1/3), A
-// the network's area; 24 = 12 x 2 is the isotropic 2D projection of the
-// pipe directions (PHYSICS.md writes 12: that is the 1D form, twice the
-// permeability of an isotropic 2D network of the same pipes).
+// follows from the target permeability k by the reference's formula:
+// w0 = (12 k A / sum L)^(1/3), A the network's area, so that
+// formula_permeability() of the unloaded apertures is k. F0, where not
+// given, is the mean compressive normal force F of the pairs the aperture
+// law reads (contact plus bond compression), on the same definition.
 void build_fluid_network(const World& w, double permeability, FluidNetwork& net);
 
 // Rebuilds domains and pipes after a topology change, carrying fluid mass
 // over exactly (joined domains take the volume-weighted pressure, split
-// domains keep theirs).
+// domains keep theirs). With a sealed boundary no fluid leaves: a pore
+// that joined the outer region leaves its fluid in the gap at the walls
+// (`at_walls`), which gives it back to pores closed off later.
 void rebuild_fluid_network(const World& w, FluidNetwork& net);
+
+// Stages of a fluid step (fluid_network.cpp, fluid_flow.cpp).
+// Volumes (polygon minus disk sectors, floored), areas and centroids.
+void update_geometry(const World& w, FluidNetwork& net);
+// Apertures, pipe lengths and conductances from the pairs' state; marks
+// open pipes.
+void update_conductances(const World& w, FluidNetwork& net);
+// L of pipe k (the cubic law's length): centroid to the edge's midpoint on
+// each side, each half at most the pair's mean radius, so pipes stay about
+// one pore long next to a large domain (the borehole).
+double pipe_length(const World& w, const FluidNetwork& net, std::size_t k);
+// Mean compressive normal force F over the pipes whose pair is pressed
+// (contact plus bond compression, as the aperture law reads it), N.
+double mean_pipe_force(const World& w, const FluidNetwork& net);
+// Pressure clusters from the open pipes; sums of volume per cluster.
+void update_clusters(FluidNetwork& net);
+// Adds the pore fluid's stiffness on each particle to kt (N/m): moving a
+// boundary particle by dx changes its cluster's volume by about
+// t (l_in + l_out) dx, so K_f (t (l_in + l_out))^2 / V on that particle.
+void add_fluid_stiffness(const World& w, const FluidNetwork& net, std::vector<double>& kt);
 
 // One fluid step of length dt: apertures, flow (explicit, sub-cycled or
 // implicit as stability requires), injection, pressure from mass and the

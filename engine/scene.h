@@ -56,9 +56,12 @@ struct PreFracture {
 struct Fluid {
   double viscosity = 0.135;             // Pa*s, mu
   double bulk_modulus = 10.0e9;         // Pa, K_f
-  double permeability = 0.021 * 9.869233e-16;  // m^2, target intact permeability k
-  double aperture_force = 0.0;          // N, F0 of w = w0*F0/(F+F0); 0: mean contact force at start
+  // m^2, specified intact permeability k: w0 = (12 k A / sum L)^(1/3), the
+  // reference's formula over unloaded apertures (fluid.h)
+  double permeability = 0.1 * 9.869233e-16;
+  double aperture_force = 0.0;          // N, F0 of w = w0*F0/(F+F0); 0: mean F of the pressed pairs at start
   bool drained_boundary = false;        // outer boundary P = 0 instead of sealed
+  bool cavitation = false;              // pressure clamped at 0 (else suction is kept)
 };
 
 enum class InjectionMode { rate, pressure };

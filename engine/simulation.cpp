@@ -169,6 +169,7 @@ SimulationResult simulate(const Scene& scene, const Specimen& specimen,
     net.params.bulk_modulus = scene.fluid.bulk_modulus;
     net.params.aperture_force = scene.fluid.aperture_force;
     net.params.drained = scene.fluid.drained_boundary;
+    net.params.cavitation = scene.fluid.cavitation;
     net.params.mode = scene.injection.mode;
     net.params.rate = scene.injection.rate * scale;
     net.params.pressure = scene.injection.pressure;

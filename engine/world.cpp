@@ -386,32 +386,9 @@ void World::update_fluid_timestep() {
   if (stiffness_mech_.size() != n) return;  // before the first neighbour build
   std::vector<double>& kt = stiffness_scratch_;  // reused: this runs every fluid step
   kt = stiffness_mech_;
-  // Pore fluid is a spring too: moving a boundary particle by dx changes the
-  // domain volume by about t*(l_in + l_out)*dx, so its stiffness on that
-  // particle is K_f (t (l_in + l_out))^2 / V. Pores shrink and stiffen
-  // between rebuilds, so this part is renewed at every fluid step.
-  if (fluid) {
-    const FluidNetwork& net = *fluid;
-    const double kf = net.params.bulk_modulus;
-    const double t = settings.thickness;
-    for (std::size_t d = 0; d < net.domain_count(); ++d) {
-      const std::uint32_t* vert = net.vertex.data() + net.first[d];
-      const std::uint32_t nv = net.first[d + 1] - net.first[d];
-      if (nv == 0) continue;
-      // Edge k joins vertices k and k+1; l_in of vertex k is edge k-1, the
-      // l_out of the vertex before it.
-      double prev = length(p.x[vert[0]] - p.x[vert[nv - 1]], p.y[vert[0]] - p.y[vert[nv - 1]]);
-      for (std::uint32_t k = 0; k < nv; ++k) {
-        std::uint32_t v = vert[k], x = vert[next_around(k, nv)];
-        const double edge = length(p.x[x] - p.x[v], p.y[x] - p.y[v]);
-        double lin = std::min(p.radius[v], prev);
-        double lout = std::min(p.radius[v], edge);
-        double arm = t * (lin + lout);
-        kt[v] += kf * arm * arm / net.volume[d];
-        prev = edge;
-      }
-    }
-  }
+  // Pore fluid is a spring too (fluid.h); pores shrink and stiffen between
+  // rebuilds, so this part is renewed at every fluid step.
+  if (fluid) add_fluid_stiffness(*this, *fluid, kt);
   // The square root is monotonic and correctly rounded, so the root of the
   // smallest m/k is the smallest root: one instead of one per particle.
   double ratio = std::numeric_limits<double>::infinity();
@@ -487,7 +464,9 @@ void World::contact_forces() {
       if (apart) {
         // A pair apart with no shear history already holds zeros.
         if (!touching[k] && cfs[k] == 0.0) continue;
-        if (touching[k] && unbonded) local_changed = true;
+        // A pair that never had a bond leaves the pore graph when it opens;
+        // a broken one stays in it (an open pair, fluid_graph.h).
+        if (touching[k] && cbond[k] < 0) local_changed = true;
         touching[k] = 0;
         cfn[k] = 0.0;
         cfs[k] = 0.0;
@@ -509,7 +488,7 @@ void World::contact_forces() {
       RelativeMotion rm = relative_motion(vel, i, j, nx, ny, la, lb);
       ContactLaw law{ckn[k], ckn[k] * inv_kappa, mu};
       ContactResult r = contact_law(law, overlap, rm.vt, cfs[k], h);
-      if (!touching[k] && unbonded) local_changed = true;
+      if (!touching[k] && cbond[k] < 0) local_changed = true;
       touching[k] = 1;
       cfn[k] = r.fn;
       cfs[k] = r.fs;
@@ -581,7 +560,6 @@ void World::break_bonds() {
     double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
     double d = std::sqrt(dx * dx + dy * dy);
     double gap = d - p.radius[i] - p.radius[j];
-    if (gap >= 0.0) topology_changed_ = true;  // the edge disappears with the bond
     double frac = d > 0.0 ? (p.radius[i] + 0.5 * gap) / d : 0.5;
     Crack cr{};
     cr.time = time;

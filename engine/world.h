@@ -59,9 +59,10 @@ class World {
   // Fluid network coupled to this world (owned by the caller); null: none.
   struct FluidNetwork* fluid = nullptr;
 
-  // The graph of bonded or touching pairs changed since the last clear
-  // (a contact formed or opened between unbonded disks, or a bond broke
-  // between disks not in contact). The fluid network rebuilds on it.
+  // The pore graph changed since the last clear: a contact formed or
+  // opened between disks that never had a bond (a broken bond keeps its
+  // edge while the gap is small: fluid_graph.h). The fluid network
+  // rebuilds on it.
   bool topology_changed() const { return topology_changed_; }
   void clear_topology_changed() { topology_changed_ = false; }
 

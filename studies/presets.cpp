@@ -48,7 +48,9 @@ engine::Scene zhou2008_lab() {
   s.inject = true;
   s.fluid.viscosity = 0.135;
   s.fluid.bulk_modulus = 10.0e9;
-  s.fluid.permeability = 0.021 * kMilliDarcy;
+  // The laboratory value the reference specified (PHYSICS.md 5); its loaded
+  // result, 0.021 md, is what the confined network gives (labtest --test permeability).
+  s.fluid.permeability = 0.1 * kMilliDarcy;
   s.injection.mode = engine::InjectionMode::rate;
   s.injection.rate = 1.0e-6;
   s.injection.duration = 3.0;

@@ -209,10 +209,13 @@ std::vector<FieldSpec> build_fields() {
        "target intact permeability k"}));
   f.push_back(scene_field<&Scene::fluid, &Fluid::aperture_force>(
       {"fluid.aperture_force", "fluid.aperture_force", K::number, U::force, closed(0, 1e12),
-       "F0 of w = w0*F0/(F+F0); 0 = mean contact force at start"}));
+       "F0 of w = w0*F0/(F+F0); 0 = mean normal force F of the pressed pairs at start"}));
   f.push_back(scene_field<&Scene::fluid, &Fluid::drained_boundary>(
       {"fluid.drained_boundary", "fluid.drained_boundary", K::boolean, U::none, closed(0, 0),
        "outer boundary drained (P = 0) instead of sealed"}));
+  f.push_back(scene_field<&Scene::fluid, &Fluid::cavitation>(
+      {"fluid.cavitation", "fluid.cavitation", K::boolean, U::none, closed(0, 0),
+       "pore pressure clamped at 0 (the fluid cavitates) instead of keeping suction"}));
   // injection
   f.push_back(scene_field<&Scene::inject>(
       {"injection.enabled", "inject", K::boolean, U::none, closed(0, 0),
