@@ -229,6 +229,165 @@ TensileResult direct_tension_test(const Specimen& specimen, const LabOptions& o)
   return r;
 }
 
+namespace {
+
+// (1/(12 A)) sum L w0^3 over the pipes between two domains: the formula at
+// zero force, the "specified" permeability of the reference.
+double specified_permeability(const FluidNetwork& net) {
+  double s = 0.0;
+  for (std::size_t k = 0; k < net.pipe_p.size(); ++k) {
+    if (net.pipe_b[k] < 0) continue;
+    double w0 = net.pipe_w0[k];
+    s += net.pipe_length[k] * w0 * w0 * w0;
+  }
+  double area = net.network_area();
+  return area > 0.0 ? s / (12.0 * area) : 0.0;
+}
+
+PermeabilityState measure(World& w, FluidNetwork& net) {
+  PermeabilityState s;
+  s.darcy_x = darcy_permeability(w, net, true);
+  s.darcy_y = darcy_permeability(w, net, false);
+  // Apertures and conductances are those of the last fluid step, on the
+  // same (unmoved) particles.
+  s.network_x = net.network_permeability(w, true);
+  s.network_y = net.network_permeability(w, false);
+  s.formula = net.formula_permeability();
+  s.specified = specified_permeability(net);
+  s.residual_aperture = net.params.residual_aperture;
+  s.aperture_force = net.params.aperture_force;
+  const double t = w.settings.thickness;
+  s.stress_x = 0.5 * (w.walls.stress(kLeft, t) + w.walls.stress(kRight, t));
+  s.stress_y = 0.5 * (w.walls.stress(kBottom, t) + w.walls.stress(kTop, t));
+  for (std::int64_t b : net.pipe_b) s.pipes += b >= 0 ? 1 : 0;
+  s.domains = net.domain_count();
+  return s;
+}
+
+}  // namespace
+
+double darcy_permeability(World& w, FluidNetwork& net, bool along_x) {
+  if (w.topology_changed()) {  // the network must be the world's
+    rebuild_fluid_network(w, net);
+    w.clear_topology_changed();
+  }
+  const Particles& p = w.particles;
+  const std::size_t n = net.domain_count();
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (std::uint32_t v : net.vertex) {
+    double u = along_x ? p.x[v] : p.y[v];
+    lo = std::min(lo, u);
+    hi = std::max(hi, u);
+  }
+  if (n == 0 || !(hi > lo)) return 0.0;
+  const double band = 3.0 * w.max_radius();
+  const double p_in = 1e5;
+  net.held.assign(n, std::numeric_limits<double>::quiet_NaN());
+  for (std::size_t d = 0; d < n; ++d) {
+    double u = along_x ? net.cx[d] : net.cy[d];
+    if (u < lo + band) net.held[d] = p_in;
+    else if (u > hi - band) net.held[d] = 0.0;
+  }
+  auto done = [&](double k) {
+    net.held.clear();
+    std::fill(w.particles.ext_fx.begin(), w.particles.ext_fx.end(), 0.0);
+    std::fill(w.particles.ext_fy.begin(), w.particles.ext_fy.end(), 0.0);
+    return k;
+  };
+  // A step of no length: apertures and conductances of the state as it stands.
+  if (!fluid_step(w, net, 0.0)) return done(std::numeric_limits<double>::quiet_NaN());
+  double k_est = net.network_permeability(w, along_x);
+  if (!(k_est > 0.0)) return done(0.0);
+  // Backward Euler steps of 100 diffusion times (L^2 mu phi / (k K_f)) damp
+  // every transient by ~1e-3 per step: a few reach the steady state.
+  double pore = 0.0;
+  for (double v : net.volume) pore += v;
+  const double phi = pore / (w.settings.thickness * net.network_area());
+  const double len = hi - lo;
+  const double dt = 100.0 * len * len * net.params.viscosity * phi / (k_est * net.params.bulk_modulus);
+  const double mid = 0.5 * (lo + hi);
+  auto mid_flux = [&] {
+    double flux = 0.0;
+    for (std::size_t k = 0; k < net.pipe_p.size(); ++k) {
+      if (net.pipe_b[k] < 0) continue;
+      auto a = static_cast<std::size_t>(net.pipe_a[k]), b = static_cast<std::size_t>(net.pipe_b[k]);
+      double ua = along_x ? net.cx[a] : net.cy[a], ub = along_x ? net.cx[b] : net.cy[b];
+      if ((ua < mid) == (ub < mid)) continue;
+      double q = net.pipe_conductance[k] * (net.pressure[a] - net.pressure[b]);
+      flux += ua < mid ? q : -q;
+    }
+    return flux;
+  };
+  double flux = 0.0;
+  for (int s = 0; s < 200; ++s) {
+    if (!fluid_step(w, net, dt)) return done(std::numeric_limits<double>::quiet_NaN());
+    double next = mid_flux();
+    bool settled = s > 0 && std::fabs(next - flux) <= 1e-9 * std::fabs(next);
+    flux = next;
+    if (settled) break;
+  }
+  // Mean gradient: least squares of P against position over the free domains.
+  std::vector<double> us, ps;
+  for (std::size_t d = 0; d < n; ++d) {
+    if (!std::isnan(net.held[d])) continue;
+    us.push_back(along_x ? net.cx[d] : net.cy[d]);
+    ps.push_back(net.pressure[d]);
+  }
+  const double gradient = -fit_slope(us, ps);  // Pa/m, > 0 for flow towards +axis
+  const double height = net.network_area() / len;
+  if (!(gradient > 0.0) || !(height > 0.0)) return done(0.0);
+  return done(flux * net.params.viscosity / (gradient * height));
+}
+
+PermeabilityResult permeability_test(const Specimen& specimen, const PermeabilityOptions& o) {
+  PermeabilityResult r;
+  WorldSettings ws;
+  ws.damping = o.damping;
+  ws.threads = o.threads;
+  ws.track_energy = false;
+  auto w = make_world(specimen, ws);
+  r.particles = w->particles.size();
+  FluidParams params;
+  params.viscosity = o.viscosity;
+  params.bulk_modulus = o.bulk_modulus;
+  params.aperture_force = o.aperture_force;
+  // No borehole: a point far outside the specimen lies in no domain.
+  params.borehole_x = specimen.walls[kRight] + 10.0 * (specimen.walls[kRight] - specimen.walls[kLeft]);
+  params.borehole_y = specimen.walls[kTop] + 10.0 * (specimen.walls[kTop] - specimen.walls[kBottom]);
+
+  // Unloaded: the specimen as made, walls fixed at the genesis box (its
+  // small consolidation stress); steps only to settle the contacts.
+  r.steps += run_to_equilibrium(*w, 1e-3, 1.0, 100000, 100);
+  FluidNetwork unloaded;
+  unloaded.params = params;
+  w->clear_topology_changed();
+  build_fluid_network(*w, o.permeability, unloaded);
+  r.unloaded = measure(*w, unloaded);
+
+  // Loaded: servo walls to (sigma_x, sigma_y) until equilibrium, as
+  // simulate() confines a scene before it builds the network.
+  for (std::size_t k = 0; k < 4; ++k) {
+    w->walls.mode[k] = WallMode::servo;
+    w->walls.target[k] = k < 2 ? o.sigma_x : o.sigma_y;
+  }
+  w->invalidate();
+  r.steps += run_to_equilibrium(*w, 1e-3, 0.02, 400000, 100);
+  r.status = w->health.status;
+  if (!w->health.ok()) return r;
+  FluidNetwork loaded;
+  loaded.params = params;
+  w->clear_topology_changed();
+  build_fluid_network(*w, o.permeability, loaded);
+  r.loaded = measure(*w, loaded);
+  // The unloaded network with its w0 and F0, rebuilt on the confined graph.
+  rebuild_fluid_network(*w, unloaded);
+  r.carried = measure(*w, unloaded);
+  for (const PermeabilityState* st : {&r.unloaded, &r.loaded, &r.carried}) {
+    if (!std::isfinite(st->darcy_x) || !std::isfinite(st->darcy_y)) r.status = RunStatus::fluid_unstable;
+  }
+  return r;
+}
+
 ElasticTensile elastic_and_tension(const Specimen& specimen, const LabOptions& options,
                                    double elastic_strain) {
   LabOptions elastic = options;

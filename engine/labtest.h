@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "engine/fluid.h"
 #include "engine/genesis.h"
 #include "engine/health.h"
 
@@ -82,6 +83,65 @@ struct ElasticTensile {
 };
 ElasticTensile elastic_and_tension(const Specimen& specimen, const LabOptions& options,
                                    double elastic_strain = kElasticStrain);
+
+// Permeability test (PHYSICS.md 2 and 5): the fluid network's permeability
+// on the specimen as made and under servo confinement.
+struct PermeabilityOptions {
+  int threads = 1;
+  double damping = 0.7;          // -, local damping while the walls load
+  double sigma_x = 10.0e6;       // Pa, confining stress on the walls normal to x
+  double sigma_y = 5.0e6;        // Pa, on the walls normal to y
+  double permeability = 0.021 * 9.869233e-16;  // m^2, target k that w0 is built from
+  double viscosity = 0.135;      // Pa*s
+  double bulk_modulus = 10.0e9;  // Pa
+  double aperture_force = 0.0;   // N, F0; 0: set at each build from the forces there
+};
+
+// One network, measured.
+struct PermeabilityState {
+  double formula = 0.0;          // m^2, reference formula (1/(12 A)) sum L w^3
+  double specified = 0.0;        // m^2, the same formula with every pipe at w0 (no force)
+  double darcy_x = 0.0, darcy_y = 0.0;      // m^2, measured Darcy flow along x and y
+  double network_x = 0.0, network_y = 0.0;  // m^2, (1/(12 A)) sum L w^3 cos^2
+  double residual_aperture = 0.0;  // m, w0
+  double aperture_force = 0.0;     // N, F0
+  double stress_x = 0.0, stress_y = 0.0;  // Pa, wall stresses of the state
+  std::size_t pipes = 0, domains = 0;     // pipes between two domains; domains
+  double darcy() const { return 0.5 * (darcy_x + darcy_y); }
+};
+
+// Which state is the reference's: it sets w0 from the specified k (the
+// formula with every pipe at w0, i.e. no force) and reports the loaded k of
+// that network under confinement, 0.1 -> 0.021 mD. The ratio is that of
+// apertures w0 F0/(F + F0) with F0 of the order of the mean loaded force,
+// which is what `loaded` does (and what simulate() does for a scene: build
+// after confinement, F0 from the confined forces); `loaded.specified` is
+// then the reference's specified value and `loaded.formula` its loaded
+// one. `carried` keeps the genesis F0 (several times below the mean force at
+// 10 MPa), so its apertures close much further: the same network, another law.
+// Darcy against the affine estimate network_x/y: equal (5 %) where the
+// apertures are uniform; below it where they vary (the affine field is an
+// upper bound: flow avoids the narrow pipes), so the formula is then more
+// than twice the Darcy value.
+struct PermeabilityResult {
+  PermeabilityState unloaded;  // built on the specimen as made (genesis stress)
+  PermeabilityState loaded;    // built on the confined specimen: the scene's procedure
+  PermeabilityState carried;   // the unloaded build (its w0, F0) rebuilt under confinement
+  std::size_t particles = 0;
+  std::uint64_t steps = 0;     // mechanical steps (settling, then confinement)
+  RunStatus status = RunStatus::ok;
+};
+
+PermeabilityResult permeability_test(const Specimen& specimen, const PermeabilityOptions& options);
+
+// Darcy permeability of `net` along x or y, m^2, on the world as it stands
+// (no mechanical step): the domains within three r_max of the network's
+// two faces normal to the axis are held at 1e5 Pa and 0, the steady state
+// comes from implicit steps, and k = flux across the mid line * mu /
+// (gradient * height), height = network area / extent along the axis.
+// Leaves the steady pressures in `net` with `held` cleared, and zeroes the
+// pressure forces it wrote into the particles.
+double darcy_permeability(World& w, FluidNetwork& net, bool along_x);
 
 // Least-squares slope of y against x.
 double fit_slope(const std::vector<double>& x, const std::vector<double>& y);

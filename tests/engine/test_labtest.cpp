@@ -108,3 +108,84 @@ TEST(LabTest, NotchedTensionGivesALengthIndependentToughness) {
       << shorter.fracture_toughness << " " << longer.fracture_toughness;
   EXPECT_EQ(plain.fracture_toughness, 0.0);
 }
+
+namespace {
+
+// ~3 cm of the fast lab material, ~600 disks: the permeability test takes ~2 s.
+fe::Specimen small_lab_specimen() {
+  const fe::CalibratedMaterial* c = fe::find_calibrated("lab", "fast");
+  fe::SpecimenSpec spec;
+  spec.width = spec.height = 0.03;
+  spec.radius_min = 0.5e-3;
+  spec.radius_ratio = c->radius_ratio;
+  spec.seed = 3;
+  return fe::make_specimen(c->micro, spec);
+}
+
+fe::PermeabilityOptions permeability_options() {
+  fe::PermeabilityOptions o;
+  o.sigma_x = 10e6;
+  o.sigma_y = 5e6;
+  o.permeability = 0.1 * 9.869233e-16;
+  return o;
+}
+
+void print_state(const char* name, const fe::PermeabilityState& st) {
+  std::printf("%s: specified %.4g formula %.4g Darcy x %.4g y %.4g network x %.4g y %.4g m^2, "
+              "w0 %.4g m, F0 %.4g N, %zu pipes\n",
+              name, st.specified, st.formula, st.darcy_x, st.darcy_y, st.network_x, st.network_y,
+              st.residual_aperture, st.aperture_force, st.pipes);
+}
+
+}  // namespace
+
+// Uniform apertures (F0 huge: w = w0 on every compressed pipe): Darcy flow
+// along x and y matches the affine estimate (1/(12 A)) sum L w^3 cos^2, and
+// the reference's formula, without the orientation average, is about twice
+// it (isotropic network), unloaded and confined.
+TEST(LabTest, PermeabilityDarcyMatchesNetworkWithUniformApertures) {
+  fe::PermeabilityOptions o = permeability_options();
+  o.aperture_force = 1e300;
+  fe::PermeabilityResult r = fe::permeability_test(small_lab_specimen(), o);
+  ASSERT_EQ(r.status, fe::RunStatus::ok);
+  for (const fe::PermeabilityState* st : {&r.unloaded, &r.loaded}) {
+    print_state(st == &r.loaded ? "loaded" : "unloaded", *st);
+    ASSERT_GT(st->darcy_x, 0.0);
+    ASSERT_GT(st->darcy_y, 0.0);
+    EXPECT_NEAR(st->darcy_x / st->network_x, 1.0, 0.10);
+    EXPECT_NEAR(st->darcy_y / st->network_y, 1.0, 0.10);
+    EXPECT_NEAR(st->formula / st->darcy() / 2.0, 1.0, 0.25);
+  }
+}
+
+// The aperture law under confinement: the walls reach their stresses, the
+// compressed pipes narrow (formula below specified, both below the
+// unloaded values), Darcy stays under the affine estimate (an upper bound:
+// the flow avoids the narrow pipes), and the unloaded network carried into
+// the confined state, with its genesis F0, closes further than a network
+// built there.
+TEST(LabTest, PermeabilityUnderConfinement) {
+  fe::PermeabilityOptions o = permeability_options();
+  fe::PermeabilityResult r = fe::permeability_test(small_lab_specimen(), o);
+  ASSERT_EQ(r.status, fe::RunStatus::ok);
+  EXPECT_NEAR(r.loaded.stress_x / o.sigma_x, 1.0, 0.05);
+  EXPECT_NEAR(r.loaded.stress_y / o.sigma_y, 1.0, 0.05);
+  print_state("unloaded", r.unloaded);
+  print_state("loaded", r.loaded);
+  print_state("carried", r.carried);
+  for (const fe::PermeabilityState* st : {&r.unloaded, &r.loaded, &r.carried}) {
+    ASSERT_GT(st->darcy_x, 0.0);
+    ASSERT_GT(st->darcy_y, 0.0);
+    EXPECT_LT(st->darcy_x, 1.1 * st->network_x);
+    EXPECT_LT(st->darcy_y, 1.1 * st->network_y);
+    EXPECT_LT(st->formula, st->specified);
+  }
+  EXPECT_LT(r.loaded.formula, r.unloaded.formula);
+  EXPECT_LT(r.loaded.darcy(), r.unloaded.darcy());
+  // sigma_x > sigma_y closes the pipes that carry flow along y the most.
+  EXPECT_LT(r.loaded.darcy_y, r.loaded.darcy_x);
+  EXPECT_GT(r.loaded.aperture_force, r.unloaded.aperture_force);
+  EXPECT_EQ(r.carried.residual_aperture, r.unloaded.residual_aperture);
+  EXPECT_EQ(r.carried.aperture_force, r.unloaded.aperture_force);
+  EXPECT_LT(r.carried.formula, r.loaded.formula);
+}
