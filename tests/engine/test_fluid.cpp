@@ -10,6 +10,7 @@
 
 #include "engine/fluid.h"
 #include "engine/genesis.h"
+#include "engine/labtest.h"
 #include "engine/materials.h"
 #include "engine/parallel.h"
 #include "engine/vec.h"
@@ -127,50 +128,9 @@ TEST(Fluid, DarcyPermeabilityMatchesPipeSum) {
   net.params.bulk_modulus = 2e9;
   net.params.aperture_force = 1e300;  // uniform apertures: the geometry alone
   build_fluid_network(*w, 1e-15, net);
-  // Hold the domains in the left and right bands; steady state by implicit steps.
-  double x0 = sp.walls[fe::kLeft], x1 = sp.walls[fe::kRight];
-  double band = 3.0 * w->max_radius();
-  net.held.assign(net.domain_count(), std::numeric_limits<double>::quiet_NaN());
-  const double p_in = 1e5;
-  for (std::size_t d = 0; d < net.domain_count(); ++d) {
-    if (net.cx[d] < x0 + band) net.held[d] = p_in;
-    if (net.cx[d] > x1 - band) net.held[d] = 0.0;
-  }
-  for (int s = 0; s < 50; ++s) ASSERT_TRUE(fe::fluid_step(*w, net, 1.0));
-  // Flux across the middle line and the mean gradient between the bands.
-  double mid = 0.5 * (x0 + x1), flux = 0.0;
-  for (std::size_t k = 0; k < net.pipe_p.size(); ++k) {
-    if (net.pipe_b[k] < 0) continue;
-    auto a = static_cast<std::size_t>(net.pipe_a[k]), b = static_cast<std::size_t>(net.pipe_b[k]);
-    if ((net.cx[a] < mid) == (net.cx[b] < mid)) continue;
-    double q = net.pipe_conductance[k] * (net.pressure[a] - net.pressure[b]);
-    flux += net.cx[a] < mid ? q : -q;
-  }
-  // Mean gradient: least squares of P against x over the free domains.
-  std::vector<double> xs, ps;
-  for (std::size_t d = 0; d < net.domain_count(); ++d) {
-    if (!std::isnan(net.held[d])) continue;
-    xs.push_back(net.cx[d]);
-    ps.push_back(net.pressure[d]);
-  }
-  double mx = 0.0, mp = 0.0;
-  for (std::size_t i = 0; i < xs.size(); ++i) { mx += xs[i]; mp += ps[i]; }
-  mx /= static_cast<double>(xs.size());
-  mp /= static_cast<double>(xs.size());
-  double sxy = 0.0, sxx = 0.0;
-  for (std::size_t i = 0; i < xs.size(); ++i) {
-    sxy += (xs[i] - mx) * (ps[i] - mp);
-    sxx += (xs[i] - mx) * (xs[i] - mx);
-  }
-  double gradient = -sxy / sxx;  // Pa/m, > 0 for flow along +x
-  // Flow height of the network: its area over its extent along x.
-  double xmin = 1e300, xmax = -1e300;
-  for (std::uint32_t v : net.vertex) {
-    xmin = std::min(xmin, w->particles.x[v]);
-    xmax = std::max(xmax, w->particles.x[v]);
-  }
-  double height = net.network_area() / (xmax - xmin);
-  double measured = flux * net.params.viscosity / (gradient * height);
+  // Held bands at the left and right faces, steady state by implicit steps
+  // (engine/labtest.h, shared with the permeability test).
+  double measured = fe::darcy_permeability(*w, net, true);
   double predicted = net.network_permeability(*w, true);
   RecordProperty("measured_over_pipe_sum", std::to_string(measured / predicted));
   EXPECT_NEAR(measured / predicted, 1.0, 0.05)
