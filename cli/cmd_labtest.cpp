@@ -1,5 +1,6 @@
 // `fracmap labtest` and `fracmap calibrate`: virtual lab tests on a fresh
-// specimen of a shipped calibrated material, and the calibration search.
+// specimen of a shipped calibrated material (strength and permeability),
+// and the calibration search.
 #include <chrono>
 #include <cstdio>
 #include <stdexcept>
@@ -11,7 +12,9 @@
 
 #include "cli/commands.h"
 #include "engine/calibrate.h"
+#include "engine/labtest.h"
 #include "engine/materials.h"
+#include "studies/presets.h"
 
 namespace fracmap::cli {
 
@@ -25,6 +28,9 @@ struct LabArgs {
   double height = 0.0;  // m
   double notch = 0.2;    // notch half-length over specimen width (toughness test)
   double lateral = 0.0;  // MPa, lateral confinement of the tension tests
+  double sigma_x = -1.0;        // MPa, permeability test; < 0: the material's preset
+  double sigma_y = -1.0;        // MPa
+  double permeability_md = 0.0; // mD, target of w0; 0: the material's preset
   std::uint64_t seed = 1;
   int threads = 1;
   bool json = false;
@@ -82,7 +88,96 @@ void add_common(CLI::App* sub, LabArgs& a) {
   sub->add_flag("--json", a.json, "Print one JSON object instead of a table");
 }
 
+constexpr double kMilliDarcy = 9.869233e-16;  // m^2
+
+// The shipped scene of the material (its fluid, stresses and permeability).
+engine::Scene material_scene(const LabArgs& a) {
+  for (const study::Preset& p : study::presets()) {
+    if (p.material == a.material) return p.make();
+  }
+  return engine::Scene{};
+}
+
+int run_permeability(const LabArgs& a) {
+  const engine::CalibratedMaterial& c = lookup(a);
+  const engine::Scene scene = material_scene(a);
+  auto t0 = std::chrono::steady_clock::now();
+  engine::GenesisOptions g;
+  g.threads = a.threads;
+  engine::Specimen s = engine::make_specimen(c.micro, lab_spec(c, a), g);
+  double genesis_s = seconds_since(t0);
+  engine::PermeabilityOptions o;
+  o.threads = a.threads;
+  o.sigma_x = a.sigma_x >= 0.0 ? a.sigma_x * 1e6 : scene.sigma_H;
+  o.sigma_y = a.sigma_y >= 0.0 ? a.sigma_y * 1e6 : scene.sigma_h;
+  o.permeability = a.permeability_md > 0.0 ? a.permeability_md * kMilliDarcy : scene.fluid.permeability;
+  o.viscosity = scene.fluid.viscosity;
+  o.bulk_modulus = scene.fluid.bulk_modulus;
+  o.aperture_force = scene.fluid.aperture_force;
+  auto t1 = std::chrono::steady_clock::now();
+  engine::PermeabilityResult r = engine::permeability_test(s, o);
+  double tests_s = seconds_since(t1);
+  bool ok = r.status == engine::RunStatus::ok;
+  const engine::PermeabilityState& u = r.unloaded;
+  const engine::PermeabilityState& l = r.loaded;
+  const engine::PermeabilityState& k = r.carried;
+  if (a.json) {
+    fmt::print("{{\"material\":\"{}\",\"fidelity\":\"{}\",\"particles\":{},\"bonds\":{},"
+               "\"porosity\":{},\"width_m\":{},\"height_m\":{},\"seed\":{},"
+               "\"sigma_x_Pa\":{},\"sigma_y_Pa\":{},\"wall_stress_x_Pa\":{},\"wall_stress_y_Pa\":{},"
+               "\"viscosity_Pa_s\":{},\"bulk_modulus_Pa\":{},"
+               "\"target_permeability_m2\":{},\"target_permeability_md\":{},",
+               a.material, a.fidelity, s.particle_count(), s.bond_a.size(), s.porosity,
+               lab_spec(c, a).width, lab_spec(c, a).height, a.seed, o.sigma_x, o.sigma_y,
+               l.stress_x, l.stress_y, o.viscosity, o.bulk_modulus, o.permeability,
+               o.permeability / kMilliDarcy);
+    fmt::print("\"permeability_formula_m2\":{},\"permeability_formula_md\":{},"
+               "\"permeability_specified_m2\":{},\"permeability_m2\":{},\"permeability_md\":{},"
+               "\"permeability_x_m2\":{},\"permeability_y_m2\":{},"
+               "\"network_permeability_x_m2\":{},\"network_permeability_y_m2\":{},"
+               "\"residual_aperture_m\":{},\"aperture_force_N\":{},\"pipes\":{},",
+               l.formula, l.formula / kMilliDarcy, l.specified, l.darcy(), l.darcy() / kMilliDarcy,
+               l.darcy_x, l.darcy_y, l.network_x, l.network_y, l.residual_aperture,
+               l.aperture_force, l.pipes);
+    fmt::print("\"unloaded_permeability_formula_m2\":{},\"unloaded_permeability_formula_md\":{},"
+               "\"unloaded_permeability_specified_m2\":{},\"unloaded_permeability_m2\":{},"
+               "\"unloaded_permeability_md\":{},\"unloaded_permeability_x_m2\":{},"
+               "\"unloaded_permeability_y_m2\":{},\"unloaded_wall_stress_x_Pa\":{},"
+               "\"unloaded_wall_stress_y_Pa\":{},\"unloaded_residual_aperture_m\":{},"
+               "\"unloaded_aperture_force_N\":{},\"unloaded_pipes\":{},",
+               u.formula, u.formula / kMilliDarcy, u.specified, u.darcy(), u.darcy() / kMilliDarcy,
+               u.darcy_x, u.darcy_y, u.stress_x, u.stress_y, u.residual_aperture, u.aperture_force,
+               u.pipes);
+    fmt::print("\"carried_permeability_formula_m2\":{},\"carried_permeability_m2\":{},"
+               "\"steps\":{},\"genesis_s\":{:.3f},\"tests_s\":{:.3f},"
+               "\"status\":\"{}\"}}\n",
+               k.formula, k.darcy(), r.steps, genesis_s, tests_s, ok ? "ok" : "failed");
+  } else {
+    fmt::print("material {} at fidelity {}: {} particles, {} bonds, porosity {:.3f}\n",
+               a.material, a.fidelity, s.particle_count(), s.bond_a.size(), s.porosity);
+    fmt::print("fluid mu {} Pa s, K_f {:.3g} GPa; target k {:.4g} mD sets w0\n", o.viscosity,
+               o.bulk_modulus / 1e9, o.permeability / kMilliDarcy);
+    fmt::print("{:<34} {:>10} {:>10} {:>10} {:>10} {:>10}\n", "permeability (mD)", "specified",
+               "formula", "Darcy", "Darcy x", "Darcy y");
+    auto row = [](const std::string& name, const engine::PermeabilityState& st) {
+      fmt::print("{:<34} {:>10.4g} {:>10.4g} {:>10.4g} {:>10.4g} {:>10.4g}\n", name,
+                 st.specified / kMilliDarcy, st.formula / kMilliDarcy, st.darcy() / kMilliDarcy,
+                 st.darcy_x / kMilliDarcy, st.darcy_y / kMilliDarcy);
+    };
+    row(fmt::format("unloaded ({:.2f}, {:.2f} MPa)", u.stress_x / 1e6, u.stress_y / 1e6), u);
+    row(fmt::format("loaded ({:.2f}, {:.2f} MPa)", l.stress_x / 1e6, l.stress_y / 1e6), l);
+    row("unloaded network, loaded", k);
+    fmt::print("w0 {:.4g} um, F0 {:.4g} N (loaded build); w0 {:.4g} um, F0 {:.4g} N (unloaded)\n",
+               l.residual_aperture * 1e6, l.aperture_force, u.residual_aperture * 1e6,
+               u.aperture_force);
+    fmt::print("genesis {:.1f} s, test {:.1f} s ({} mechanical steps), status {}\n", genesis_s,
+               tests_s, r.steps, ok ? "ok" : "failed");
+  }
+  return ok ? kExitOk : kExitRuntime;
+}
+
 int run_labtest(const LabArgs& a) {
+  if (a.test == "permeability") return run_permeability(a);
   const engine::CalibratedMaterial& c = lookup(a);
   auto t0 = std::chrono::steady_clock::now();
   engine::GenesisOptions g;
@@ -239,11 +334,14 @@ int run_calibrate(const CalArgs& a) {
 void add_labtest(CLI::App& app, Outcome& outcome) {
   static LabArgs a;
   CLI::App* sub = app.add_subcommand(
-      "labtest", "Virtual lab tests (uniaxial compression, direct tension) on a fresh specimen");
+      "labtest",
+      "Virtual lab tests (uniaxial compression, direct tension, toughness, permeability) on a "
+      "fresh specimen");
   add_common(sub, a);
   sub->add_option("--test", a.test,
-                  "Which test: ucs, tension, toughness (notched direct tension) or all")
-      ->check(CLI::IsMember({"ucs", "tension", "toughness", "all"}))
+                  "Which test: ucs, tension, toughness (notched direct tension), all (those "
+                  "three), or permeability (fluid network unloaded and under --sigma-x/-y)")
+      ->check(CLI::IsMember({"ucs", "tension", "toughness", "all", "permeability"}))
       ->capture_default_str();
   sub->add_option("--seed", a.seed, "Genesis seed")->capture_default_str();
   sub->add_option("--curve", a.curve,
@@ -258,6 +356,18 @@ void add_labtest(CLI::App& app, Outcome& outcome) {
                   "walls on the faces parallel to the load")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  sub->add_option("--sigma-x", a.sigma_x,
+                  "Permeability test: confining stress on the walls normal to x, MPa (default: "
+                  "the material's preset, 10 for lab)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--sigma-y", a.sigma_y,
+                  "Permeability test: confining stress on the walls normal to y, MPa (default: "
+                  "the material's preset, 5 for lab)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--permeability-md", a.permeability_md,
+                  "Permeability test: target permeability in mD that sets the residual aperture "
+                  "w0 (default: the material's preset, 0.021 for lab)")
+      ->check(CLI::PositiveNumber);
   sub->callback([&outcome] { outcome.exit_code = run_labtest(a); });
 }
 

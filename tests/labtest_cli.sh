@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# `fracmap labtest --test toughness` and `fracmap calibrate --seeds` on a
-# small specimen: the JSON carries the toughness and the per-seed values.
+# `fracmap labtest --test toughness`, `--test permeability` and `fracmap
+# calibrate --seeds` on a small specimen: the JSON carries the toughness,
+# the permeabilities and the per-seed values.
 set -euo pipefail
 fracmap="${1:?usage: labtest_cli.sh FRACMAP}"
 small=(--material lab --fidelity fast --width 0.08 --height 0.08)
@@ -12,6 +13,23 @@ assert d["status"] == "ok", d
 assert d["fracture_toughness_Pa_m05"] > 0, d
 assert abs(d["notch_half_length_m"] - 0.2 * 0.08) < 1e-12, d
 assert "youngs_modulus_Pa" not in d, "only the toughness test was asked for"
+PY
+out=$("$fracmap" labtest "${small[@]}" --test permeability --sigma-x 8 --sigma-y 4 \
+  --permeability-md 0.1 --json)
+python3 - "$out" <<'PY'
+import json, math, sys
+d = json.loads(sys.argv[1])
+assert d["status"] == "ok", d
+for k in ("permeability_formula_m2", "permeability_m2", "permeability_x_m2", "permeability_y_m2",
+          "unloaded_permeability_formula_m2", "unloaded_permeability_m2", "residual_aperture_m",
+          "aperture_force_N", "permeability_md", "permeability_formula_md"):
+    assert math.isfinite(d[k]) and d[k] > 0, (k, d)
+assert abs(d["permeability_m2"] - 0.5 * (d["permeability_x_m2"] + d["permeability_y_m2"])) \
+    <= 1e-12 * d["permeability_m2"], d
+assert d["sigma_x_Pa"] == 8e6 and d["sigma_y_Pa"] == 4e6, d
+assert abs(d["target_permeability_md"] - 0.1) < 1e-12, d
+assert abs(d["wall_stress_x_Pa"] / 8e6 - 1) < 0.05, d
+assert "youngs_modulus_Pa" not in d, "only the permeability test was asked for"
 PY
 out=$("$fracmap" calibrate "${small[@]}" --seeds 1,2 --iterations 1 --json) || true
 python3 - "$out" <<'PY'
