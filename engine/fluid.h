@@ -141,9 +141,10 @@ void update_geometry(const World& w, FluidNetwork& net);
 // Apertures, pipe lengths and conductances from the pairs' state; marks
 // open pipes.
 void update_conductances(const World& w, FluidNetwork& net);
-// L of pipe k (the cubic law's length): centroid to the edge's midpoint on
-// each side, each half at most the pair's mean radius, so pipes stay about
-// one pore long next to a large domain (the borehole).
+// L of pipe k (the cubic law's length): the distance between its domains'
+// centroids, at most the path through the edge's midpoint with each half
+// capped at the pair's centre distance, so pipes stay about one pore long
+// next to a large domain (the borehole).
 double pipe_length(const World& w, const FluidNetwork& net, std::size_t k);
 // Mean compressive normal force F over the pipes whose pair is pressed
 // (contact plus bond compression, as the aperture law reads it), N.

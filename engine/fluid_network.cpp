@@ -110,20 +110,24 @@ std::int64_t domain_at_borehole(const World& w, const FluidNetwork& net) {
   return found;
 }
 
-// L of pipe k: from each domain's centroid to the edge's midpoint, each
-// half at most one mean radius of the pair (a pore is about one grain
-// across; a large domain such as the borehole or a merged pore does not
-// stretch the pipes around it). Outer pipes count their one half twice.
+// L of pipe k: the distance between the two domains' centroids, but at
+// most the path through the edge's midpoint with each half capped at the
+// pair's centre distance r_p + r_q (a pore of a dense packing is at most
+// about two grains across, so the cap leaves pores alone; a large domain
+// such as the borehole or a merged pore does not stretch the pipes around
+// it).
+// Outer pipes: twice the capped half.
 double pipe_length_of(const World& w, const FluidNetwork& net, std::size_t k) {
   const Particles& p = w.particles;
   const std::uint32_t i = net.pipe_p[k], j = net.pipe_q[k];
   const double mx = 0.5 * (p.x[i] + p.x[j]), my = 0.5 * (p.y[i] + p.y[j]);
-  const double cap = 0.5 * (p.radius[i] + p.radius[j]);
+  const double cap = p.radius[i] + p.radius[j];
   const auto a = static_cast<std::size_t>(net.pipe_a[k]);
   const double ha = std::min(length(net.cx[a] - mx, net.cy[a] - my), cap);
   if (net.pipe_b[k] < 0) return 2.0 * ha;
   const auto b = static_cast<std::size_t>(net.pipe_b[k]);
-  return ha + std::min(length(net.cx[b] - mx, net.cy[b] - my), cap);
+  const double hb = std::min(length(net.cx[b] - mx, net.cy[b] - my), cap);
+  return std::min(length(net.cx[a] - net.cx[b], net.cy[a] - net.cy[b]), ha + hb);
 }
 
 }  // namespace

@@ -91,7 +91,7 @@ struct PermeabilityOptions {
   double damping = 0.7;          // -, local damping while the walls load
   double sigma_x = 10.0e6;       // Pa, confining stress on the walls normal to x
   double sigma_y = 5.0e6;        // Pa, on the walls normal to y
-  double permeability = 0.021 * 9.869233e-16;  // m^2, target k that w0 is built from
+  double permeability = 0.1 * 9.869233e-16;  // m^2, target k that w0 is built from (lab: 0.1 md)
   double viscosity = 0.135;      // Pa*s
   double bulk_modulus = 10.0e9;  // Pa
   double aperture_force = 0.0;   // N, F0; 0: set at each build from the forces there

@@ -23,6 +23,9 @@ set_tests_properties(cli_bad_option PROPERTIES WILL_FAIL ON)
 add_test(NAME cli_exit_codes COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_exit_codes.sh $<TARGET_FILE:fracmap>)
 add_test(NAME labtest_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/labtest_cli.sh $<TARGET_FILE:fracmap>)
 set_tests_properties(labtest_cli PROPERTIES TIMEOUT 300)
+# Loaded permeability against the reference's 0.021 md (the open-fractures issue).
+add_test(NAME loaded_permeability COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/loaded_permeability.sh $<TARGET_FILE:fracmap>)
+set_tests_properties(loaded_permeability PROPERTIES TIMEOUT 600)
 
 add_subdirectory(engine)
 add_subdirectory(db)
@@ -52,6 +55,10 @@ endforeach()
 fracmap_test(test_kgd scenes/test_kgd.cpp LIBS fracmap::engine fracmap::study TIMEOUT 1200)
 target_compile_definitions(test_kgd PRIVATE
   FRACMAP_KGD_SCENE="${CMAKE_CURRENT_SOURCE_DIR}/scenes/kgd.toml")
+# Injection never lost in a sealed block (the open-fractures issue).
+fracmap_test(test_sealed_injection scenes/test_sealed_injection.cpp LIBS fracmap::engine fracmap::study TIMEOUT 900)
+target_compile_definitions(test_sealed_injection PRIVATE
+  FRACMAP_SEALED_SCENE="${CMAKE_CURRENT_SOURCE_DIR}/scenes/sealed_block.toml")
 # Breakdown against Hubbert-Willis (issue 4): non-penetrating fluid, paper resolution.
 fracmap_test(test_breakdown scenes/test_breakdown.cpp LIBS fracmap::engine fracmap::study TIMEOUT 1800)
 target_compile_definitions(test_breakdown PRIVATE
