@@ -34,12 +34,13 @@ print("scene ok:", r["class"], r["cracks_tensile"], "tensile cracks,", r["partic
 PY
 # The time series CSV: header, rows, injected time increasing to the duration.
 python3 - "$ts" <<'PY' || fail=1
-import csv, sys
+import csv, math, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
 assert len(rows) > 2, len(rows)
 t = [float(r["t_s"]) for r in rows]
 assert t == sorted(t) and t[0] == 0.0, t[:3]
-assert all(float(r["injection_pressure_Pa"]) >= 0.0 for r in rows)
+# Finite at every sample; suction (below 0) is physical without fluid.cavitation.
+assert all(math.isfinite(float(r["injection_pressure_Pa"])) for r in rows)
 print("timeseries ok:", len(rows), "rows to", t[-1], "s")
 PY
 if [[ "${3:-}" == analysis ]]; then
