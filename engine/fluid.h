@@ -11,7 +11,8 @@
 // only the small `excess` (round-off relative to what moved, not to the
 // pore volume): mass is conserved to round-off through flow, mechanical
 // volume change and network rebuilds, and P = K_f (m/V - 1) per cluster
-// (clamped at 0 only where the scene asks for cavitation). The pressure
+// (clamped at 0 where the fluid cavitates, the default; fluid.cavitation =
+// false keeps suction). The pressure
 // update is the mass form of dP = (K_f/V)(sum Q dt - dV).
 //
 // Files: fluid_graph.cpp (graph and faces), fluid_network.cpp (build,
@@ -34,7 +35,7 @@ struct FluidParams {
   double residual_aperture = 0.0;   // m, w0 (set by build from the target permeability)
   double aperture_force = 0.0;      // N, F0 of w = w0 F0/(F + F0); 0: set by build
   bool drained = false;             // outer boundary at P = 0 (else sealed)
-  bool cavitation = false;          // pressure clamped at 0 (else suction is kept)
+  bool cavitation = true;           // pressure clamped at 0 (false: suction is kept)
   InjectionMode mode = InjectionMode::rate;
   double rate = 0.0;                // m^3/s per metre of thickness into the borehole
   double pressure = 0.0;            // Pa, borehole pressure in pressure mode

@@ -61,7 +61,9 @@ struct Fluid {
   double permeability = 0.1 * 9.869233e-16;
   double aperture_force = 0.0;          // N, F0 of w = w0*F0/(F+F0); 0: mean F of the pressed pairs at start
   bool drained_boundary = false;        // outer boundary P = 0 instead of sealed
-  bool cavitation = false;              // pressure clamped at 0 (else suction is kept)
+  // Pressure clamped at 0 (the fluid cavitates); false keeps suction, which
+  // blew up the standard laboratory scenes (decision 0015).
+  bool cavitation = true;
 };
 
 enum class InjectionMode { rate, pressure };
