@@ -75,6 +75,17 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// A fresh specimen of the material for the tests; genesis_s: its wall time.
+engine::Specimen fresh_specimen(const engine::CalibratedMaterial& c, const LabArgs& a,
+                                double& genesis_s) {
+  auto t0 = std::chrono::steady_clock::now();
+  engine::GenesisOptions g;
+  g.threads = a.threads;
+  engine::Specimen s = engine::make_specimen(c.micro, lab_spec(c, a), g);
+  genesis_s = seconds_since(t0);
+  return s;
+}
+
 void add_common(CLI::App* sub, LabArgs& a) {
   sub->add_option("--material", a.material, "Material: lab (Zhou 2008 cement-sand) or field")
       ->capture_default_str();
@@ -101,11 +112,8 @@ engine::Scene material_scene(const LabArgs& a) {
 int run_permeability(const LabArgs& a) {
   const engine::CalibratedMaterial& c = lookup(a);
   const engine::Scene scene = material_scene(a);
-  auto t0 = std::chrono::steady_clock::now();
-  engine::GenesisOptions g;
-  g.threads = a.threads;
-  engine::Specimen s = engine::make_specimen(c.micro, lab_spec(c, a), g);
-  double genesis_s = seconds_since(t0);
+  double genesis_s = 0.0;
+  engine::Specimen s = fresh_specimen(c, a, genesis_s);
   engine::PermeabilityOptions o;
   o.threads = a.threads;
   o.sigma_x = a.sigma_x >= 0.0 ? a.sigma_x * 1e6 : scene.sigma_H;
@@ -179,11 +187,8 @@ int run_permeability(const LabArgs& a) {
 int run_labtest(const LabArgs& a) {
   if (a.test == "permeability") return run_permeability(a);
   const engine::CalibratedMaterial& c = lookup(a);
-  auto t0 = std::chrono::steady_clock::now();
-  engine::GenesisOptions g;
-  g.threads = a.threads;
-  engine::Specimen s = engine::make_specimen(c.micro, lab_spec(c, a), g);
-  double genesis_s = seconds_since(t0);
+  double genesis_s = 0.0;
+  engine::Specimen s = fresh_specimen(c, a, genesis_s);
   engine::LabOptions o;
   o.threads = a.threads;
   engine::LabOptions tension_options = o;

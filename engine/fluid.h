@@ -40,6 +40,7 @@ struct FluidParams {
   double rate = 0.0;                // m^3/s per metre of thickness into the borehole
   double pressure = 0.0;            // Pa, borehole pressure in pressure mode
   double volume_floor = 0.0;        // m^3, smallest domain volume (set by build)
+  double min_radius = 0.0;          // m, smallest disk radius (set by build; radii stay)
   double borehole_x = 0.0, borehole_y = 0.0;  // m, centre of the borehole
   std::vector<PreFracture> bands;   // pre-fracture bands (beta on residual aperture)
   double band_origin_x = 0.0, band_origin_y = 0.0;  // m, borehole centre for L_d
@@ -83,6 +84,7 @@ struct FluidNetwork {
   std::vector<double> cluster_pressure;          // Pa
   std::vector<double> cluster_held;              // Pa, NaN where free
   std::vector<std::uint8_t> cluster_outer;       // 1: an open pipe reaches the outer boundary
+  std::vector<std::uint32_t> cluster_fixed;      // clusters held or open to a drained boundary
   bool open_edge_lost = false;  // a broken pair moved past kOpenEdgeGap: rebuild
 
   // Bookkeeping, m^3 per metre at zero pressure.

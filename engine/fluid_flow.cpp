@@ -75,7 +75,7 @@ void hold_cluster(FluidNetwork& net, std::size_t c, double pressure, double& cou
 // Held clusters (permeameter tests) and clusters open to a drained
 // boundary (P = 0 through an infinitely conductive pipe).
 void apply_holds(FluidNetwork& net) {
-  for (std::size_t c = 0; c < net.cluster_count(); ++c) {
+  for (std::uint32_t c : net.cluster_fixed) {
     if (held_at(net.cluster_held, c)) {
       hold_cluster(net, c, net.cluster_held[c], net.injected);
     } else if (net.params.drained && net.cluster_outer[c]) {
@@ -298,8 +298,8 @@ double mean_pipe_force(const World& w, const FluidNetwork& net) {
 void update_conductances(const World& w, FluidNetwork& net) {
   const double mu = net.params.viscosity;
   const double f0 = net.params.aperture_force;
-  const double min_len = 1e-3 * w.min_radius();
-  const double lost_gap = kOpenEdgeGap * w.min_radius();
+  const double min_len = 1e-3 * net.params.min_radius;
+  const double lost_gap = kOpenEdgeGap * net.params.min_radius;
   std::atomic<bool> lost{false};
   // Each pipe writes only its own slots: parallel and deterministic.
   parallel_for_range(net.pipe_p.size(), w.settings.threads, [&](std::size_t begin, std::size_t end) {
@@ -378,7 +378,7 @@ void update_clusters(FluidNetwork& net) {
   for (std::size_t d = 0; d < nd; ++d) {
     const std::uint32_t c = net.cluster_of[d];
     net.cluster_volume[c] += net.volume[d];
-    net.cluster_base_minus_volume[c] += net.base.empty() ? 0.0 : net.base[d] - net.volume[d];
+    net.cluster_base_minus_volume[c] += net.base[d] - net.volume[d];
   }
   for (std::size_t k = 0; k < net.pipe_p.size(); ++k) {
     if (net.pipe_open[k] && net.pipe_b[k] < 0) net.cluster_outer[net.cluster_of[static_cast<std::size_t>(net.pipe_a[k])]] = 1;
@@ -388,6 +388,13 @@ void update_clusters(FluidNetwork& net) {
     if (std::isnan(net.held[d])) continue;
     if (net.cluster_held.empty()) net.cluster_held.assign(nc, std::numeric_limits<double>::quiet_NaN());
     net.cluster_held[net.cluster_of[d]] = net.held[d];
+  }
+  // The few clusters whose pressure is set, so the substeps visit only them.
+  net.cluster_fixed.clear();
+  for (std::size_t c = 0; c < nc; ++c) {
+    if (held_at(net.cluster_held, c) || (net.params.drained && net.cluster_outer[c])) {
+      net.cluster_fixed.push_back(static_cast<std::uint32_t>(c));
+    }
   }
 }
 

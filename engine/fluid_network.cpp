@@ -2,7 +2,6 @@
 // permeability figures (PHYSICS.md 2).
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 #include "engine/fluid.h"
 #include "engine/fluid_graph.h"
@@ -117,7 +116,9 @@ std::int64_t domain_at_borehole(const World& w, const FluidNetwork& net) {
 // such as the borehole or a merged pore does not stretch the pipes around
 // it).
 // Outer pipes: twice the capped half.
-double pipe_length_of(const World& w, const FluidNetwork& net, std::size_t k) {
+}  // namespace
+
+double pipe_length(const World& w, const FluidNetwork& net, std::size_t k) {
   const Particles& p = w.particles;
   const std::uint32_t i = net.pipe_p[k], j = net.pipe_q[k];
   const double mx = 0.5 * (p.x[i] + p.x[j]), my = 0.5 * (p.y[i] + p.y[j]);
@@ -130,11 +131,6 @@ double pipe_length_of(const World& w, const FluidNetwork& net, std::size_t k) {
   return std::min(length(net.cx[a] - net.cx[b], net.cy[a] - net.cy[b]), ha + hb);
 }
 
-}  // namespace
-
-double pipe_length(const World& w, const FluidNetwork& net, std::size_t k) {
-  return pipe_length_of(w, net, k);
-}
 
 void update_geometry(const World& w, FluidNetwork& net) {
   const Particles& p = w.particles;
@@ -226,6 +222,7 @@ double FluidNetwork::formula_permeability() const {
 
 void build_fluid_network(const World& w, double permeability, FluidNetwork& net) {
   const double rmin = w.min_radius();
+  net.params.min_radius = rmin;
   net.params.volume_floor = 1e-3 * kPi * rmin * rmin * w.settings.thickness;
   net.params.residual_aperture = 1.0;  // provisional: lengths first
   assemble(w, net);
@@ -234,7 +231,7 @@ void build_fluid_network(const World& w, double permeability, FluidNetwork& net)
   double area = net.network_area();
   double sum_len = 0.0;
   for (std::size_t k = 0; k < net.pipe_p.size(); ++k) {
-    if (net.pipe_b[k] >= 0) sum_len += pipe_length_of(w, net, k);
+    if (net.pipe_b[k] >= 0) sum_len += pipe_length(w, net, k);
   }
   double w0 = sum_len > 0.0 ? std::cbrt(12.0 * permeability * area / sum_len) : 0.0;
   for (double& v : net.pipe_w0) v *= w0;

@@ -102,7 +102,7 @@ struct PermeabilityState {
   double formula = 0.0;          // m^2, reference formula (1/(12 A)) sum L w^3
   double specified = 0.0;        // m^2, the same formula with every pipe at w0 (no force)
   double darcy_x = 0.0, darcy_y = 0.0;      // m^2, measured Darcy flow along x and y
-  double network_x = 0.0, network_y = 0.0;  // m^2, (1/(12 A)) sum L w^3 cos^2
+  double network_x = 0.0, network_y = 0.0;  // m^2, affine estimate (FluidNetwork::network_permeability)
   double residual_aperture = 0.0;  // m, w0
   double aperture_force = 0.0;     // N, F0
   double stress_x = 0.0, stress_y = 0.0;  // Pa, wall stresses of the state
