@@ -18,7 +18,7 @@ option(FRACMAP_BUILD_BENCH "Build the benchmarks" ON)
 # Model version: bump when the results of a scene change (physics, or the
 # numbering genesis gives, or how outcomes are classified); it is part of
 # every run id.
-set(FRACMAP_MODEL_VERSION "fracmap-model-6")
+set(FRACMAP_MODEL_VERSION "fracmap-model-7")
 
 include(cmake/warnings.cmake)
 include(cmake/sanitizers.cmake)

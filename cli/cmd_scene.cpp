@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <limits>
 #include <stdexcept>
+#include <optional>
 #include <string>
 
 #include <fmt/format.h>
@@ -114,13 +115,24 @@ int run_scene(const SceneArgs& a) {
           "\"pressurised_fraction\":{},\"pressurised_time_s\":{},\"final_pressurised_fraction\":{},"
           "\"fluid_volume_m3\":{},\"max_band_pressure_Pa\":{},"
           "\"normal_stress_Pa\":{},\"shear_stress_Pa\":{},\"band_tensile\":{},\"band_shear\":{},"
-          "\"slip_proxy_m\":{},\"hydraulic_cracks\":{},\"cracks_before_injection\":{}}}",
+          "\"slip_proxy_m\":{},\"hydraulic_cracks\":{},\"cracks_before_injection\":{},",
           m.reached, m.time_reached ? num(*m.time_reached) : "null", m.far_cracks,
           m.crossing_cracks, m.tip_cracks, num(m.far_reach), m.strands, m.offset ? num(*m.offset) : "null",
           num(m.pressurised_fraction), m.pressurised_time ? num(*m.pressurised_time) : "null",
           num(m.final_pressurised_fraction), num(m.fluid_volume), num(m.max_band_pressure),
           num(m.normal_stress), num(m.shear_stress), m.band_tensile, m.band_shear,
           num(m.band_shear_length), m.hydraulic_cracks, m.cracks_before_injection);
+      auto opt = [&](const std::optional<double>& v) { return v ? num(*v) : std::string("null"); };
+      out += fmt::format(
+          "\"rules\":\"{}\",\"arrival_volume_m3\":{},\"volume_after_arrival_m3\":{},"
+          "\"dilation_time_s\":{},\"breakout_time_s\":{},\"arrest_time_s\":{},\"decision_time_s\":{},"
+          "\"crossed_later\":{},\"settled\":{},\"front_plus_m\":{},\"front_minus_m\":{},"
+          "\"away_pressure_Pa\":{},\"band_fluid_fraction\":{},\"band_shear_after_arrival\":{},"
+          "\"through_strands\":{},\"tip_strands\":{}}},\"decided_at_s\":{}",
+          engine::kClassifyRules, num(m.arrival_volume), num(m.volume_after_arrival), opt(m.dilation_time),
+          opt(m.breakout_time), opt(m.arrest_time), opt(m.decision_time), m.crossed_later, m.settled,
+          num(m.front_plus), num(m.front_minus), num(m.away_pressure), opt(m.band_fluid_fraction),
+          m.band_shear_after_arrival, m.through_strands, m.tip_strands, opt(r.decided_at));
     }
     if (a.profile) {
       out += ",\"profile_s\":{";
@@ -147,7 +159,11 @@ int run_scene(const SceneArgs& a) {
                r.events.size(), ev_shear, ev_exp, ev_imp,
                r.events.empty() ? "-" : fmt::format("{:.2f}", mw_min),
                r.events.empty() ? "-" : fmt::format("{:.2f}", mw_max));
-    fmt::print("class: {}{}   status: {}{}\n", cls, sub.empty() ? "" : " (" + sub + ")",
+    std::string when;
+    if (o && o->metrics.decision_time) when = fmt::format(" at {:.3g} s", *o->metrics.decision_time);
+    if (o && o->metrics.crossed_later) when += fmt::format(", crossed later at {:.3g} s", *o->metrics.breakout_time);
+    if (r.decided_at) when += fmt::format("; stopped when decided at {:.3g} s", *r.decided_at);
+    fmt::print("class: {}{}{}   status: {}{}\n", cls, sub.empty() ? "" : " (" + sub + ")", when,
                engine::to_string(r.status), r.reason.empty() ? "" : " - " + r.reason);
     if (a.profile) {
       double total = 0.0;

@@ -1,4 +1,5 @@
 add_library(fracmap_db
+  band_trace.cpp
   export.cpp
   json_text.cpp
   query.cpp

@@ -19,6 +19,7 @@ std::string_view to_string(OutcomeClass c) {
     case OutcomeClass::dilate: return "dilate";
     case OutcomeClass::arrest: return "arrest";
     case OutcomeClass::not_reached: return "not_reached";
+    case OutcomeClass::undecided: return "undecided";
   }
   return "unknown";
 }

@@ -13,7 +13,7 @@
 namespace fracmap::db {
 
 enum class RunStatus : std::uint8_t { pending, running, done, failed, interrupted };
-enum class OutcomeClass : std::uint8_t { cross, dilate, arrest, not_reached };
+enum class OutcomeClass : std::uint8_t { cross, dilate, arrest, not_reached, undecided };
 enum class EventType : std::uint8_t { shear, explosive, implosive };
 
 // The spellings stored in the database.

@@ -291,8 +291,26 @@ CREATE TABLE run_results (
 ) STRICT;
 )sql";
 
+// Version 4: class 'undecided' (docs/decisions/0016): reached, but no
+// class had its evidence when the run ended. SQLite cannot change a CHECK
+// in place: the table is rebuilt and the views that read it are dropped
+// and made again around it.
+std::string migration4() {
+  std::string table(kMigration1);
+  const auto from = table.find("CREATE TABLE outcomes (");
+  const auto to = table.find(") STRICT;", from) + std::string_view(") STRICT;").size();
+  std::string create = table.substr(from, to - from);
+  const std::string old_check = "CHECK (class IN ('cross', 'dilate', 'arrest', 'not_reached'))";
+  create.replace(create.find(old_check), old_check.size(),
+                 "CHECK (class IN ('cross', 'dilate', 'arrest', 'not_reached', 'undecided'))");
+  create.replace(0, std::string_view("CREATE TABLE outcomes").size(), "CREATE TABLE outcomes_v4");
+  return "DROP VIEW interaction_map;\nDROP VIEW study_status;\n" + create +
+         "\nINSERT INTO outcomes_v4 SELECT * FROM outcomes;\nDROP TABLE outcomes;\n"
+         "ALTER TABLE outcomes_v4 RENAME TO outcomes;\n" + migration2();
+}
+
 const std::vector<std::string>& migrations() {
-  static const std::vector<std::string> list = {kMigration1, migration2(), kMigration3};
+  static const std::vector<std::string> list = {kMigration1, migration2(), kMigration3, migration4()};
   return list;
 }
 

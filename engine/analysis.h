@@ -50,12 +50,25 @@ struct ClassifyThresholds {
   // leave the band.
   double offset_diameters = 3.0;
   double offset_fraction = 0.1;
-  // Dilation: pressure above sigma_n over at least this fraction of the
-  // length in the band's most pressurised field (time-series samples and
-  // the end), and at least dilate_min_tensile tensile cracks in the band.
-  double dilate_fraction = 0.5;
+  // Dilation (docs/decisions/0016): after arrival, pressure above sigma_n
+  // spreading from the intersection along the band by at least
+  // max(dilate_front_diameters*d, dilate_front_fraction*L_h) in either
+  // direction (the crossing distance: fluid went as far along the band as
+  // a crossing must go across), with at least dilate_min_tensile tensile
+  // cracks in the band by then.
+  double dilate_front_diameters = 3.0;
+  double dilate_front_fraction = 0.25;
   std::size_t dilate_min_tensile = 1;
-  // Length bins for the pressurised fraction, each bin_diameters*d long.
+  // Arrest: the injection went on after arrival by arrest_volume_ratio
+  // times the volume injected up to arrival; at least arrest_min_shear
+  // band shear cracks since arrival (slip over more than one grain
+  // contact); the band's pores away from the intersection stayed at or
+  // below arrest_pressure_ratio*sigma_n throughout ("well below"), and the
+  // borehole held more pressure than they did.
+  double arrest_volume_ratio = 0.5;
+  std::size_t arrest_min_shear = 2;
+  double arrest_pressure_ratio = 0.5;
+  // Length bins of the band trace, each bin_diameters*d long.
   double bin_diameters = 2.0;
   // Pressure samples count as in the band within thickness/2 + this*d of
   // its mid-line (domain centres of the pores the band's grains bound).

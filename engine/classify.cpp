@@ -59,6 +59,190 @@ std::vector<std::size_t> link_components(const std::vector<double>& x, const std
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// The pre-fracture's frame; across > 0 on the borehole's side.
+struct Frame {
+  double px = 0.0, py = 0.0, st = 0.0, ct = 1.0, side = 1.0;
+  double lh = 0.0, half_t = 0.0, d = 0.0, link = 0.0;
+  double along(double x, double y) const { return (x - px) * ct + (y - py) * st; }
+  double across(double x, double y) const { return side * (-(x - px) * st + (y - py) * ct); }
+};
+
+// The injection cracks, time-ordered, in the frame.
+struct Cracks {
+  std::vector<double> t, x, y, along, across, size;
+  std::vector<std::uint8_t> band;      // inside this band's outline
+  std::vector<std::uint8_t> any_band;  // marked in_band (any band)
+  std::vector<std::uint8_t> tensile;
+  std::size_t size_n() const { return t.size(); }
+};
+
+// What the first n cracks show about the fracture and the band.
+struct Geometry {
+  std::size_t hydraulic_cracks = 0;
+  std::size_t arrival = 0;  // index of the arrival crack; n: not reached
+  bool reached = false;
+  std::size_t far_cracks = 0, crossing_cracks = 0, tip_cracks = 0;
+  double far_reach = 0.0;
+  std::size_t through_strands = 0, tip_strands = 0;
+  std::size_t first_root = 0;  // index of the earliest crossing root; n: none
+  bool crossing() const { return reached && through_strands + tip_strands > 0; }
+};
+
+Geometry crack_geometry(const Cracks& c, std::size_t n, const Frame& f, double bx, double by,
+                        double borehole_radius, const ClassifyThresholds& th) {
+  Geometry g;
+  g.arrival = n;
+  g.first_root = n;
+  const double link = f.link, half_t = f.half_t, lh = f.lh;
+  std::vector<double> x(c.x.begin(), c.x.begin() + static_cast<std::ptrdiff_t>(n));
+  std::vector<double> y(c.y.begin(), c.y.begin() + static_cast<std::ptrdiff_t>(n));
+  std::vector<std::size_t> label = link_components(x, y, link);
+  // The hydraulic fracture: paths with a crack at the borehole wall.
+  std::vector<std::uint8_t> hydraulic(n, 0);
+  {
+    std::size_t nearest = n;
+    double best = kInf;
+    for (std::size_t i = 0; i < n; ++i) {
+      double r = std::hypot(x[i] - bx, y[i] - by);
+      if (borehole_radius > 0.0 && r <= borehole_radius + link) hydraulic[label[i]] = 1;
+      if (r < best) {
+        best = r;
+        nearest = i;
+      }
+    }
+    if (!(borehole_radius > 0.0) && nearest < n) hydraulic[label[nearest]] = 1;
+  }
+  auto on_hf = [&](std::size_t i) { return hydraulic[label[i]] != 0; };
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!on_hf(i)) continue;
+    g.hydraulic_cracks += 1;
+    const bool near_edge = !c.any_band[i] && c.across[i] > half_t && c.across[i] - half_t <= link &&
+                           std::fabs(c.along[i]) <= lh + link;
+    if ((c.band[i] || near_edge) && g.arrival == n) g.arrival = i;  // time-ordered: the earliest
+  }
+  g.reached = g.arrival < n;
+
+  // Through the band: far-side paths within its shadow (|along| <= L_h).
+  std::vector<std::size_t> far, tip;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (c.any_band[i]) continue;
+    if (std::fabs(c.along[i]) > lh) {
+      if (on_hf(i)) tip.push_back(i);
+      if (on_hf(i) && c.across[i] < -half_t) g.tip_cracks += 1;
+    } else if (c.across[i] < -half_t) {
+      far.push_back(i);
+    }
+  }
+  auto components_of = [&](const std::vector<std::size_t>& members) {
+    std::vector<double> mx(members.size()), my(members.size());
+    for (std::size_t k = 0; k < members.size(); ++k) {
+      mx[k] = x[members[k]];
+      my[k] = y[members[k]];
+    }
+    return link_components(mx, my, link);
+  };
+  const double cross_distance = std::max(th.cross_diameters * f.d, th.cross_fraction * lh);
+  struct Path {
+    bool rooted = false;
+    std::size_t count = 0;
+    double reach = 0.0;
+  };
+  {
+    std::vector<std::size_t> flabel = components_of(far);
+    std::vector<Path> paths(far.size());
+    auto beyond = [&](std::size_t i) { return -c.across[i] - half_t; };
+    auto is_root = [&](std::size_t i) { return beyond(i) <= link; };
+    for (std::size_t k = 0; k < far.size(); ++k) {
+      Path& p = paths[flabel[k]];
+      p.count += 1;
+      p.reach = std::max(p.reach, beyond(far[k]));
+      if (is_root(far[k])) p.rooted = true;
+    }
+    auto crossing = [&](const Path& p) {
+      return p.rooted && p.reach >= cross_distance && p.count >= th.cross_min_cracks;
+    };
+    for (const Path& p : paths) {
+      if (!p.rooted) continue;
+      g.far_cracks += p.count;
+      g.far_reach = std::max(g.far_reach, p.reach);
+      if (crossing(p)) g.crossing_cracks += p.count;
+    }
+    // Strands: roots of crossing paths, split where they lie farther apart
+    // along the band than the strand separation.
+    std::vector<double> roots;
+    for (std::size_t k = 0; k < far.size(); ++k) {
+      std::size_t i = far[k];
+      if (!crossing(paths[flabel[k]]) || !is_root(i)) continue;
+      roots.push_back(c.along[i]);
+      if (g.first_root == n || i < g.first_root) g.first_root = i;
+    }
+    std::sort(roots.begin(), roots.end());
+    const double separation = th.strand_separation_diameters * f.d;
+    for (std::size_t k = 0; k < roots.size(); ++k) {
+      if (k == 0 || roots[k] - roots[k - 1] > separation) g.through_strands += 1;
+    }
+  }
+  // Out of the tip: hydraulic-fracture paths past an end of the band,
+  // rooted at that end, reaching the crossing distance beyond it.
+  {
+    std::vector<std::size_t> tlabel = components_of(tip);
+    std::vector<Path> paths(tip.size());
+    std::vector<double> end_sign(tip.size(), 0.0);
+    for (std::size_t k = 0; k < tip.size(); ++k) {
+      std::size_t i = tip[k];
+      Path& p = paths[tlabel[k]];
+      const double past = std::fabs(c.along[i]) - lh;
+      if (end_sign[tlabel[k]] == 0.0) end_sign[tlabel[k]] = c.along[i] > 0.0 ? 1.0 : -1.0;
+      p.count += 1;
+      p.reach = std::max(p.reach, past);
+      if (past <= link && std::fabs(c.across[i]) <= half_t + link) p.rooted = true;
+    }
+    bool end_has[2] = {false, false};
+    for (std::size_t k = 0; k < tip.size(); ++k) {
+      if (tlabel[k] != k) continue;
+      const Path& p = paths[k];
+      if (p.rooted && p.reach >= cross_distance && p.count >= th.cross_min_cracks) {
+        end_has[end_sign[k] > 0.0 ? 1 : 0] = true;
+      }
+    }
+    g.tip_strands = static_cast<std::size_t>(end_has[0]) + static_cast<std::size_t>(end_has[1]);
+  }
+  return g;
+}
+
+// Smallest prefix length n in [lo, hi] with pred(n) true (pred monotone,
+// pred(hi) true).
+template <class Pred>
+std::size_t first_prefix(std::size_t lo, std::size_t hi, Pred pred) {
+  while (lo < hi) {
+    std::size_t mid = lo + (hi - lo) / 2;
+    if (pred(mid)) {
+      hi = mid;
+    } else {
+      lo = mid + 1;
+    }
+  }
+  return hi;
+}
+
+// Injected volume at time t, linear between trace samples.
+double volume_at(const std::vector<BandSample>& trace, double t) {
+  if (trace.empty()) return 0.0;
+  if (t <= trace.front().time) return trace.front().injected_volume;
+  for (std::size_t k = 1; k < trace.size(); ++k) {
+    const BandSample& a = trace[k - 1];
+    const BandSample& b = trace[k];
+    if (t <= b.time) {
+      const double span = b.time - a.time;
+      const double f = span > 0.0 ? (t - a.time) / span : 1.0;
+      return a.injected_volume + f * (b.injected_volume - a.injected_volume);
+    }
+  }
+  return trace.back().injected_volume;
+}
+
+double sum_of(const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0); }
+
 }  // namespace
 
 std::string_view to_string(InteractionClass c) {
@@ -67,6 +251,7 @@ std::string_view to_string(InteractionClass c) {
     case InteractionClass::dilate: return "dilate";
     case InteractionClass::arrest: return "arrest";
     case InteractionClass::not_reached: return "not_reached";
+    case InteractionClass::undecided: return "undecided";
   }
   return "unknown";
 }
@@ -77,6 +262,7 @@ std::string_view to_string(CrossSubtype s) {
     case CrossSubtype::single: return "single";
     case CrossSubtype::multiple: return "multiple";
     case CrossSubtype::offset: return "offset";
+    case CrossSubtype::tip: return "tip";
   }
   return "unknown";
 }
@@ -86,39 +272,41 @@ double normal_stress_on(const PreFracture& pf, double sigma_H, double sigma_h) {
   return sigma_h + (sigma_H - sigma_h) * st * st;
 }
 
-BandPressure band_pressure(const std::vector<PressureSample>& field, const PreFracture& pf,
-                           double borehole_x, double borehole_y, double normal_stress,
-                           double d, const ClassifyThresholds& th) {
-  BandPressure out;
+BandSample band_sample(const std::vector<PressureSample>& field, const PreFracture& pf,
+                       double borehole_x, double borehole_y, double d, const ClassifyThresholds& th) {
+  BandSample out;
   const double lh = pf.half_length;
-  if (!(lh > 0.0) || field.empty()) return out;
+  if (!(lh > 0.0)) return out;
   const double st = std::sin(pf.theta), ct = std::cos(pf.theta);
   const double px = borehole_x + pf.distance, py = borehole_y;
   const double bin_len = std::max(th.bin_diameters * d, 1e-12);
   const std::size_t bins = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(2.0 * lh / bin_len)));
-  std::vector<double> pv(bins, 0.0), vol(bins, 0.0), psum(bins, 0.0);
-  std::vector<std::size_t> count(bins, 0);
+  out.pressure.assign(bins, 0.0);
+  out.volume.assign(bins, 0.0);
+  out.fluid.assign(bins, 0.0);
   const double reach_across = 0.5 * pf.thickness + th.band_margin_diameters * d;
   for (const PressureSample& s : field) {
     double al = (s.x - px) * ct + (s.y - py) * st, ac = -(s.x - px) * st + (s.y - py) * ct;
     if (std::fabs(al) > lh || std::fabs(ac) > reach_across) continue;
     double f = (al + lh) / (2.0 * lh) * static_cast<double>(bins);
     std::size_t b = std::min(bins - 1, static_cast<std::size_t>(std::max(0.0, f)));
-    pv[b] += s.pressure * s.volume;
-    vol[b] += s.volume;
-    psum[b] += s.pressure;
-    count[b] += 1;
-    out.fluid_volume += s.volume;
-    out.max_pressure = std::max(out.max_pressure, s.pressure);
+    out.pressure[b] += s.pressure * s.volume;
+    out.volume[b] += s.volume;
+    out.fluid[b] += s.fluid;
   }
-  std::size_t pressurised = 0;
   for (std::size_t b = 0; b < bins; ++b) {
-    if (count[b] == 0) continue;
-    double p = vol[b] > 0.0 ? pv[b] / vol[b] : psum[b] / static_cast<double>(count[b]);
-    if (p > normal_stress) pressurised += 1;
+    out.pressure[b] = out.volume[b] > 0.0 ? out.pressure[b] / out.volume[b] : 0.0;
   }
-  out.pressurised_fraction = static_cast<double>(pressurised) / static_cast<double>(bins);
   return out;
+}
+
+double pressurised_fraction(const BandSample& s, double normal_stress) {
+  if (s.pressure.empty()) return 0.0;
+  std::size_t above = 0;
+  for (std::size_t b = 0; b < s.pressure.size(); ++b) {
+    if (s.volume[b] > 0.0 && s.pressure[b] > normal_stress) above += 1;
+  }
+  return static_cast<double>(above) / static_cast<double>(s.pressure.size());
 }
 
 PrefractureOutcome classify(const ClassifyInput& in, const ClassifyThresholds& th) {
@@ -135,203 +323,227 @@ PrefractureOutcome classify(const ClassifyInput& in, const ClassifyThresholds& t
     for (const Crack& c : in.cracks) sum += c.size;
     d = in.cracks.empty() ? pf.thickness : sum / static_cast<double>(in.cracks.size());
   }
-  const double link = th.link_diameters * d;
-  const double half_t = 0.5 * pf.thickness;
-  const double lh = pf.half_length;
-
-  const double st = std::sin(pf.theta), ct = std::cos(pf.theta);
+  Frame f;
+  f.d = d;
+  f.link = th.link_diameters * d;
+  f.half_t = 0.5 * pf.thickness;
+  f.lh = pf.half_length;
+  f.st = std::sin(pf.theta);
+  f.ct = std::cos(pf.theta);
+  f.px = in.borehole_x + pf.distance;
+  f.py = in.borehole_y;
+  f.side = f.across(in.borehole_x, in.borehole_y) < 0.0 ? -1.0 : 1.0;
   const double dsigma = in.sigma_H - in.sigma_h;
   m.normal_stress = normal_stress_on(pf, in.sigma_H, in.sigma_h);
   m.shear_stress = 0.5 * dsigma * std::sin(2.0 * pf.theta);
+  const double sigma_n = m.normal_stress;
 
-  // Frame of the pre-fracture; `side` makes across positive on the borehole's side.
-  const double px = in.borehole_x + pf.distance, py = in.borehole_y;
-  const double bh_across = -(in.borehole_x - px) * st + (in.borehole_y - py) * ct;
-  const double side = bh_across < 0.0 ? -1.0 : 1.0;
-  auto along_of = [&](double x, double y) { return (x - px) * ct + (y - py) * st; };
-  auto across_of = [&](double x, double y) { return -(x - px) * st + (y - py) * ct; };
-
-  // Cracks since injection start, with their frame coordinates.
-  std::vector<std::size_t> idx;
+  // Cracks since injection start, time-ordered, with their frame coordinates.
+  std::vector<std::size_t> order;
   for (std::size_t k = 0; k < in.cracks.size(); ++k) {
     if (in.cracks[k].time < in.injection_start) {
       m.cracks_before_injection += 1;
     } else {
-      idx.push_back(k);
+      order.push_back(k);
     }
   }
-  const std::size_t n = idx.size();
-  std::vector<double> cx(n), cy(n), along(n), across(n);
-  std::vector<std::uint8_t> band(n, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    const Crack& c = in.cracks[idx[i]];
-    cx[i] = c.x;
-    cy[i] = c.y;
-    along[i] = along_of(c.x, c.y);
-    across[i] = side * across_of(c.x, c.y);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return in.cracks[a].time < in.cracks[b].time; });
+  const std::size_t n = order.size();
+  Cracks c;
+  std::vector<double> band_tensile_t, band_shear_t;
+  for (std::size_t k : order) {
+    const Crack& ck = in.cracks[k];
+    const double al = f.along(ck.x, ck.y), ac = f.across(ck.x, ck.y);
     // in_band marks any band; this one's are those inside its outline
     // (half a grain of margin: the contact point moves before the break).
-    band[i] = c.in_band && std::fabs(across[i]) <= half_t + 0.5 * d && std::fabs(along[i]) <= lh + 0.5 * d;
-    if (band[i]) {
-      if (c.type == CrackType::tensile) {
+    const bool band = ck.in_band && std::fabs(ac) <= f.half_t + 0.5 * d && std::fabs(al) <= f.lh + 0.5 * d;
+    c.t.push_back(ck.time - in.injection_start);
+    c.x.push_back(ck.x);
+    c.y.push_back(ck.y);
+    c.along.push_back(al);
+    c.across.push_back(ac);
+    c.size.push_back(ck.size);
+    c.band.push_back(band ? 1 : 0);
+    c.any_band.push_back(ck.in_band ? 1 : 0);
+    c.tensile.push_back(ck.type == CrackType::tensile ? 1 : 0);
+    if (band) {
+      if (ck.type == CrackType::tensile) {
         m.band_tensile += 1;
+        band_tensile_t.push_back(c.t.back());
       } else {
         m.band_shear += 1;
-        m.band_shear_length += c.size;
+        m.band_shear_length += ck.size;
+        band_shear_t.push_back(c.t.back());
       }
     }
   }
+  auto geometry = [&](std::size_t k) {
+    return crack_geometry(c, k, f, in.borehole_x, in.borehole_y, in.borehole_radius, th);
+  };
+  auto count_in = [](const std::vector<double>& times, double t0, double t1) {
+    auto lo = std::lower_bound(times.begin(), times.end(), t0);
+    auto hi = std::upper_bound(times.begin(), times.end(), t1);
+    return hi > lo ? static_cast<std::size_t>(hi - lo) : std::size_t{0};
+  };
 
-  // The hydraulic fracture: paths with a crack at the borehole wall.
-  std::vector<std::size_t> label = link_components(cx, cy, link);
-  std::vector<std::uint8_t> hydraulic_label(n, 0);
-  {
-    std::size_t nearest = n;
-    double best = kInf;
-    for (std::size_t i = 0; i < n; ++i) {
-      double r = std::hypot(cx[i] - in.borehole_x, cy[i] - in.borehole_y);
-      if (in.borehole_radius > 0.0 && r <= in.borehole_radius + link) hydraulic_label[label[i]] = 1;
-      if (r < best) {
-        best = r;
-        nearest = i;
-      }
-    }
-    if (!(in.borehole_radius > 0.0) && nearest < n) hydraulic_label[label[nearest]] = 1;
-  }
+  // The whole run's geometry (the metrics), then the first prefixes at
+  // which the band was reached and a crossing strand complete.
+  const Geometry all = geometry(n);
+  m.hydraulic_cracks = all.hydraulic_cracks;
+  m.far_cracks = all.far_cracks;
+  m.far_reach = all.far_reach;
+  m.crossing_cracks = all.crossing_cracks;
+  m.tip_cracks = all.tip_cracks;
+  m.through_strands = all.through_strands;
+  m.tip_strands = all.tip_strands;
+  m.strands = all.through_strands + all.tip_strands;
   std::size_t arrival = n;
-  std::size_t arrival_band = n;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!hydraulic_label[label[i]]) continue;
-    m.hydraulic_cracks += 1;
-    double t = in.cracks[idx[i]].time;
-    if (band[i]) {
-      if (arrival_band == n || t < in.cracks[idx[arrival_band]].time) arrival_band = i;
-    } else if (!in.cracks[idx[i]].in_band && across[i] > half_t && across[i] - half_t <= link &&
-               std::fabs(along[i]) <= lh + link) {
-      if (arrival == n || t < in.cracks[idx[arrival]].time) arrival = i;
-    }
-  }
-  if (arrival == n) arrival = arrival_band;
-  if (arrival < n) {
+  if (all.reached) {
+    const std::size_t k = first_prefix(1, n, [&](std::size_t p) { return geometry(p).reached; });
+    // Reached when the k-th crack joined the fracture and the band (the
+    // place: the earliest crack of the fracture at the band by then).
+    arrival = geometry(k).arrival;
     m.reached = true;
-    m.time_reached = in.cracks[idx[arrival]].time - in.injection_start;
-    m.arrival_along = along[arrival];
+    m.time_reached = c.t[k - 1];
+    m.arrival_along = c.along[arrival];
   }
-
-  // Far side: paths of induced cracks beyond the band's far edge, within
-  // its shadow (|along| <= L_h). Past the band's ends there is no far side:
-  // a fracture that runs along the band and out of its tip, or round it,
-  // has not gone through it; those cracks are counted as tip cracks.
-  std::vector<std::size_t> far;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (in.cracks[idx[i]].in_band || !(across[i] < -half_t)) continue;
-    if (std::fabs(along[i]) <= lh) {
-      far.push_back(i);
-    } else if (hydraulic_label[label[i]]) {
-      m.tip_cracks += 1;
-    }
+  if (all.crossing()) {
+    const std::size_t k = first_prefix(1, n, [&](std::size_t p) { return geometry(p).crossing(); });
+    m.breakout_time = c.t[k - 1];
   }
-  std::vector<double> fx(far.size()), fy(far.size());
-  for (std::size_t k = 0; k < far.size(); ++k) {
-    fx[k] = cx[far[k]];
-    fy[k] = cy[far[k]];
-  }
-  std::vector<std::size_t> flabel = link_components(fx, fy, link);
-  struct Path {
-    bool rooted = false;
-    std::size_t count = 0;
-    double reach = 0.0;
-  };
-  std::vector<Path> paths(far.size());
-  auto beyond = [&](std::size_t i) { return -across[i] - half_t; };
-  auto is_root = [&](std::size_t i) { return beyond(i) <= link && std::fabs(along[i]) <= lh; };
-  for (std::size_t k = 0; k < far.size(); ++k) {
-    Path& p = paths[flabel[k]];
-    p.count += 1;
-    p.reach = std::max(p.reach, beyond(far[k]));
-    if (is_root(far[k])) p.rooted = true;
-  }
-  const double cross_distance = std::max(th.cross_diameters * d, th.cross_fraction * lh);
-  auto crossing = [&](const Path& p) {
-    return p.rooted && p.reach >= cross_distance && p.count >= th.cross_min_cracks;
-  };
-  for (const Path& p : paths) {
-    if (!p.rooted) continue;
-    m.far_cracks += p.count;
-    m.far_reach = std::max(m.far_reach, p.reach);
-    if (crossing(p)) m.crossing_cracks += p.count;
-  }
-  // Strands: roots of crossing paths, split where they lie farther apart
-  // along the band than the strand separation.
-  std::vector<double> roots;  // along
-  std::size_t first_root = n;
-  for (std::size_t k = 0; k < far.size(); ++k) {
-    std::size_t i = far[k];
-    if (!crossing(paths[flabel[k]]) || !is_root(i)) continue;
-    roots.push_back(along[i]);
-    if (first_root == n || in.cracks[idx[i]].time < in.cracks[idx[first_root]].time) first_root = i;
-  }
-  std::sort(roots.begin(), roots.end());
-  const double separation = th.strand_separation_diameters * d;
-  for (std::size_t k = 0; k < roots.size(); ++k) {
-    if (k == 0 || roots[k] - roots[k - 1] > separation) m.strands += 1;
-  }
-  if (first_root < n) {
-    m.reinitiation_along = along[first_root];
+  if (all.first_root < n) {
+    const std::size_t r = all.first_root;
+    m.reinitiation_along = c.along[r];
     if (arrival < n) {
-      double dal = along[first_root] - along[arrival];
+      double dal = c.along[r] - c.along[arrival];
       // Raw across (not side-flipped): a path parallel to x keeps
       // d(along) + d(across)*cot(theta) = 0.
-      double dac = side * (across[first_root] - across[arrival]);
-      m.offset = std::fabs(std::fabs(st) >= 0.1 ? dal + dac * ct / st : dal);
+      double dac = f.side * (c.across[r] - c.across[arrival]);
+      m.offset = std::fabs(std::fabs(f.st) >= 0.1 ? dal + dac * f.ct / f.st : dal);
     }
   }
 
-  // Pressure along the band: the most pressurised field decides.
-  if (lh > 0.0) {
-    auto look = [&](const std::vector<PressureSample>& field) {
-      return band_pressure(field, pf, in.borehole_x, in.borehole_y, m.normal_stress, d, th);
-    };
-    const BandPressure end = look(in.pressure);
-    m.final_pressurised_fraction = end.pressurised_fraction;
-    m.fluid_volume = end.fluid_volume;
-    m.max_band_pressure = end.max_pressure;
-    // Strictly higher wins: the earliest field on a tie, and no time while 0.
-    std::vector<const PressureField*> during;
-    for (const PressureField& f : in.fields_during) during.push_back(&f);
-    std::stable_sort(during.begin(), during.end(),
-                     [](const PressureField* a, const PressureField* b) { return a->time < b->time; });
-    for (const PressureField* f : during) {
-      const BandPressure b = look(f->samples);
-      m.max_band_pressure = std::max(m.max_band_pressure, b.max_pressure);
-      if (b.pressurised_fraction > m.pressurised_fraction) {
-        m.pressurised_fraction = b.pressurised_fraction;
-        m.pressurised_time = f->time;
+  // The band trace.
+  const std::vector<BandSample>& trace = in.trace;
+  const std::size_t bins = trace.empty() ? 0 : trace.front().pressure.size();
+  const double bin_len = bins > 0 ? 2.0 * f.lh / static_cast<double>(bins) : 0.0;
+  for (const BandSample& s : trace) {
+    for (std::size_t b = 0; b < s.pressure.size(); ++b) {
+      if (s.volume[b] > 0.0) m.max_band_pressure = std::max(m.max_band_pressure, s.pressure[b]);
+    }
+    // Strictly higher wins: the earliest sample on a tie, and no time while 0.
+    const double fr = pressurised_fraction(s, sigma_n);
+    if (fr > m.pressurised_fraction) {
+      m.pressurised_fraction = fr;
+      m.pressurised_time = s.time;
+    }
+  }
+  if (!trace.empty()) {
+    const BandSample& last = trace.back();
+    m.final_pressurised_fraction = pressurised_fraction(last, sigma_n);
+    m.fluid_volume = sum_of(last.volume);
+    m.borehole_pressure = last.borehole_pressure;
+    const BandSample& first = trace.front();
+    if (!first.fluid.empty() && !last.fluid.empty() && last.injected_volume > 0.0) {
+      m.band_fluid_fraction = (sum_of(last.fluid) - sum_of(first.fluid)) / last.injected_volume;
+    }
+  }
+  const double end_volume = trace.empty() ? 0.0 : trace.back().injected_volume;
+  const double end_time = trace.empty() ? 0.0 : trace.back().time;
+  if (m.reached && bins > 0) {
+    const double ta = *m.time_reached, aa = *m.arrival_along;
+    m.arrival_volume = volume_at(trace, ta);
+    m.time_after_arrival = std::max(0.0, end_time - ta);
+    m.volume_after_arrival = std::max(0.0, end_volume - m.arrival_volume);
+    const auto ab = static_cast<std::size_t>(
+        std::clamp(std::floor((aa + f.lh) / bin_len), 0.0, static_cast<double>(bins - 1)));
+    const double front_needed = std::max(th.dilate_front_diameters * d, th.dilate_front_fraction * f.lh);
+    const double away = f.link + bin_len;
+    double away_max = 0.0;
+    for (const BandSample& s : trace) {
+      if (s.time < ta) continue;
+      // The pressure front from the arrival bin (bins without a pore are passed over).
+      auto above = [&](std::size_t b) { return s.volume[b] > 0.0 && s.pressure[b] > sigma_n; };
+      double plus = 0.0, minus = 0.0;
+      if (above(ab)) {
+        std::size_t last = ab;
+        for (std::size_t b = ab + 1; b < bins; ++b) {
+          if (s.volume[b] <= 0.0) continue;
+          if (!above(b)) break;
+          last = b;
+        }
+        plus = std::max(0.0, static_cast<double>(last + 1) * bin_len - f.lh - aa);
+        last = ab;
+        for (std::size_t b = ab; b-- > 0;) {
+          if (s.volume[b] <= 0.0) continue;
+          if (!above(b)) break;
+          last = b;
+        }
+        minus = std::max(0.0, aa - (static_cast<double>(last) * bin_len - f.lh));
+      }
+      m.front_plus = std::max(m.front_plus, plus);
+      m.front_minus = std::max(m.front_minus, minus);
+      if (!m.dilation_time && std::max(plus, minus) >= front_needed &&
+          count_in(band_tensile_t, -kInf, s.time) >= th.dilate_min_tensile) {
+        m.dilation_time = s.time;
+      }
+      // The band away from the intersection.
+      double pv = 0.0, v = 0.0;
+      for (std::size_t b = 0; b < bins; ++b) {
+        const double centre = (static_cast<double>(b) + 0.5) * bin_len - f.lh;
+        if (std::fabs(centre - aa) <= away || s.volume[b] <= 0.0) continue;
+        pv += s.pressure[b] * s.volume[b];
+        v += s.volume[b];
+      }
+      const double away_mean = v > 0.0 ? pv / v : 0.0;
+      away_max = std::max(away_max, away_mean);
+      if (!m.arrest_time && s.time > ta &&
+          s.injected_volume - m.arrival_volume >= th.arrest_volume_ratio * m.arrival_volume &&
+          count_in(band_shear_t, ta, s.time) >= th.arrest_min_shear &&
+          away_max <= th.arrest_pressure_ratio * sigma_n && s.borehole_pressure > away_mean) {
+        m.arrest_time = s.time;
       }
     }
-    if (end.pressurised_fraction > m.pressurised_fraction) {
-      m.pressurised_fraction = end.pressurised_fraction;
-      m.pressurised_time = in.final_time;
-    }
+    m.away_pressure = away_max;
+    m.band_shear_after_arrival = count_in(band_shear_t, ta, kInf);
   }
 
-  // Decision.
-  if (m.reached && m.strands > 0) {
+  // Decision: the earliest evidence (dilate, then cross, then arrest on a tie).
+  if (!m.reached) {
+    out.cls = InteractionClass::not_reached;
+    return out;
+  }
+  const double td = m.dilation_time.value_or(kInf);
+  const double tx = m.breakout_time.value_or(kInf);
+  const double tr = m.arrest_time.value_or(kInf);
+  if (m.dilation_time && td <= tx && td <= tr) {
+    out.cls = InteractionClass::dilate;
+    m.decision_time = td;
+  } else if (m.breakout_time && tx <= tr) {
     out.cls = InteractionClass::cross;
-    const double offset_limit = std::max(th.offset_diameters * d, th.offset_fraction * lh);
+    m.decision_time = tx;
+  } else if (m.arrest_time) {
+    out.cls = InteractionClass::arrest;
+    m.decision_time = tr;
+  } else {
+    out.cls = InteractionClass::undecided;
+    return out;
+  }
+  if (out.cls == InteractionClass::cross) {
+    m.settled = true;
+    const double offset_limit = std::max(th.offset_diameters * d, th.offset_fraction * f.lh);
     if (m.strands > 1) {
       out.subtype = CrossSubtype::multiple;
-    } else if (m.offset && *m.offset > offset_limit) {
-      out.subtype = CrossSubtype::offset;
+    } else if (m.through_strands == 1) {
+      out.subtype = m.offset && *m.offset > offset_limit ? CrossSubtype::offset : CrossSubtype::single;
     } else {
-      out.subtype = CrossSubtype::single;
+      out.subtype = CrossSubtype::tip;
     }
-  } else if (m.pressurised_fraction >= th.dilate_fraction && m.band_tensile >= th.dilate_min_tensile) {
-    out.cls = InteractionClass::dilate;
-  } else if (m.reached) {
-    out.cls = InteractionClass::arrest;
   } else {
-    out.cls = InteractionClass::not_reached;
+    m.crossed_later = m.breakout_time.has_value();
+    m.settled = m.crossed_later || end_volume - volume_at(trace, *m.decision_time) >=
+                                       th.arrest_volume_ratio * m.arrival_volume;
   }
   return out;
 }

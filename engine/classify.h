@@ -1,9 +1,10 @@
 #pragma once
-// Interaction classification of one pre-fracture (PHYSICS.md 4): cross
-// (single, multiple or offset), dilate, arrest or not_reached, from the
-// final crack and pressure fields of a run. A pure function of stored
-// fields and thresholds, so a stored run can be reclassified without
-// re-simulating. Every metric behind the decision is returned.
+// Interaction classification of one pre-fracture (PHYSICS.md 4,
+// docs/classification.md): cross (single, multiple, offset or tip),
+// dilate, arrest, undecided or not_reached, from the cracks and the band's
+// pressure trace of a run. A pure function of stored fields and
+// thresholds, so a stored run can be reclassified without re-simulating.
+// Every metric behind the decision is returned.
 //
 // Geometry: the pre-fracture centre P lies at `distance` along +x from the
 // borehole; `along` is the coordinate along u = (cos theta, sin theta)
@@ -28,37 +29,52 @@
 
 namespace fracmap::engine {
 
-enum class InteractionClass : std::uint8_t { cross = 0, dilate = 1, arrest = 2, not_reached = 3 };
-enum class CrossSubtype : std::uint8_t { none = 0, single = 1, multiple = 2, offset = 3 };
+enum class InteractionClass : std::uint8_t {
+  cross = 0, dilate = 1, arrest = 2, not_reached = 3, undecided = 4
+};
+enum class CrossSubtype : std::uint8_t { none = 0, single = 1, multiple = 2, offset = 3, tip = 4 };
+
+// The rules these functions implement (docs/decisions/0016), stored with
+// every outcome.
+inline constexpr std::string_view kClassifyRules = "fracmap-classify-2";
 
 std::string_view to_string(InteractionClass c);
 std::string_view to_string(CrossSubtype s);
 
-// One fluid domain of the final pressure field.
+// One pore of a pore-pressure field.
 struct PressureSample {
-  double x = 0.0, y = 0.0;  // m, domain centre
+  double x = 0.0, y = 0.0;  // m, pore centre
   double pressure = 0.0;    // Pa
-  double volume = 0.0;      // m^3 per metre of thickness
+  double volume = 0.0;      // m^3 per metre of thickness, pore volume
+  double fluid = 0.0;       // m^3 per metre, fluid content at zero pressure (0: unknown)
 };
 
 // A whole pore-pressure field of the run at one time.
 struct PressureField {
   double time = 0.0;                    // s since injection start
-  std::vector<PressureSample> samples;  // every fluid domain
+  std::vector<PressureSample> samples;  // every pore
 };
 
-// The pre-fracture's pressure along its length in one field: the band is
-// cut into length bins (bin_diameters*d long); a bin's pressure is the
-// volume-weighted mean of the samples in it, within thickness/2 +
-// band_margin_diameters*d of the mid-line.
-struct BandPressure {
-  double pressurised_fraction = 0.0; // -, of the bins with pressure > sigma_n
-  double fluid_volume = 0.0;         // m^3 per metre, pore volume of the samples in the band
-  double max_pressure = 0.0;         // Pa
+// The band at one time: cut into length bins (bin_diameters*d long, from
+// along = -L_h), each holding the pores whose centres lie within
+// thickness/2 + band_margin_diameters*d of the mid-line.
+struct BandSample {
+  double time = 0.0;               // s since injection start
+  double injected_volume = 0.0;    // m^3 per metre, injected up to `time`
+  double borehole_pressure = 0.0;  // Pa
+  std::vector<double> pressure;    // Pa per bin, volume-weighted (0 where the bin has no pore)
+  std::vector<double> volume;      // m^3 per metre per bin, pore volume (0: no pore)
+  std::vector<double> fluid;       // m^3 per metre per bin, fluid content (empty: unknown)
 };
-BandPressure band_pressure(const std::vector<PressureSample>& field, const PreFracture& pf,
-                           double borehole_x, double borehole_y, double normal_stress,
-                           double particle_diameter, const ClassifyThresholds& thresholds);
+
+// The profile of one field along a pre-fracture; time, injected volume and
+// borehole pressure are left for the caller.
+BandSample band_sample(const std::vector<PressureSample>& field, const PreFracture& pf,
+                       double borehole_x, double borehole_y, double particle_diameter,
+                       const ClassifyThresholds& thresholds);
+
+// Fraction of all bins whose pressure exceeds sigma_n (bins with a pore).
+double pressurised_fraction(const BandSample& s, double normal_stress);
 
 // sigma_n = sigma_h + dsigma*sin^2(theta) on a pre-fracture at theta.
 double normal_stress_on(const PreFracture& pf, double sigma_H, double sigma_h);
@@ -71,13 +87,9 @@ struct ClassifyInput {
   double sigma_H = 0.0, sigma_h = 0.0;  // Pa, effective in-situ stresses (compression > 0)
   double particle_diameter = 0.0;       // m, mean particle diameter (the length unit of thresholds)
   double injection_start = -1.0e300;    // s, cracks before this (confinement) are only counted
-  std::vector<PressureSample> pressure; // final fluid domains (may be empty)
-  double final_time = 0.0;              // s since injection start, of `pressure`
-  // Fields recorded during the run (the simulation keeps, per pre-fracture,
-  // the one where its pressurised fraction peaked): dilation is judged on
-  // the most pressurised of these and the final field, because a fracture
-  // that later grows past the pre-fracture drains it again.
-  std::vector<PressureField> fields_during;
+  // The band over the run, time-ordered (the last sample is the run's end);
+  // bins as band_sample() makes them with the same thresholds.
+  std::vector<BandSample> trace;
   // m, shear slip along the pre-fracture if the caller measured it; the
   // classification never needs it (the shear cracks in the band are the
   // slip proxy that is always there).
@@ -85,35 +97,58 @@ struct ClassifyInput {
 };
 
 struct PrefractureMetrics {
-  // Far side: cracks outside the band beyond its far edge.
   // Far side: cracks outside the band beyond its far edge and within its
-  // shadow (|along| <= L_h).
+  // shadow (|along| <= L_h), at the end.
   std::size_t far_cracks = 0;        // far-side cracks on paths rooted at the band
   double far_reach = 0.0;            // m, deepest of them beyond the band edge
   std::size_t crossing_cracks = 0;   // of those, on crossing paths
-  std::size_t strands = 0;           // distinct crossing strands
+  std::size_t strands = 0;           // crossing strands: through + tip
+  std::size_t through_strands = 0;   // distinct strands through the band
+  std::size_t tip_strands = 0;       // band ends with a strand leaving through the tip
   std::optional<double> offset;      // m, see ClassifyThresholds (crossings only)
   std::optional<double> arrival_along;       // m, where the fracture reached the band
   std::optional<double> reinitiation_along;  // m, root of the first crossing strand
   // Hydraulic-fracture cracks past either end of the band (|along| > L_h)
-  // on its far side: the fracture went along and out of the pre-fracture's
-  // tip, or round it, not through it. Never a crossing.
+  // on its far side.
   std::size_t tip_cracks = 0;
   // Arrival.
   bool reached = false;              // the hydraulic fracture touches the band
-  std::optional<double> time_reached;// s since injection start, see classify()
+  std::optional<double> time_reached;// s since injection start, t_a
+  double arrival_volume = 0.0;       // m^3 per metre injected up to t_a, V_a
+  double time_after_arrival = 0.0;   // s, from t_a to the last trace sample
+  double volume_after_arrival = 0.0; // m^3 per metre, injected in that time
+  // Evidence times (s since injection start; none: never seen).
+  std::optional<double> dilation_time;   // t_d
+  std::optional<double> breakout_time;   // t_x, the first crossing strand complete
+  std::optional<double> arrest_time;     // t_r
+  std::optional<double> decision_time;   // the class's own evidence time
+  bool crossed_later = false;        // dilate or arrest, then a crossing
+  // The class cannot change any more and the observation window after it
+  // has passed (what injection.until = "decided" waits for).
+  bool settled = false;
   // Fluid.
   double normal_stress = 0.0;        // Pa, sigma_n = sigma_h + dsigma*sin^2(theta)
   double shear_stress = 0.0;         // Pa, (dsigma/2)*sin(2 theta)
-  // Of the length bins with pressure > sigma_n, in the most pressurised
-  // field (fields_during and the final one; the earliest on a tie).
+  // m, farthest the pressure front (above sigma_n, from the arrival bin)
+  // reached along +along and -along over the samples from arrival on.
+  double front_plus = 0.0, front_minus = 0.0;
+  // Of all bins, those with pressure > sigma_n: the highest over the trace
+  // (the earliest on a tie) and in the last sample.
   double pressurised_fraction = 0.0; // -
-  std::optional<double> pressurised_time;  // s since injection start, of that field
-  double final_pressurised_fraction = 0.0; // -, the same in the final field
-  double fluid_volume = 0.0;         // m^3 per metre, pore volume of the band's samples, final field
-  double max_band_pressure = 0.0;    // Pa, highest band pressure in any field
+  std::optional<double> pressurised_time;  // s since injection start, of that sample
+  double final_pressurised_fraction = 0.0; // -
+  double fluid_volume = 0.0;         // m^3 per metre, pore volume of the band, last sample
+  double max_band_pressure = 0.0;    // Pa, highest bin pressure in any sample
+  // Pa, highest volume-weighted mean pressure of the band's pores away from
+  // the intersection (beyond link + one bin from it), from arrival on.
+  double away_pressure = 0.0;
+  double borehole_pressure = 0.0;    // Pa, at the last sample
+  // -, (band fluid at the end - at the first sample) / injected volume;
+  // none when the trace has no fluid content or nothing was injected.
+  std::optional<double> band_fluid_fraction;
   // Band cracks (since injection start).
   std::size_t band_tensile = 0, band_shear = 0;
+  std::size_t band_shear_after_arrival = 0;
   double band_shear_length = 0.0;    // m, summed size of the shear cracks: the slip proxy
   std::optional<double> slip;        // m, copied from the input when given
   std::size_t cracks_before_injection = 0;
@@ -126,15 +161,11 @@ struct PrefractureOutcome {
   PrefractureMetrics metrics;
 };
 
-// Decision, in order: cross if the hydraulic fracture reached the band and
-// a far-side path rooted at the band edge reaches the crossing distance
-// with enough cracks, all within the band's shadow (|along| <= L_h); else
-// dilate if the pressurised fraction (at its peak over the stored fields)
-// and the band tensile cracks meet their thresholds (fluid may arrive through the band without a crack path
-// touching it); else arrest if it reached; else not_reached. time_reached is the time of the first crack of the
-// hydraulic fracture outside the band within the link distance of its
-// near edge (|along| <= L_h + link); when the path enters the band
-// directly, the first band crack on it.
+// The rules of docs/decisions/0016: the hydraulic fracture reaches the band
+// at t_a (its paths as they were then); dilation (t_d), a crossing strand
+// through the band or out of its tip (t_x) and arrest (t_r) each have a
+// first time; the class is the earliest of them (dilate, then cross, then
+// arrest on a tie); reached with none: undecided; else not_reached.
 PrefractureOutcome classify(const ClassifyInput& input, const ClassifyThresholds& thresholds = {});
 
 }  // namespace fracmap::engine

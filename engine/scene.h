@@ -67,12 +67,17 @@ struct Fluid {
 };
 
 enum class InjectionMode { rate, pressure };
+// When the injection phase ends: after `duration`, or once every
+// pre-fracture's class has its evidence (docs/decisions/0016), with
+// `duration` as the cap.
+enum class InjectionUntil { duration, decided };
 
 struct Injection {
   InjectionMode mode = InjectionMode::rate;
   double rate = 1.0e-6;                 // m^3/s per metre of thickness, q_i
   double pressure = 0.0;                // Pa, borehole pressure in pressure mode
-  double duration = 3.0;                // s, injected time (run length)
+  double duration = 3.0;                // s, injected time (run length, or the cap)
+  InjectionUntil until = InjectionUntil::duration;
 };
 
 struct Numerics {

@@ -113,20 +113,18 @@ std::size_t mark_prefracture_bonds(World& w, const Scene& scene, double cx, doub
 std::vector<PrefractureOutcome> classify_run(const Scene& scene, const SimulationResult& r,
                                              double borehole_x, double borehole_y) {
   std::vector<PrefractureOutcome> out;
-  for (const PreFracture& pf : scene.prefractures) {
+  for (std::size_t k = 0; k < scene.prefractures.size(); ++k) {
     ClassifyInput in;
     in.cracks = r.cracks;
     in.borehole_x = borehole_x;
     in.borehole_y = borehole_y;
     in.borehole_radius = scene.borehole_radius;
-    in.prefracture = pf;
+    in.prefracture = scene.prefractures[k];
     in.sigma_H = scene.sigma_H;
     in.sigma_h = scene.sigma_h;
     in.particle_diameter = r.particle_diameter;
     in.injection_start = r.injection_start;
-    in.pressure = r.final_pressure;
-    in.final_time = r.final_pressure_time;
-    in.fields_during = r.peak_pressure;
+    if (k < r.band_trace.size()) in.trace = r.band_trace[k];
     out.push_back(classify(in, scene.analysis.classify));
   }
   return out;
@@ -194,28 +192,40 @@ SimulationResult simulate(const Scene& scene, const Specimen& specimen,
   auto borehole_pressure = [&] {
     return net.borehole >= 0 ? net.pressure[static_cast<std::size_t>(net.borehole)] : 0.0;
   };
-  // Dilation is judged on the band's most pressurised field (classify.h):
-  // at each time-series sample, each pre-fracture keeps the field where its
-  // pressurised fraction peaked.
   // The classification's length unit: the mean diameter (no disk changes
   // size or leaves during injection).
   double sum_r = 0.0;
   for (double rad : w->particles.radius) sum_r += rad;
   r.particle_diameter = w->particles.size() ? 2.0 * sum_r / static_cast<double>(w->particles.size()) : 0.0;
-  std::vector<double> normal_stress;
-  for (const PreFracture& pf : scene.prefractures) {
-    normal_stress.push_back(normal_stress_on(pf, scene.sigma_H, scene.sigma_h));
-  }
-  std::vector<double> peak_fraction(scene.prefractures.size(), 0.0);
-  std::vector<PressureField> peak_field(scene.prefractures.size());
+  // Injected time on every output clock (event durations stay mechanical).
+  auto to_injected = [&](double t) { return t > t0 ? t0 + (t - t0) * scale : t; };
+  // Each pre-fracture's band at every time-series sample (classify.h).
+  r.band_trace.assign(w->fluid ? scene.prefractures.size() : 0, {});
   std::vector<PressureSample> field;
   auto current_field = [&](std::vector<PressureSample>& out) {
     out.clear();
     out.reserve(net.domain_count());
     for (std::size_t d = 0; d < net.domain_count(); ++d) {
-      out.push_back({net.cx[d], net.cy[d], net.pressure[d], net.volume[d]});
+      out.push_back({net.cx[d], net.cy[d], net.pressure[d], net.volume[d], net.base[d] + net.mass[d]});
     }
   };
+  const bool until_decided =
+      scene.injection.until == InjectionUntil::decided && !scene.prefractures.empty();
+  // injection.until = "decided": every pre-fracture's class has its
+  // evidence and its observation window has passed (classify.h).
+  auto all_settled = [&] {
+    SimulationResult now;
+    now.cracks = w->cracks;
+    for (Crack& c : now.cracks) c.time = to_injected(c.time);
+    now.particle_diameter = r.particle_diameter;
+    now.injection_start = t0;
+    now.band_trace = r.band_trace;
+    for (const PrefractureOutcome& o : classify_run(scene, now, cx, cy)) {
+      if (!o.metrics.settled) return false;
+    }
+    return true;
+  };
+  bool decided = false;
   auto record = [&] {
     TimeSample ts = sample(*w, t0, scale);
     ts.injection_pressure = borehole_pressure();
@@ -225,13 +235,16 @@ SimulationResult simulate(const Scene& scene, const Specimen& specimen,
     if (!w->fluid) return;
     current_field(field);
     for (std::size_t k = 0; k < scene.prefractures.size(); ++k) {
-      const double f = band_pressure(field, scene.prefractures[k], cx, cy, normal_stress[k],
-                                     r.particle_diameter, scene.analysis.classify)
-                           .pressurised_fraction;
-      if (f > peak_fraction[k]) {
-        peak_fraction[k] = f;
-        peak_field[k] = {ts.time, field};
-      }
+      BandSample b = band_sample(field, scene.prefractures[k], cx, cy, r.particle_diameter,
+                                 scene.analysis.classify);
+      b.time = ts.time;
+      b.injected_volume = ts.injected_volume;
+      b.borehole_pressure = ts.injection_pressure;
+      r.band_trace[k].push_back(std::move(b));
+    }
+    if (until_decided && !decided && all_settled()) {
+      decided = true;
+      r.decided_at = ts.time;
     }
   };
   record();
@@ -247,8 +260,9 @@ SimulationResult simulate(const Scene& scene, const Specimen& specimen,
     std::size_t cracks_at_max = 0;
     bool broke_down = false;
     auto injected_time = [&] { return (w->time - t0) * scale; };
-    while (injected_time() < duration && w->health.ok()) {
-      for (std::uint64_t k = 0; k < control.poll_every && injected_time() < duration && w->health.ok(); ++k) {
+    auto going = [&] { return injected_time() < duration && w->health.ok() && !decided; };
+    while (going()) {
+      for (std::uint64_t k = 0; k < control.poll_every && going(); ++k) {
         w->step();
         if (seismic) tracker.observe(*w);
         double pb = borehole_pressure();
@@ -282,7 +296,7 @@ SimulationResult simulate(const Scene& scene, const Specimen& specimen,
       if (control.progress) control.progress(std::min(1.0, injected_time() / duration));
     }
     if (!broke_down) r.breakdown_pressure = running_max;
-    record();
+    if (!decided) record();  // the end (a decided run ended on a sample)
     r.injected_volume = net.injected;
     r.mass_balance_error = net.mass_balance_error();
     r.fluid_rebuilds = net.rebuilds;
@@ -290,9 +304,6 @@ SimulationResult simulate(const Scene& scene, const Specimen& specimen,
     r.fluid_explicit_steps = net.explicit_substeps;
     current_field(r.final_pressure);
     r.final_pressure_time = injected_time();
-    for (PressureField& f : peak_field) {
-      if (!f.samples.empty()) r.peak_pressure.push_back(std::move(f));
-    }
     w->fluid = nullptr;
   }
 
@@ -309,8 +320,6 @@ SimulationResult simulate(const Scene& scene, const Specimen& specimen,
   r.time_scale = scale;
   r.dt = w->dt;
   r.cracks = w->cracks;
-  // Injected time on every output clock (event durations stay mechanical).
-  auto to_injected = [&](double t) { return t > t0 ? t0 + (t - t0) * scale : t; };
   for (Crack& c : r.cracks) c.time = to_injected(c.time);
   r.energy_balance_error = w->settings.track_energy ? w->energy.relative_error() : 0.0;
   r.stage_seconds = w->profile.seconds;

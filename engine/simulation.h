@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -78,11 +79,14 @@ struct SimulationResult {
   std::vector<std::uint8_t> particle_in_band;  // final particles, 1 in a band
   std::vector<SeismicEvent> events;       // induced seismicity of the injection phase
   std::vector<PrefractureOutcome> outcomes;  // one per pre-fracture
-  std::vector<PressureSample> final_pressure;  // fluid domains at the end (empty without fluid)
+  std::vector<PressureSample> final_pressure;  // pores at the end (empty without fluid)
   double final_pressure_time = 0.0;       // s since injection start, of final_pressure
-  // Per pre-fracture, the field at the time-series sample where its
-  // pressurised fraction (scene thresholds) peaked; none while it stays 0.
-  std::vector<PressureField> peak_pressure;
+  // Per pre-fracture, its band at every time-series sample (the last at
+  // the end), bins of the scene's thresholds: what classify() reads.
+  std::vector<std::vector<BandSample>> band_trace;
+  // s since injection start when injection.until = "decided" stopped the
+  // run (every pre-fracture settled); none: it ran to its duration.
+  std::optional<double> decided_at;
   double particle_diameter = 0.0;         // m, mean, the length unit of the classification
   double injection_start = 0.0;           // s, simulated time when injection began
 };

@@ -20,6 +20,7 @@ constexpr Rgb kBlue{0, 114, 178};
 constexpr Rgb kOrange{230, 159, 0};
 constexpr Rgb kVermilion{213, 94, 0};
 constexpr Rgb kGreen{0, 158, 115};
+constexpr Rgb kPurple{204, 121, 167};
 constexpr Rgb kGrey{120, 120, 120};
 constexpr Rgb kLightGrey{200, 200, 200};
 constexpr Rgb kDarkGrey{70, 70, 70};
@@ -128,6 +129,7 @@ CellStyle cell_style(const MapRow& row) {
   if (row.cls == "not_reached") {
     return {"not_reached", "not reached", Marker::diamond, kGreen, false};
   }
+  if (row.cls == "undecided") return {"undecided", "undecided", Marker::triangle_down, kPurple, false};
   if (row.status == "failed") return {"failed", "run failed", Marker::x_mark, kBlack, false};
   return {"pending", "no result yet", Marker::ring_dashed, kGrey, false};
 }
@@ -136,6 +138,7 @@ std::string subtype_letter(const std::string& subtype) {
   if (subtype == "single") return "s";
   if (subtype == "multiple") return "m";
   if (subtype == "offset") return "o";
+  if (subtype == "tip") return "t";
   return subtype.empty() ? "" : subtype.substr(0, 1);
 }
 
@@ -275,7 +278,7 @@ Drawing map_figure(const MapPanel& panel, const CriteriaInputs& in) {
   double lx = left + pw + 24, ly = top + 6;
   d.text(Text{lx, ly, "outcome", 13, Anchor::start, 0.0, true, kBlack});
   ly += 20;
-  for (const char* k : {"cross", "dilate", "arrest", "not_reached", "failed", "pending"}) {
+  for (const char* k : {"cross", "dilate", "arrest", "undecided", "not_reached", "failed", "pending"}) {
     MapRow probe;
     probe.cls = k;
     if (std::string(k) == "failed" || std::string(k) == "pending") {

@@ -13,7 +13,7 @@ namespace fracmap::report {
 
 // How a map cell is drawn: by class when it has an outcome, else by status.
 struct CellStyle {
-  std::string key;    // cross, dilate, arrest, not_reached, failed, pending
+  std::string key;    // cross, dilate, arrest, undecided, not_reached, failed, pending
   std::string label;  // legend text
   Marker marker;
   Rgb colour;

@@ -657,6 +657,11 @@ engine::Scene resolve_scene(const SceneSource& src, const Fidelity& fidelity,
     d.error(where({"injection.mode", "injection.pressure"}),
             "injection.mode = \"pressure\" needs injection.pressure > 0");
   }
+  if (s.inject && s.injection.until == engine::InjectionUntil::decided && s.prefractures.empty()) {
+    d.error(where({"injection.until", "prefracture.theta"}),
+            "injection.until = \"decided\" waits for a pre-fracture's class: add a pre-fracture "
+            "or use until = \"duration\"");
+  }
   for (std::size_t i = 0; i < s.prefractures.size(); ++i) {
     if (s.prefractures[i].distance >= 0.5 * s.specimen.width) {
       d.error(where({"prefracture.distance", "specimen.width"}),

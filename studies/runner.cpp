@@ -14,6 +14,7 @@
 #include <cstring>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <numbers>
 #include <set>
 #include <stdexcept>
@@ -22,6 +23,7 @@
 #include <fmt/format.h>
 #include <oneapi/tbb/task_arena.h>
 
+#include "db/band_trace.h"
 #include "db/reader.h"
 #include "db/run_queries.h"
 #include "db/snapshot_payload.h"
@@ -96,6 +98,39 @@ std::string axes_json(const StudyPoint& p) {
     out += json_quote(p.values[i].axis) + ":" + p.values[i].json;
   }
   return out + "}";
+}
+
+// Every metric behind an outcome that has no column of its own, and the
+// rules that made it (docs/decisions/0016).
+std::string outcome_metrics_json(const engine::PrefractureOutcome& o, const engine::SimulationResult& r) {
+  const engine::PrefractureMetrics& m = o.metrics;
+  auto opt = [](const std::optional<double>& v) {
+    return v && std::isfinite(*v) ? fmt::format("{}", *v) : std::string("null");
+  };
+  auto b = [](bool v) { return v ? "true" : "false"; };
+  std::string j = fmt::format(
+      "{{\"rules\":\"{}\",\"far_cracks\":{},\"tip_cracks\":{},\"hydraulic_cracks\":{},\"reached\":{},"
+      "\"normal_stress_Pa\":{},\"shear_stress_Pa\":{},\"max_band_pressure_Pa\":{},\"band_shear_length_m\":{},"
+      "\"cracks_before_injection\":{},\"events\":{},\"events_zero_moment\":{},"
+      "\"particle_diameter_m\":{},\"injection_start_s\":{},\"final_pressurised_fraction\":{},"
+      "\"pressurised_time_s\":{},",
+      engine::kClassifyRules, m.far_cracks, m.tip_cracks, m.hydraulic_cracks, b(m.reached), m.normal_stress,
+      m.shear_stress, m.max_band_pressure, m.band_shear_length, m.cracks_before_injection, r.events.size(),
+      std::count_if(r.events.begin(), r.events.end(),
+                    [](const engine::SeismicEvent& e) { return !std::isfinite(e.mw); }),
+      r.particle_diameter, r.injection_start, m.final_pressurised_fraction, opt(m.pressurised_time));
+  j += fmt::format(
+      "\"arrival_along_m\":{},\"arrival_volume_m3\":{},\"time_after_arrival_s\":{},"
+      "\"volume_after_arrival_m3\":{},\"dilation_time_s\":{},\"breakout_time_s\":{},\"arrest_time_s\":{},"
+      "\"decision_time_s\":{},\"crossed_later\":{},\"settled\":{},\"front_plus_m\":{},\"front_minus_m\":{},"
+      "\"away_pressure_Pa\":{},\"borehole_pressure_end_Pa\":{},\"band_fluid_fraction\":{},"
+      "\"band_shear_after_arrival\":{},\"through_strands\":{},\"tip_strands\":{},\"decided_at_s\":{}}}",
+      opt(m.arrival_along), m.arrival_volume, m.time_after_arrival, m.volume_after_arrival,
+      opt(m.dilation_time), opt(m.breakout_time), opt(m.arrest_time), opt(m.decision_time),
+      b(m.crossed_later), b(m.settled), m.front_plus, m.front_minus, m.away_pressure, m.borehole_pressure,
+      opt(m.band_fluid_fraction), m.band_shear_after_arrival, m.through_strands, m.tip_strands,
+      opt(r.decided_at));
+  return j;
 }
 
 bool all_finite(const std::vector<double>& v) {
@@ -328,19 +363,7 @@ db::RunRecord Runner::make_record(const Job& job, const engine::SimulationResult
     out.energy_balance_error = sum.energy_balance_error;
     out.cracks_tensile = sum.cracks_tensile;
     out.cracks_shear = sum.cracks_shear;
-    out.metrics_json = fmt::format(
-        "{{\"far_cracks\":{},\"tip_cracks\":{},\"hydraulic_cracks\":{},\"reached\":{},\"normal_stress_Pa\":{},"
-        "\"shear_stress_Pa\":{},\"max_band_pressure_Pa\":{},\"band_shear_length_m\":{},"
-        "\"cracks_before_injection\":{},\"events\":{},\"events_zero_moment\":{},"
-        "\"particle_diameter_m\":{},\"injection_start_s\":{},\"final_pressurised_fraction\":{},"
-        "\"pressurised_time_s\":{}}}",
-        m.far_cracks, m.tip_cracks, m.hydraulic_cracks, m.reached ? "true" : "false", m.normal_stress,
-        m.shear_stress, m.max_band_pressure, m.band_shear_length, m.cracks_before_injection,
-        r.events.size(),
-        std::count_if(r.events.begin(), r.events.end(),
-                      [](const engine::SeismicEvent& e) { return !std::isfinite(e.mw); }),
-        r.particle_diameter, r.injection_start, m.final_pressurised_fraction,
-        m.pressurised_time ? fmt::format("{}", *m.pressurised_time) : std::string("null"));
+    out.metrics_json = outcome_metrics_json(o, r);
     rec.outcomes.push_back(std::move(out));
   }
   for (const engine::SeismicEvent& e : r.events) {
@@ -373,8 +396,8 @@ db::RunRecord Runner::make_record(const Job& job, const engine::SimulationResult
     }
     rec.snapshots.push_back(db::snapshot_record(s, extras));
   }
-  // Pore-pressure fields, for reclassification (fracmap classify): the
-  // final one and each pre-fracture's most pressurised one (once per time).
+  // For reclassification (fracmap classify): the final pore-pressure field
+  // and the band traces.
   auto store_field = [&](const std::vector<engine::PressureSample>& samples, double time,
                          const char* kind) {
     engine::Snapshot at;
@@ -403,12 +426,20 @@ db::RunRecord Runner::make_record(const Job& job, const engine::SimulationResult
   if (!r.final_pressure.empty()) {
     if (!store_field(r.final_pressure, r.final_pressure_time, db::kSnapshotKindFinalFluid)) return rec;
   }
-  std::vector<double> stored_times;
-  for (const engine::PressureField& f : r.peak_pressure) {
-    if (f.time == r.final_pressure_time && !r.final_pressure.empty()) continue;
-    if (std::find(stored_times.begin(), stored_times.end(), f.time) != stored_times.end()) continue;
-    stored_times.push_back(f.time);
-    if (!store_field(f.samples, f.time, db::kSnapshotKindPeakFluid)) return rec;
+  // Each pre-fracture's band trace: what the classification read.
+  for (std::size_t k = 0; k < r.band_trace.size(); ++k) {
+    if (r.band_trace[k].empty()) continue;
+    db::SnapshotRecord tr;
+    tr.time_s = r.band_trace[k].back().time;
+    tr.kind = db::kSnapshotKindBandTrace;
+    tr.binary = false;
+    try {
+      tr.payload = db::band_trace_json(k, r.band_trace[k]);
+    } catch (const db::Error& e) {
+      error = e.what();
+      return rec;
+    }
+    rec.snapshots.push_back(std::move(tr));
   }
   return rec;
 }

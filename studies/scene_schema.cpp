@@ -26,6 +26,9 @@ Value to_value(const std::vector<double>& v) { return v; }
 Value to_value(engine::InjectionMode m) {
   return std::string(m == engine::InjectionMode::rate ? "rate" : "pressure");
 }
+Value to_value(engine::InjectionUntil u) {
+  return std::string(u == engine::InjectionUntil::duration ? "duration" : "decided");
+}
 
 void assign(double& d, const Value& v) { d = std::get<double>(v); }
 void assign(int& d, const Value& v) { d = static_cast<int>(std::get<std::int64_t>(v)); }
@@ -37,6 +40,10 @@ void assign(std::vector<double>& d, const Value& v) { d = std::get<std::vector<d
 void assign(engine::InjectionMode& d, const Value& v) {
   d = std::get<std::string>(v) == "rate" ? engine::InjectionMode::rate
                                          : engine::InjectionMode::pressure;
+}
+void assign(engine::InjectionUntil& d, const Value& v) {
+  d = std::get<std::string>(v) == "duration" ? engine::InjectionUntil::duration
+                                             : engine::InjectionUntil::decided;
 }
 
 // Follows a chain of member pointers: member<&Scene::fluid, &Fluid::viscosity>(s).
@@ -68,6 +75,7 @@ void set_pf(Scene& s, std::size_t i, const Value& v) {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr std::array<std::string_view, 2> kInjectionModes{"rate", "pressure"};
+constexpr std::array<std::string_view, 2> kInjectionUntil{"duration", "decided"};
 
 Range closed(double lo, double hi) { return {lo, hi, false, false}; }
 Range open_min(double lo, double hi) { return {lo, hi, true, false}; }
@@ -235,7 +243,14 @@ std::vector<FieldSpec> build_fields() {
        "borehole pressure in pressure mode"}));
   f.push_back(scene_field<&Scene::injection, &Injection::duration>(
       {"injection.duration", "injection.duration", K::number, U::time, open_min(0, 1e9),
-       "injected time (run length)"}));
+       "injected time (run length; the cap when until = \"decided\")"}));
+  {
+    FieldSpec until = scene_field<&Scene::injection, &Injection::until>(
+        {"injection.until", "injection.until", K::enumeration, U::none, closed(0, 0),
+         "duration (inject for duration_s) or decided (stop once every pre-fracture's class has its evidence)"});
+    until.choices = kInjectionUntil;
+    f.push_back(until);
+  }
   // numerics
   f.push_back(scene_field<&Scene::numerics, &Numerics::timestep_safety>(
       {"numerics.timestep_safety", "numerics.timestep_safety", K::number, U::none,
@@ -307,15 +322,27 @@ std::vector<FieldSpec> build_fields() {
   f.push_back(scene_field<&Scene::analysis, &Analysis::classify, &ClassifyThresholds::offset_fraction>(
       {"analysis.offset_fraction", "analysis.offset_fraction", K::number, U::none,
        closed(0, 1e3), "offset crossing: and at least this fraction of L_h"}));
-  f.push_back(scene_field<&Scene::analysis, &Analysis::classify, &ClassifyThresholds::dilate_fraction>(
-      {"analysis.dilate_fraction", "analysis.dilate_fraction", K::number, U::none,
-       closed(0, 1), "dilation: fraction of the band's length with pressure above sigma_n, at its peak"}));
+  f.push_back(scene_field<&Scene::analysis, &Analysis::classify, &ClassifyThresholds::dilate_front_diameters>(
+      {"analysis.dilate_front_diameters", "analysis.dilate_front_diameters", K::number, U::none,
+       closed(0, 1e6), "dilation: pressure above sigma_n spreads along the band at least this many grain diameters"}));
+  f.push_back(scene_field<&Scene::analysis, &Analysis::classify, &ClassifyThresholds::dilate_front_fraction>(
+      {"analysis.dilate_front_fraction", "analysis.dilate_front_fraction", K::number, U::none,
+       closed(0, 2), "dilation: and at least this fraction of L_h from the intersection"}));
+  f.push_back(scene_field<&Scene::analysis, &Analysis::classify, &ClassifyThresholds::arrest_volume_ratio>(
+      {"analysis.arrest_volume_ratio", "analysis.arrest_volume_ratio", K::number, U::none,
+       closed(0, 1e3), "arrest: injection after arrival, in units of the volume injected up to arrival"}));
+  f.push_back(scene_field<&Scene::analysis, &Analysis::classify, &ClassifyThresholds::arrest_min_shear>(
+      {"analysis.arrest_min_shear", "analysis.arrest_min_shear", K::integer, U::none,
+       closed(0, 1e9), "arrest: fewest band shear cracks since arrival (slip)"}));
+  f.push_back(scene_field<&Scene::analysis, &Analysis::classify, &ClassifyThresholds::arrest_pressure_ratio>(
+      {"analysis.arrest_pressure_ratio", "analysis.arrest_pressure_ratio", K::number, U::none,
+       closed(0, 1e3), "arrest: band pressure away from the intersection stays at most this times sigma_n"}));
   f.push_back(scene_field<&Scene::analysis, &Analysis::classify, &ClassifyThresholds::dilate_min_tensile>(
       {"analysis.dilate_min_tensile", "analysis.dilate_min_tensile", K::integer, U::none,
        closed(0, 1e9), "dilation: fewest tensile cracks in the band"}));
   f.push_back(scene_field<&Scene::analysis, &Analysis::classify, &ClassifyThresholds::bin_diameters>(
       {"analysis.bin_diameters", "analysis.bin_diameters", K::number, U::none,
-       open_min(0, 1e6), "length bins of the pressurised fraction, in grain diameters"}));
+       open_min(0, 1e6), "length bins of the band trace, in grain diameters"}));
   f.push_back(scene_field<&Scene::analysis, &Analysis::classify,
                           &ClassifyThresholds::band_margin_diameters>(
       {"analysis.band_margin_diameters", "analysis.band_margin_diameters", K::number,

@@ -1,6 +1,8 @@
-// Interaction classification (PHYSICS.md 4) on hand-built crack and
-// pressure fields: every class and subtype, the metrics behind them, and a
-// reclassification of the same fields with other thresholds.
+// Interaction classification (docs/decisions/0016) on hand-built crack
+// fields and band traces: every class and subtype (dilate, dilate then
+// cross, cross single / multiple / offset / tip, arrest with shear slip,
+// undecided, not_reached), the times and metrics behind them, and a
+// reclassification with other thresholds.
 #include <cmath>
 #include <vector>
 
@@ -14,9 +16,11 @@ namespace {
 
 constexpr double kMm = 1e-3;
 constexpr double kPi = 3.141592653589793;
+constexpr double kRate = 1e-6;  // m^2/s injected: V(t) = kRate * t
 
 // Borehole at the origin (r 5 mm), grains 2 mm, a vertical pre-fracture
-// 5 mm thick centred 40 mm along +x, 40 mm half-length; (13, 3) MPa.
+// 5 mm thick centred 40 mm along +x, 40 mm half-length; (13, 3) MPa, so
+// sigma_n = 13 MPa at theta 90.
 fe::ClassifyInput base(double theta = 0.5 * kPi) {
   fe::ClassifyInput in;
   in.borehole_radius = 5 * kMm;
@@ -49,12 +53,42 @@ void line(fe::ClassifyInput& in, double x0, double y0, double x1, double y1, dou
   }
 }
 
-// The hydraulic fracture from the borehole wall along +x to x_end (mm).
+// The hydraulic fracture from the borehole wall along +x to x_end (mm):
+// crack k at x = 5.5 + k mm, time k ms. With x_end >= 31.5 it reaches the
+// vertical band (near edge 37.5 mm, link 6 mm) at 26 ms.
 void hydraulic(fe::ClassifyInput& in, double x_end) { line(in, 5.5, 0.0, x_end, 0.0, 0.0); }
 
-// Pressure samples along the band mid-line of the vertical pre-fracture.
-void band_pressure(fe::ClassifyInput& in, double y0, double y1, double p) {
-  for (double y = y0; y <= y1 + 1e-9; y += 1.0) in.pressure.push_back({40 * kMm, y * kMm, p, 1e-7});
+// Pores every 1 mm along a band's mid-line, in the middle of each 1 mm
+// from along a0 to a1 (mm), so none lies on a bin edge.
+std::vector<fe::PressureSample> pores(const fe::ClassifyInput& in, double a0, double a1, double p,
+                                      double volume = 1e-7) {
+  std::vector<fe::PressureSample> out;
+  const double c = std::cos(in.prefracture.theta), s = std::sin(in.prefracture.theta);
+  for (double a = a0 + 0.5; a < a1; a += 1.0) {
+    out.push_back({(40.0 + a * c) * kMm, a * s * kMm, p, volume, volume});
+  }
+  return out;
+}
+
+std::vector<fe::PressureSample> operator+(std::vector<fe::PressureSample> a,
+                                          const std::vector<fe::PressureSample>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+// A trace sample at time t (s) of the given pores, borehole at pb.
+void sample(fe::ClassifyInput& in, double t, const std::vector<fe::PressureSample>& field,
+            double pb = 20e6) {
+  fe::BandSample b = fe::band_sample(field, in.prefracture, 0.0, 0.0, in.particle_diameter, {});
+  b.time = t;
+  b.injected_volume = kRate * t;
+  b.borehole_pressure = pb;
+  in.trace.push_back(b);
+}
+
+// The band at rest (1 MPa) at the given times.
+void quiet(fe::ClassifyInput& in, std::initializer_list<double> times) {
+  for (double t : times) sample(in, t, pores(in, -40, 40, 1e6));
 }
 
 }  // namespace
@@ -63,99 +97,193 @@ TEST(Classify, NotReachedWhenTheFractureStopsShort) {
   fe::ClassifyInput in = base();
   hydraulic(in, 20.0);
   line(in, 39.5, -20.0, 39.5, 20.0, 0.0, fe::CrackType::shear, true);  // slip of the band by itself, not touched
+  quiet(in, {0.0, 0.1, 0.2});
   fe::PrefractureOutcome o = fe::classify(in);
   EXPECT_EQ(o.cls, fe::InteractionClass::not_reached);
   EXPECT_EQ(o.subtype, fe::CrossSubtype::none);
   EXPECT_FALSE(o.metrics.reached);
   EXPECT_FALSE(o.metrics.time_reached.has_value());
+  EXPECT_FALSE(o.metrics.settled);
   EXPECT_EQ(o.metrics.band_shear, 41u);
   EXPECT_EQ(o.metrics.hydraulic_cracks, 15u);
   EXPECT_NEAR(o.metrics.normal_stress, 13e6, 1e-6);
   EXPECT_EQ(fe::to_string(o.cls), "not_reached");
 }
 
-TEST(Classify, ArrestWhenReachedWithoutCrossingOrDilation) {
+TEST(Classify, ArrestNeedsSlipLowBandPressureAndTime) {
   fe::ClassifyInput in = base();
   hydraulic(in, 37.0);
-  line(in, 40.0, -6.0, 40.0, 6.0, 0.04, fe::CrackType::shear, true);
-  band_pressure(in, -3.0, 3.0, 14e6);  // pressurised only near the arrival point
-  band_pressure(in, 4.0, 40.0, 5e6);
+  line(in, 40.0, -6.0, 40.0, 6.0, 0.04, fe::CrackType::shear, true);  // slip from 40 ms on
+  // Pressurised only at the intersection; the rest of the band at 1 MPa.
+  for (double t : {0.0, 0.02, 0.04, 0.06, 0.08}) {
+    sample(in, t, pores(in, -4, 4, t > 0.03 ? 14e6 : 1e6) + pores(in, -40, -4, 1e6) + pores(in, 4, 40, 1e6));
+  }
   fe::PrefractureOutcome o = fe::classify(in);
   EXPECT_EQ(o.cls, fe::InteractionClass::arrest);
-  EXPECT_TRUE(o.metrics.reached);
   ASSERT_TRUE(o.metrics.time_reached.has_value());
   // The first HF crack within 3 d = 6 mm of the near edge (x >= 31.5 mm): crack 26 at 31.9 mm.
   EXPECT_NEAR(*o.metrics.time_reached, 0.026, 1e-9);
   EXPECT_NEAR(*o.metrics.arrival_along, 0.0, 1e-12);
+  EXPECT_NEAR(o.metrics.arrival_volume, 0.026 * kRate, 1e-15);
+  // 40 ms: one shear crack since arrival; 60 ms: 13 of them, V = 2.3 V_a.
+  ASSERT_TRUE(o.metrics.arrest_time.has_value());
+  EXPECT_DOUBLE_EQ(*o.metrics.arrest_time, 0.06);
+  EXPECT_DOUBLE_EQ(*o.metrics.decision_time, 0.06);
+  EXPECT_FALSE(o.metrics.dilation_time.has_value());
+  EXPECT_FALSE(o.metrics.breakout_time.has_value());
+  EXPECT_TRUE(o.metrics.settled);  // 80 ms - 60 ms > 0.5 V_a / rate
   EXPECT_EQ(o.metrics.band_shear, 13u);
+  EXPECT_EQ(o.metrics.band_shear_after_arrival, 13u);
   EXPECT_EQ(o.metrics.band_tensile, 0u);
   EXPECT_NEAR(o.metrics.band_shear_length, 13 * 2 * kMm, 1e-12);
-  EXPECT_EQ(o.metrics.far_cracks, 0u);
-  EXPECT_EQ(o.metrics.strands, 0u);
+  EXPECT_DOUBLE_EQ(o.metrics.away_pressure, 1e6);
+  EXPECT_DOUBLE_EQ(o.metrics.max_band_pressure, 14e6);
   EXPECT_GT(o.metrics.pressurised_fraction, 0.0);
   EXPECT_LT(o.metrics.pressurised_fraction, 0.2);
-  EXPECT_NEAR(o.metrics.fluid_volume, 44 * 1e-7, 1e-15);
-  EXPECT_DOUBLE_EQ(o.metrics.max_band_pressure, 14e6);
+  EXPECT_EQ(o.metrics.strands, 0u);
   EXPECT_FALSE(o.metrics.slip.has_value());
+
+  // Without the time after arrival: undecided, not arrest.
+  fe::ClassifyInput short_run = in;
+  short_run.trace.resize(3);  // up to 40 ms
+  o = fe::classify(short_run);
+  EXPECT_EQ(o.cls, fe::InteractionClass::undecided);
+  EXPECT_FALSE(o.metrics.settled);
+  EXPECT_EQ(fe::to_string(o.cls), "undecided");
+
+  // Fluid along the band (8 MPa: above 0.5 sigma_n, below sigma_n): no
+  // arrest, and no dilation either.
+  fe::ClassifyInput wet = in;
+  wet.trace.clear();
+  for (double t : {0.0, 0.02, 0.04, 0.06, 0.08}) {
+    sample(wet, t, pores(wet, -4, 4, 14e6) + pores(wet, -40, -4, 8e6) + pores(wet, 4, 40, 8e6));
+  }
+  o = fe::classify(wet);
+  EXPECT_EQ(o.cls, fe::InteractionClass::undecided);
+  EXPECT_DOUBLE_EQ(o.metrics.away_pressure, 8e6);
+
+  // Without slip (no band shear cracks): undecided.
+  fe::ClassifyInput no_slip = base();
+  hydraulic(no_slip, 37.0);
+  no_slip.trace = in.trace;
+  EXPECT_EQ(fe::classify(no_slip).cls, fe::InteractionClass::undecided);
+
+  // The borehole not holding more pressure than the band: undecided.
+  fe::ClassifyInput drained = in;
+  for (fe::BandSample& s : drained.trace) s.borehole_pressure = 0.5e6;
+  EXPECT_EQ(fe::classify(drained).cls, fe::InteractionClass::undecided);
 }
 
-TEST(Classify, DilateWhenFluidOpensTheBand) {
+TEST(Classify, DilateWhenThePressureFrontSpreadsAlongTheBand) {
   fe::ClassifyInput in = base();
   hydraulic(in, 37.0);
   line(in, 40.0, -30.0, 40.0, 30.0, 0.04, fe::CrackType::tensile, true);
-  band_pressure(in, -40.0, 40.0, 15e6);  // above sigma_n = 13 MPa all along
+  sample(in, 0.0, pores(in, -40, 40, 1e6));
+  sample(in, 0.03, pores(in, -40, 40, 15e6));  // above sigma_n, but no band crack yet
+  sample(in, 0.05, pores(in, -40, 40, 15e6));
+  sample(in, 0.1, pores(in, -40, 40, 15e6));
   in.slip = 1e-5;
   fe::PrefractureOutcome o = fe::classify(in);
   EXPECT_EQ(o.cls, fe::InteractionClass::dilate);
   EXPECT_EQ(o.subtype, fe::CrossSubtype::none);
+  ASSERT_TRUE(o.metrics.dilation_time.has_value());
+  EXPECT_DOUBLE_EQ(*o.metrics.dilation_time, 0.05);
+  EXPECT_FALSE(o.metrics.crossed_later);
+  EXPECT_TRUE(o.metrics.settled);
+  EXPECT_NEAR(o.metrics.front_plus, 40 * kMm, 1e-9);
+  EXPECT_NEAR(o.metrics.front_minus, 40 * kMm, 1e-9);
   EXPECT_NEAR(o.metrics.pressurised_fraction, 1.0, 1e-12);
+  ASSERT_TRUE(o.metrics.pressurised_time.has_value());
+  EXPECT_DOUBLE_EQ(*o.metrics.pressurised_time, 0.03);
   EXPECT_EQ(o.metrics.band_tensile, 61u);
   ASSERT_TRUE(o.metrics.slip.has_value());
   EXPECT_DOUBLE_EQ(*o.metrics.slip, 1e-5);
-  // Pressure below sigma_n (13 MPa) on the same cracks: no dilation.
-  for (fe::PressureSample& s : in.pressure) s.pressure = 12e6;
-  EXPECT_EQ(fe::classify(in).cls, fe::InteractionClass::arrest);
+  // No fluid was added to the band between the first and last sample: its
+  // fluid content is the pores' (1e-7 each) in both.
+  ASSERT_TRUE(o.metrics.band_fluid_fraction.has_value());
+  EXPECT_NEAR(*o.metrics.band_fluid_fraction, 0.0, 1e-12);
+  // Pressure below sigma_n (13 MPa) on the same cracks: no dilation, and
+  // without slip no arrest.
+  for (fe::BandSample& s : in.trace) {
+    for (double& p : s.pressure) p = std::min(p, 12e6);
+  }
+  EXPECT_EQ(fe::classify(in).cls, fe::InteractionClass::undecided);
 }
 
-TEST(Classify, DilationIsJudgedOnTheMostPressurisedField) {
-  // The band was above sigma_n = 13 MPa all along at 0.05 s, and half of
-  // it at 0.03 s; by the end the fracture has drained it to 12 MPa.
+TEST(Classify, PressureAwayFromTheIntersectionAloneIsNoDilation) {
+  // Above sigma_n only at along 20..40 mm: not connected to the arrival
+  // point, so no front (fluid from elsewhere, not along the band from the
+  // fracture).
+  fe::ClassifyInput in = base();
+  hydraulic(in, 37.0);
+  line(in, 40.0, 20.0, 40.0, 30.0, 0.04, fe::CrackType::tensile, true);
+  sample(in, 0.0, pores(in, -40, 40, 1e6));
+  sample(in, 0.05, pores(in, -40, 19, 5e6) + pores(in, 20, 40, 15e6));
+  fe::PrefractureOutcome o = fe::classify(in);
+  EXPECT_FALSE(o.metrics.dilation_time.has_value());
+  EXPECT_EQ(o.metrics.front_plus, 0.0);
+  EXPECT_NEAR(o.metrics.pressurised_fraction, 0.25, 1e-12);
+  EXPECT_EQ(o.cls, fe::InteractionClass::undecided);
+  // A front of 8 mm from the intersection is short of max(3 d, 0.25 L_h) = 10 mm.
+  in.trace.back() = in.trace.front();
+  in.trace.back().time = 0.05;
+  fe::ClassifyInput near = in;
+  near.trace.pop_back();
+  sample(near, 0.05, pores(near, -40, -1, 1e6) + pores(near, 0, 7, 15e6) + pores(near, 8, 40, 1e6));
+  o = fe::classify(near);
+  EXPECT_FALSE(o.metrics.dilation_time.has_value());
+  EXPECT_NEAR(o.metrics.front_plus, 8 * kMm, 1e-9);
+  // 12 mm: dilation.
+  near.trace.pop_back();
+  sample(near, 0.05, pores(near, -40, -1, 1e6) + pores(near, 0, 11, 15e6) + pores(near, 12, 40, 1e6));
+  o = fe::classify(near);
+  EXPECT_EQ(o.cls, fe::InteractionClass::dilate);
+  EXPECT_NEAR(o.metrics.front_plus, 12 * kMm, 1e-9);
+  EXPECT_EQ(o.metrics.front_minus, 0.0);
+}
+
+TEST(Classify, DilateThenCrossKeepsDilateWithTheBreakoutTime) {
   fe::ClassifyInput in = base();
   hydraulic(in, 37.0);
   line(in, 40.0, -30.0, 40.0, 30.0, 0.04, fe::CrackType::tensile, true);
-  band_pressure(in, -40.0, 40.0, 12e6);
-  in.final_time = 0.1;
-  fe::PressureField full, half;
-  full.time = 0.05;
-  half.time = 0.03;
-  for (double y = -40.0; y <= 40.0 + 1e-9; y += 1.0) {
-    full.samples.push_back({40 * kMm, y * kMm, 15e6, 1e-7});
-    half.samples.push_back({40 * kMm, y * kMm, y < 0.0 ? 16e6 : 12e6, 1e-7});
-  }
-  in.fields_during = {full, half};
+  line(in, 43.0, 0.0, 70.0, 0.0, 0.2);  // through the band after its dilation
+  sample(in, 0.0, pores(in, -40, 40, 1e6));
+  sample(in, 0.05, pores(in, -40, 40, 15e6));
+  sample(in, 0.3, pores(in, -40, 40, 12e6));
   fe::PrefractureOutcome o = fe::classify(in);
   EXPECT_EQ(o.cls, fe::InteractionClass::dilate);
-  EXPECT_NEAR(o.metrics.pressurised_fraction, 1.0, 1e-12);
-  ASSERT_TRUE(o.metrics.pressurised_time.has_value());
-  EXPECT_DOUBLE_EQ(*o.metrics.pressurised_time, 0.05);
-  EXPECT_EQ(o.metrics.final_pressurised_fraction, 0.0);
-  EXPECT_DOUBLE_EQ(o.metrics.max_band_pressure, 16e6);
-  EXPECT_NEAR(o.metrics.fluid_volume, 81 * 1e-7, 1e-15);  // the final field's
-  // Only the half-pressurised field: 50 % is the default threshold, met.
-  in.fields_during = {half};
-  o = fe::classify(in);
-  EXPECT_NEAR(o.metrics.pressurised_fraction, 0.5, 1e-12);
-  EXPECT_DOUBLE_EQ(*o.metrics.pressurised_time, 0.03);
-  EXPECT_EQ(o.cls, fe::InteractionClass::dilate);
-  // band_pressure() is the measure on one field.
-  fe::BandPressure b = fe::band_pressure(full.samples, in.prefracture, 0.0, 0.0, 13e6, 2 * kMm, {});
-  EXPECT_NEAR(b.pressurised_fraction, 1.0, 1e-12);
-  // No field above sigma_n: no time, arrest.
-  in.fields_during.clear();
-  o = fe::classify(in);
-  EXPECT_EQ(o.metrics.pressurised_fraction, 0.0);
-  EXPECT_FALSE(o.metrics.pressurised_time.has_value());
+  EXPECT_TRUE(o.metrics.crossed_later);
+  ASSERT_TRUE(o.metrics.breakout_time.has_value());
+  // The 10th crack beyond the far edge (42.5 mm) reaches 10 mm: 0.2 + 10 ms.
+  EXPECT_NEAR(*o.metrics.breakout_time, 0.21, 1e-12);
+  EXPECT_DOUBLE_EQ(*o.metrics.decision_time, 0.05);
+  EXPECT_EQ(o.metrics.through_strands, 1u);
+  // The same crossing before the band was pressurised: cross.
+  fe::ClassifyInput early = base();
+  hydraulic(early, 37.0);
+  line(early, 40.0, -30.0, 40.0, 30.0, 0.04, fe::CrackType::tensile, true);
+  line(early, 43.0, 0.0, 70.0, 0.0, 0.05);
+  sample(early, 0.0, pores(early, -40, 40, 1e6));
+  sample(early, 0.05, pores(early, -40, 40, 12e6));
+  sample(early, 0.3, pores(early, -40, 40, 15e6));
+  o = fe::classify(early);
+  EXPECT_EQ(o.cls, fe::InteractionClass::cross);
+  EXPECT_EQ(o.subtype, fe::CrossSubtype::single);
+  EXPECT_NEAR(*o.metrics.breakout_time, 0.06, 1e-12);
+  EXPECT_FALSE(o.metrics.crossed_later);
+  EXPECT_TRUE(o.metrics.settled);
+}
+
+TEST(Classify, ArrestThenCrossKeepsArrest) {
+  fe::ClassifyInput in = base();
+  hydraulic(in, 37.0);
+  line(in, 40.0, -6.0, 40.0, 6.0, 0.04, fe::CrackType::shear, true);
+  line(in, 43.0, 0.0, 70.0, 0.0, 0.5);
+  quiet(in, {0.0, 0.02, 0.04, 0.06, 0.6});
+  fe::PrefractureOutcome o = fe::classify(in);
   EXPECT_EQ(o.cls, fe::InteractionClass::arrest);
+  EXPECT_TRUE(o.metrics.crossed_later);
+  EXPECT_NEAR(*o.metrics.breakout_time, 0.51, 1e-12);
 }
 
 TEST(Classify, CrossSingleStraightThrough) {
@@ -163,10 +291,12 @@ TEST(Classify, CrossSingleStraightThrough) {
   hydraulic(in, 37.0);
   line(in, 38.0, 0.0, 42.0, 0.0, 0.04, fe::CrackType::tensile, true);
   line(in, 43.0, 0.0, 70.0, 0.0, 0.05);
-  fe::PrefractureOutcome o = fe::classify(in);
+  fe::PrefractureOutcome o = fe::classify(in);  // no trace: cracks decide a crossing
   EXPECT_EQ(o.cls, fe::InteractionClass::cross);
   EXPECT_EQ(o.subtype, fe::CrossSubtype::single);
   EXPECT_EQ(o.metrics.strands, 1u);
+  EXPECT_EQ(o.metrics.through_strands, 1u);
+  EXPECT_EQ(o.metrics.tip_strands, 0u);
   EXPECT_EQ(o.metrics.far_cracks, 28u);
   EXPECT_EQ(o.metrics.crossing_cracks, 28u);
   EXPECT_NEAR(o.metrics.far_reach, 27.5 * kMm, 1e-12);
@@ -218,10 +348,10 @@ TEST(Classify, ObliqueStraightCrossingIsNotAnOffset) {
   EXPECT_NEAR(o.metrics.shear_stress, 5e6 * std::sin(2.0 * theta), 1e-6);
 }
 
-TEST(Classify, FractureLeavingPastTheBandsEndIsNotACrossing) {
+TEST(Classify, FractureLeavingThroughTheBandsTipCrosses) {
   // theta 30 deg: the fracture meets the band, runs along it (and one grain
-  // beyond its far edge), and leaves past its end along x. Past the end
-  // there is no far side: it went along the pre-fracture, not through it.
+  // beyond its far edge), and leaves through its end along x: a crossing
+  // through the tip (the reference counts it among its crossing types).
   const double theta = kPi / 6.0;
   const double c = std::cos(theta), s = std::sin(theta);
   auto x_of = [&](double al, double ac) { return 40.0 + al * c - ac * s; };
@@ -231,18 +361,35 @@ TEST(Classify, FractureLeavingPastTheBandsEndIsNotACrossing) {
   line(in, x_of(0, 0), y_of(0, 0), x_of(38, 0), y_of(38, 0), 0.04, fe::CrackType::tensile, true);
   line(in, x_of(25, -3.5), y_of(25, -3.5), x_of(39.5, -3.5), y_of(39.5, -3.5), 0.08);
   line(in, 77.5, 17.0, 107.5, 17.0, 0.1);  // past the end (along > 40 mm), along x
-  for (double al = -40.0; al <= 40.0; al += 1.0) in.pressure.push_back({x_of(al, 0) * kMm, y_of(al, 0) * kMm, 8e6, 1e-7});
+  // sigma_n = 5.5 MPa; the band at 5 MPa: no dilation.
+  sample(in, 0.0, pores(in, -40, 40, 1e6));
+  sample(in, 0.05, pores(in, -40, 40, 5e6));
+  sample(in, 0.2, pores(in, -40, 40, 5e6));
   fe::PrefractureOutcome o = fe::classify(in);
-  EXPECT_EQ(o.cls, fe::InteractionClass::dilate);
+  EXPECT_EQ(o.cls, fe::InteractionClass::cross);
+  EXPECT_EQ(o.subtype, fe::CrossSubtype::tip);
+  EXPECT_EQ(fe::to_string(o.subtype), "tip");
+  EXPECT_EQ(o.metrics.tip_strands, 1u);
+  EXPECT_EQ(o.metrics.through_strands, 0u);
   EXPECT_EQ(o.metrics.tip_cracks, 31u);
   EXPECT_EQ(o.metrics.far_cracks, 15u);
   EXPECT_NEAR(o.metrics.far_reach, 1.0 * kMm, 1e-9);
   EXPECT_EQ(o.metrics.crossing_cracks, 0u);
-  // The same path turning back behind the band (within its length) crosses.
+  // With the band above sigma_n from 50 ms: dilated first, crossed later.
+  fe::ClassifyInput wet = in;
+  wet.trace.clear();
+  sample(wet, 0.0, pores(wet, -40, 40, 1e6));
+  sample(wet, 0.05, pores(wet, -40, 40, 8e6));
+  sample(wet, 0.2, pores(wet, -40, 40, 8e6));
+  o = fe::classify(wet);
+  EXPECT_EQ(o.cls, fe::InteractionClass::dilate);
+  EXPECT_TRUE(o.metrics.crossed_later);
+  // A strand through the band as well: multiple.
   line(in, x_of(38, -4), y_of(38, -4), x_of(30, -20), y_of(30, -20), 0.2);
   o = fe::classify(in);
   EXPECT_EQ(o.cls, fe::InteractionClass::cross);
-  EXPECT_EQ(o.metrics.tip_cracks, 31u);
+  EXPECT_EQ(o.subtype, fe::CrossSubtype::multiple);
+  EXPECT_EQ(o.metrics.strands, 2u);
 }
 
 TEST(Classify, ShallowFarSideDamageIsNotACrossing) {
@@ -257,6 +404,17 @@ TEST(Classify, ShallowFarSideDamageIsNotACrossing) {
   EXPECT_EQ(o.metrics.crossing_cracks, 0u);
 }
 
+TEST(Classify, ArrivalIsWhenTheFractureJoinedTheBand) {
+  // Damage next to the band at 1 ms, not yet joined to the fracture; the
+  // fracture grows to it from 100 ms on: it arrived then, not at 1 ms.
+  fe::ClassifyInput in = base();
+  line(in, 33.0, 0.0, 36.0, 0.0, 0.001);
+  line(in, 5.5, 0.0, 31.0, 0.0, 0.1);
+  fe::PrefractureOutcome o = fe::classify(in);
+  ASSERT_TRUE(o.metrics.time_reached.has_value());
+  EXPECT_GE(*o.metrics.time_reached, 0.1);
+}
+
 TEST(Classify, CracksBeforeInjectionAreOnlyCounted) {
   fe::ClassifyInput in = base();
   line(in, 5.5, 0.0, 37.0, 0.0, -1.0);  // confinement damage, before injection
@@ -265,13 +423,28 @@ TEST(Classify, CracksBeforeInjectionAreOnlyCounted) {
   EXPECT_EQ(o.metrics.cracks_before_injection, 32u);
 }
 
+TEST(Classify, BandSampleBinsThePoresAlongTheBand) {
+  fe::ClassifyInput in = base();
+  // 2 d = 4 mm bins: 20 of them over 80 mm.
+  std::vector<fe::PressureSample> field = pores(in, -40, 40, 15e6);
+  field.push_back({60 * kMm, 0.0, 99e6, 1e-7, 1e-7});  // outside the band: ignored
+  fe::BandSample b = fe::band_sample(field, in.prefracture, 0.0, 0.0, in.particle_diameter, {});
+  ASSERT_EQ(b.pressure.size(), 20u);
+  EXPECT_DOUBLE_EQ(b.pressure[0], 15e6);
+  EXPECT_NEAR(b.volume[0], 4e-7, 1e-18);
+  EXPECT_NEAR(b.volume[19], 4e-7, 1e-18);
+  EXPECT_NEAR(fe::pressurised_fraction(b, 13e6), 1.0, 1e-12);
+  EXPECT_EQ(fe::pressurised_fraction(b, 16e6), 0.0);
+}
+
 TEST(Classify, ReclassifiedWithOtherThresholds) {
   fe::ClassifyInput in = base();
   hydraulic(in, 37.0);
   line(in, 38.0, 0.0, 42.0, 0.0, 0.04, fe::CrackType::tensile, true);
   line(in, 43.0, 0.0, 70.0, 0.0, 0.05);
   line(in, 40.0, -30.0, 40.0, -2.0, 0.06, fe::CrackType::tensile, true);
-  band_pressure(in, -40.0, 40.0, 15e6);
+  sample(in, 0.0, pores(in, -40, 40, 1e6));
+  sample(in, 0.1, pores(in, -40, 40, 15e6));
   fe::ClassifyThresholds th;
   EXPECT_EQ(fe::classify(in, th).cls, fe::InteractionClass::cross);
   // Demand a reach of the whole half-length: 27.5 mm is no longer a crossing,
@@ -280,7 +453,7 @@ TEST(Classify, ReclassifiedWithOtherThresholds) {
   fe::PrefractureOutcome o = fe::classify(in, th);
   EXPECT_EQ(o.cls, fe::InteractionClass::dilate);
   EXPECT_NEAR(o.metrics.far_reach, 27.5 * kMm, 1e-12);
-  // And with more tensile cracks in the band required than there are: arrest.
+  // And with more tensile cracks in the band required than there are: undecided.
   th.dilate_min_tensile = 1000;
-  EXPECT_EQ(fe::classify(in, th).cls, fe::InteractionClass::arrest);
+  EXPECT_EQ(fe::classify(in, th).cls, fe::InteractionClass::undecided);
 }

@@ -38,7 +38,7 @@ check "no run twice" "$(q "SELECT count(*) - count(DISTINCT run_id) FROM runs")"
 check "12 rows in interaction_map" \
   "$(q "SELECT count(*) FROM interaction_map WHERE study = 'zhou2008@draft'")" 12
 check "every row classified" \
-  "$(q "SELECT count(*) FROM interaction_map WHERE class IN ('cross','dilate','arrest','not_reached')")" 12
+  "$(q "SELECT count(*) FROM interaction_map WHERE class IN ('cross','dilate','arrest','undecided','not_reached')")" 12
 check "run-level results of every run" \
   "$(q "SELECT count(*) FROM run_results WHERE breakdown_pressure_Pa > 0 AND max_pressure_Pa >= breakdown_pressure_Pa")" 12
 check "3 x 4 cells" "$(q "SELECT count(DISTINCT theta_deg || '/' || sigma_Hmax_MPa || '/' || sigma_hmin_MPa) FROM interaction_map")" 12
@@ -52,11 +52,11 @@ check "third pass exit code" "$?" 0
 check "third pass computes nothing" "$(grep -c ' 12 already done, 0 done now' run3.out)" 1
 q "$stamps" > after.txt
 check "rows unchanged" "$(cmp -s before.txt after.txt && echo same)" same
-# classify: the stored cracks and pore-pressure fields (final, and each
-# band's most pressurised one) reproduce every stored class and pressurised
-# fraction with the default thresholds; thresholds no crack count can meet
-# leave no crossing or dilation. The database is not written.
-check "most pressurised fields stored" "$(q "SELECT count(*) > 0 FROM snapshots WHERE kind = 'peak_fluid'")" 1
+# classify: the stored cracks and band traces reproduce every stored class
+# and pressurised fraction with the default thresholds; thresholds no crack
+# count can meet leave no crossing or dilation. The database is not written.
+check "a band trace per run" "$(q "SELECT count(*) FROM snapshots WHERE kind = 'band_trace'")" 12
+check "rules stored" "$(q "SELECT count(*) FROM outcomes WHERE json_extract(metrics_json, '$.rules') = 'fracmap-classify-2'")" 12
 q "SELECT run_id || ' ' || pressurised_fraction FROM outcomes" > fractions.txt
 "$fracmap" classify --db z.db --study zhou2008@draft --json > same.json
 check "classify exit code" "$?" 0
@@ -71,7 +71,7 @@ assert len(same) == 12 and len(strict) == 12, (len(same), len(strict))
 for r in same:
     assert (r["class"], r["subtype"]) == (r["stored_class"], r["stored_subtype"]), r
     assert abs(r["pressurised_fraction"] - float(stored[r["run_id"]])) < 1e-12, r
-assert all(r["class"] in ("arrest", "not_reached") for r in strict), strict
+assert all(r["class"] in ("arrest", "undecided", "not_reached") for r in strict), strict
 print("classify ok:", sum(r["stored_class"] == "cross" for r in same), "crossings reproduced, none with strict thresholds")
 PY
 # A study that sets a threshold: classify uses each run's own, so its stored

@@ -126,18 +126,22 @@ TEST(StudyUnits, StudyAliasesTakeUnitsToo) {
 TEST(StudyUnits, AnalysisSettingsReachTheScene) {
   Scene s = scene(
       "[analysis]\ncluster_diameters = 4\nshear_wave_speed = \"1.5 km/s\"\ntype_threshold = 0.25\n"
-      "dilate_fraction = 0.4\ndilate_min_tensile = 3\ncross_min_cracks = 5\n");
+      "dilate_front_fraction = 0.4\ndilate_min_tensile = 3\ncross_min_cracks = 5\n"
+      "arrest_volume_ratio = 1.5\narrest_min_shear = 4\narrest_pressure_ratio = 0.3\n");
   EXPECT_EQ(s.analysis.seismic.cluster_diameters, 4.0);
   EXPECT_EQ(s.analysis.seismic.shear_wave_speed, 1500.0);
   EXPECT_EQ(s.analysis.seismic.type_threshold, 0.25);
-  EXPECT_EQ(s.analysis.classify.dilate_fraction, 0.4);
+  EXPECT_EQ(s.analysis.classify.dilate_front_fraction, 0.4);
+  EXPECT_EQ(s.analysis.classify.arrest_volume_ratio, 1.5);
+  EXPECT_EQ(s.analysis.classify.arrest_min_shear, 4u);
+  EXPECT_EQ(s.analysis.classify.arrest_pressure_ratio, 0.3);
   EXPECT_EQ(s.analysis.classify.dilate_min_tensile, 3u);
   EXPECT_EQ(s.analysis.classify.cross_min_cracks, 5u);
   EXPECT_EQ(scene("[analysis]\nshear_wave_speed_m_s = 2100\n").analysis.seismic.shear_wave_speed, 2100.0);
   // Defaults stay when the section is absent.
   EXPECT_EQ(scene("").analysis.classify.link_diameters, 3.0);
   EXPECT_EQ(scene("").analysis.seismic.shear_wave_speed, 0.0);
-  std::string e = error_of("[analysis]\ndilate_fraction = 1.5\n");
+  std::string e = error_of("[analysis]\ndilate_front_fraction = 2.5\n");
   EXPECT_NE(e.find("test.toml:3:"), std::string::npos) << e;
-  EXPECT_NE(e.find("[0, 1]"), std::string::npos) << e;
+  EXPECT_NE(e.find("[0, 2]"), std::string::npos) << e;
 }
