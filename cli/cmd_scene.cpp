@@ -95,7 +95,8 @@ int run_scene(const SceneArgs& a) {
         "{{\"scene\":\"{}\",\"particles\":{},\"bonds\":{},\"steps\":{},\"simulated_time_s\":{},"
         "\"injected_time_s\":{},\"time_scale\":{},\"wall_s\":{},\"dt_s\":{},\"breakdown_pressure_Pa\":{},"
         "\"max_pressure_Pa\":{},\"injected_volume_m3\":{},\"mass_balance_error\":{},"
-        "\"energy_balance_error\":{},\"fluid_rebuilds\":{},\"fluid_implicit_steps\":{},\"cracks_tensile\":{},\"cracks_shear\":{},"
+        "\"energy_balance_error\":{},\"fluid_rebuilds\":{},\"fluid_implicit_steps\":{},\"fluid_at_walls_m3\":{},"
+        "\"fluid_enclosed_m3\":{},\"borehole_relocations\":{},\"cavitation\":{},\"cracks_tensile\":{},\"cracks_shear\":{},"
         "\"cracks_in_prefracture\":{},\"events\":{},\"events_shear\":{},\"events_explosive\":{},"
         "\"events_implosive\":{},\"mw_min\":{},\"mw_max\":{},\"moment_units\":\"N*m per metre of "
         "thickness (2D)\",\"class\":\"{}\",\"subtype\":{},\"status\":\"{}\",\"reason\":\"{}\"",
@@ -103,7 +104,8 @@ int run_scene(const SceneArgs& a) {
         num(injected), num(r.time_scale), num(r.wall_s), num(r.dt),
         num(r.breakdown_pressure), num(r.max_pressure), num(r.injected_volume),
         num(r.mass_balance_error), num(r.energy_balance_error), r.fluid_rebuilds,
-        r.fluid_implicit_steps, tensile, shear, in_band,
+        r.fluid_implicit_steps, num(r.fluid_at_walls), num(r.fluid_enclosed), r.borehole_relocations,
+        r.cavitation, tensile, shear, in_band,
         r.events.size(), ev_shear, ev_exp, ev_imp, r.events.empty() ? "null" : num(mw_min),
         r.events.empty() ? "null" : num(mw_max), cls, sub.empty() ? "null" : "\"" + sub + "\"",
         engine::to_string(r.status), r.reason);
@@ -151,8 +153,11 @@ int run_scene(const SceneArgs& a) {
                "balance {:.2e}\n",
                r.breakdown_pressure / 1e6, r.max_pressure / 1e6, r.injected_volume,
                r.mass_balance_error);
-    fmt::print("fluid: {} network rebuilds, {} implicit steps, {} explicit (sub)steps\n",
-               r.fluid_rebuilds, r.fluid_implicit_steps, r.fluid_explicit_steps);
+    fmt::print("fluid: {} network rebuilds, {} implicit steps, {} explicit (sub)steps; {:.3g} m^3/m at the "
+               "walls, {:.3g} enclosed, {} borehole relocations; pressure {}\n",
+               r.fluid_rebuilds, r.fluid_implicit_steps, r.fluid_explicit_steps, r.fluid_at_walls,
+               r.fluid_enclosed, r.borehole_relocations,
+               r.cavitation ? "clamped at 0 (fluid.cavitation)" : "free (suction kept)");
     fmt::print("cracks: {} tensile, {} shear, {} in the pre-fracture band\n", tensile, shear, in_band);
     fmt::print("events: {} (shear {}, explosive {}, implosive {}), Mw {} to {} (M0 per metre of "
                "thickness)\n",

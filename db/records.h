@@ -119,6 +119,12 @@ struct RunResults {
   std::int64_t cracks_tensile = 0;
   std::int64_t cracks_shear = 0;
   std::int64_t events = 0;                      // stored events (finite magnitude)
+  // Fluid accounting (none without injection), m^3 per metre.
+  std::optional<double> fluid_at_walls_m3;      // sealed boundary: fluid of pores at the walls
+  std::optional<double> fluid_enclosed_m3;      // pores closed off from outside at rebuilds
+  std::optional<std::int64_t> borehole_relocations;
+  std::optional<bool> cavitation;               // the scene clamped pressure at 0
+  std::optional<double> decided_at_s;           // injection.until = "decided": when it stopped
 };
 
 struct RunRecord {

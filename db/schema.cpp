@@ -292,7 +292,8 @@ CREATE TABLE run_results (
 )sql";
 
 // Version 4: class 'undecided' (docs/decisions/0016): reached, but no
-// class had its evidence when the run ended. SQLite cannot change a CHECK
+// class had its evidence when the run ended; the fluid's accounting and
+// the stop time of a run until decided on run_results. SQLite cannot change a CHECK
 // in place: the table is rebuilt and the views that read it are dropped
 // and made again around it.
 std::string migration4() {
@@ -304,7 +305,15 @@ std::string migration4() {
   create.replace(create.find(old_check), old_check.size(),
                  "CHECK (class IN ('cross', 'dilate', 'arrest', 'not_reached', 'undecided'))");
   create.replace(0, std::string_view("CREATE TABLE outcomes").size(), "CREATE TABLE outcomes_v4");
-  return "DROP VIEW interaction_map;\nDROP VIEW study_status;\n" + create +
+  // And the fluid's own accounting on run_results (docs/decisions/0015):
+  // NULL for runs stored before it.
+  const std::string fluid =
+      "ALTER TABLE run_results ADD COLUMN fluid_at_walls_m3 REAL;\n"       // sealed: fluid at the walls
+      "ALTER TABLE run_results ADD COLUMN fluid_enclosed_m3 REAL;\n"       // pores closed off at P = 0
+      "ALTER TABLE run_results ADD COLUMN borehole_relocations INTEGER;\n" // rebuilds that re-found it
+      "ALTER TABLE run_results ADD COLUMN cavitation INTEGER;\n"           // 1: pressure clamped at 0
+      "ALTER TABLE run_results ADD COLUMN decided_at_s REAL;\n";           // until = decided: stop time
+  return fluid + "DROP VIEW interaction_map;\nDROP VIEW study_status;\n" + create +
          "\nINSERT INTO outcomes_v4 SELECT * FROM outcomes;\nDROP TABLE outcomes;\n"
          "ALTER TABLE outcomes_v4 RENAME TO outcomes;\n" + migration2();
 }

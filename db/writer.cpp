@@ -140,7 +140,8 @@ Statements::Statements(const Connection& db)
       insert_result(db,
           "INSERT INTO run_results(run_id, breakdown_pressure_Pa, max_pressure_Pa, "
           "injected_volume_m3, mass_balance_error, energy_balance_error, cracks_tensile, "
-          "cracks_shear, events) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)"),
+          "cracks_shear, events, fluid_at_walls_m3, fluid_enclosed_m3, borehole_relocations, "
+          "cavitation, decided_at_s) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14)"),
       insert_outcome(db,
           "INSERT INTO outcomes(run_id, prefracture, class, subtype, induced_cracks_beyond, "
           "reach_beyond_m, strands, offset_m, pressurised_fraction, fluid_volume_m3, "
@@ -281,7 +282,21 @@ void Handler::operator()(const RunRecord& run) {
       bind_optional(r, 4, sum.injected_volume_m3, "injected_volume_m3");
       bind_optional(r, 5, sum.mass_balance_error, "mass_balance_error");
       bind_optional(r, 6, sum.energy_balance_error, "energy_balance_error");
-      r.bind(7, sum.cracks_tensile).bind(8, sum.cracks_shear).bind(9, sum.events).run();
+      r.bind(7, sum.cracks_tensile).bind(8, sum.cracks_shear).bind(9, sum.events);
+      bind_optional(r, 10, sum.fluid_at_walls_m3, "fluid_at_walls_m3");
+      bind_optional(r, 11, sum.fluid_enclosed_m3, "fluid_enclosed_m3");
+      if (sum.borehole_relocations) {
+        r.bind(12, *sum.borehole_relocations);
+      } else {
+        r.bind_null(12);
+      }
+      if (sum.cavitation) {
+        r.bind(13, static_cast<std::int64_t>(*sum.cavitation ? 1 : 0));
+      } else {
+        r.bind_null(13);
+      }
+      bind_optional(r, 14, sum.decided_at_s, "decided_at_s");
+      r.run();
     }
 
     for (const OutcomeRecord& o : run.outcomes) {

@@ -302,6 +302,10 @@ SimulationResult simulate(const Scene& scene, const Specimen& specimen,
     r.fluid_rebuilds = net.rebuilds;
     r.fluid_implicit_steps = net.implicit_steps;
     r.fluid_explicit_steps = net.explicit_substeps;
+    r.fluid_at_walls = net.at_walls;
+    r.fluid_enclosed = net.enclosed;
+    r.borehole_relocations = net.borehole_relocations;
+    r.cavitation = net.params.cavitation;
     current_field(r.final_pressure);
     r.final_pressure_time = injected_time();
     w->fluid = nullptr;

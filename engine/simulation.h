@@ -70,6 +70,11 @@ struct SimulationResult {
   std::uint64_t fluid_rebuilds = 0;       // network rebuilds (topology changes)
   std::uint64_t fluid_implicit_steps = 0; // fluid steps solved implicitly
   std::uint64_t fluid_explicit_steps = 0; // explicit (sub)steps
+  // The fluid's accounting (docs/decisions/0015), m^3 per metre.
+  double fluid_at_walls = 0.0;            // sealed: fluid of pores that joined the gap at the walls
+  double fluid_enclosed = 0.0;            // pores closed off from outside at rebuilds (at P = 0)
+  std::uint64_t borehole_relocations = 0; // rebuilds that found the borehole by its centre
+  bool cavitation = false;                // pressure was clamped at 0 (fluid.cavitation)
   double energy_balance_error = 0.0;      // -, relative
   std::vector<Crack> cracks;              // every break, time-ordered; times after
                                           // injection_start in injected time

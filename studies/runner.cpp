@@ -331,6 +331,11 @@ db::RunRecord Runner::make_record(const Job& job, const engine::SimulationResult
     sum.breakdown_pressure_Pa = r.breakdown_pressure;
     sum.max_pressure_Pa = r.max_pressure;
     sum.injected_volume_m3 = r.injected_volume;
+    sum.fluid_at_walls_m3 = r.fluid_at_walls;
+    sum.fluid_enclosed_m3 = r.fluid_enclosed;
+    sum.borehole_relocations = static_cast<std::int64_t>(r.borehole_relocations);
+    sum.cavitation = r.cavitation;
+    sum.decided_at_s = r.decided_at;
   }
   sum.mass_balance_error = r.mass_balance_error;
   sum.energy_balance_error = r.energy_balance_error;

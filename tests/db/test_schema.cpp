@@ -63,6 +63,32 @@ TEST(DbSchema, UpgradesOneMigrationAtATime) {
   EXPECT_EQ(latest.query_text("PRAGMA integrity_check"), "ok");
 }
 
+TEST(DbSchema, Version4KeepsOutcomesAndAcceptsUndecided) {
+  TempDir dir;
+  std::string path = dir.file("v3.db");
+  const char* outcome =
+      "INSERT INTO outcomes(run_id, prefracture, class, induced_cracks_beyond, reach_beyond_m, strands, "
+      "pressurised_fraction, fluid_volume_m3, band_tensile_cracks, band_shear_cracks, slip_m, "
+      "max_pressure_Pa, injected_volume_m3, cracks_tensile, cracks_shear) VALUES "
+      "('r1', {}, '{}', 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 0, 0)";
+  {
+    Connection v3 = open_for_write(path, {1000, 3});
+    v3.exec("INSERT INTO runs(run_id, scene_json, created_utc) VALUES ('r1', '{}', 'now')");
+    v3.exec(fmt::format(fmt::runtime(outcome), 0, "arrest"));
+    EXPECT_THROW(v3.exec(fmt::format(fmt::runtime(outcome), 1, "undecided")), Error);
+  }
+  Connection latest = open_for_write(path);
+  EXPECT_EQ(latest.query_int("PRAGMA user_version"), schema_version());
+  EXPECT_EQ(latest.query_text("SELECT class FROM outcomes WHERE run_id = 'r1'"), "arrest");
+  latest.exec(fmt::format(fmt::runtime(outcome), 1, "undecided"));
+  EXPECT_EQ(latest.query_int("SELECT count(*) FROM interaction_map"), 0);  // no points: compiles
+  EXPECT_EQ(latest.query_int("SELECT count(*) FROM pragma_table_info('run_results') "
+                             "WHERE name IN ('fluid_at_walls_m3', 'cavitation', 'decided_at_s')"),
+            3);
+  EXPECT_EQ(latest.query_text("PRAGMA integrity_check"), "ok");
+  EXPECT_EQ(latest.query_int("SELECT count(*) FROM pragma_foreign_key_check"), 0);
+}
+
 TEST(DbSchema, ReopeningChangesNothing) {
   TempDir dir;
   std::string path = dir.file("again.db");
