@@ -141,6 +141,10 @@ TEST(StudyUnits, AnalysisSettingsReachTheScene) {
   // Defaults stay when the section is absent.
   EXPECT_EQ(scene("").analysis.classify.link_diameters, 3.0);
   EXPECT_EQ(scene("").analysis.seismic.shear_wave_speed, 0.0);
+  std::string u = error_of("prefracture = []\n[injection]\nuntil = \"decided\"\n");
+  EXPECT_NE(u.find("test.toml:4:1:"), std::string::npos) << u;
+  EXPECT_NE(u.find("injection.until = \"decided\" waits for a pre-fracture"), std::string::npos) << u;
+  EXPECT_NE(error_of("[injection]\nuntil = \"later\"\n").find("duration, decided"), std::string::npos);
   std::string e = error_of("[analysis]\ndilate_front_fraction = 2.5\n");
   EXPECT_NE(e.find("test.toml:3:"), std::string::npos) << e;
   EXPECT_NE(e.find("[0, 2]"), std::string::npos) << e;
