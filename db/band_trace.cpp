@@ -1,6 +1,9 @@
 #include "db/band_trace.h"
 
+#include <charconv>
 #include <cmath>
+#include <string_view>
+#include <system_error>
 
 #include <fmt/format.h>
 
@@ -17,11 +20,6 @@ std::string sql_text(const std::string& s) {
   return out + "'";
 }
 
-double as_double(const Value& v) {
-  if (const auto* d = std::get_if<double>(&v)) return *d;
-  if (const auto* i = std::get_if<std::int64_t>(&v)) return static_cast<double>(*i);
-  throw Error("band_trace: a value is not a number");
-}
 
 }  // namespace
 
@@ -55,36 +53,50 @@ std::string band_trace_json(std::size_t prefracture, const std::vector<engine::B
 
 std::vector<engine::BandSample> read_band_trace(Connection& guarded, const std::string& run_id,
                                                 std::size_t prefracture) {
-  const std::string row = fmt::format(
-      "(SELECT payload FROM snapshots WHERE run_id = {} AND kind = '{}' AND encoding = 'json' "
-      "AND json_extract(payload, '$.prefracture') = {} ORDER BY seq LIMIT 1)",
-      sql_text(run_id), kSnapshotKindBandTrace, prefracture);
-  auto head = run_query(guarded, fmt::format("SELECT json_extract(p, '$.bins'), "
-                                             "json_extract(p, '$.samples') FROM (SELECT {} AS p)",
-                                             row));
+  // The payload read whole and its flat arrays parsed here: the query
+  // guard refuses table-valued functions such as json_each.
+  auto r = run_query(guarded, fmt::format("SELECT payload FROM snapshots WHERE run_id = {} AND kind = '{}' "
+                                          "AND encoding = 'json' AND json_extract(payload, '$.prefracture') = {} "
+                                          "ORDER BY seq LIMIT 1",
+                                          sql_text(run_id), kSnapshotKindBandTrace, prefracture));
   std::vector<engine::BandSample> out;
-  if (head.rows.empty() || std::holds_alternative<std::monostate>(head.rows[0][0])) return out;
-  const auto bins = static_cast<std::size_t>(as_double(head.rows[0][0]));
-  const auto samples = static_cast<std::size_t>(as_double(head.rows[0][1]));
-  auto array = [&](const char* key) {
-    auto r = run_query(guarded, fmt::format("SELECT value FROM json_each({}, '$.{}') ORDER BY key", row, key));
+  if (r.rows.empty()) return out;
+  const auto* text = std::get_if<std::string>(&r.rows[0][0]);
+  if (!text) throw Error(fmt::format("band_trace of run {}: the payload is not text", run_id));
+  const std::string_view json(*text);
+  auto bad = [&](const char* what) {
+    return Error(fmt::format("band_trace of run {} pre-fracture {}: {}", run_id, prefracture, what));
+  };
+  auto array = [&](std::string_view key) {
+    const std::string tag = fmt::format("\"{}\":[", key);
+    const auto at = json.find(tag);
+    if (at == std::string_view::npos) throw bad("an array is missing");
     std::vector<double> v;
-    v.reserve(r.rows.size());
-    for (const auto& x : r.rows) v.push_back(as_double(x[0]));
+    const char* p = json.data() + at + tag.size();
+    const char* end = json.data() + json.size();
+    while (p < end && *p != ']') {
+      double x = 0.0;
+      auto [next, ec] = std::from_chars(p, end, x);
+      if (ec != std::errc()) throw bad("a value is not a number");
+      v.push_back(x);
+      p = next;
+      if (p < end && *p == ',') ++p;
+    }
     return v;
   };
-  const std::vector<double> t = array("t_s"), inj = array("injected_m3"), bh = array("borehole_Pa");
+  const std::vector<double> head = array("t_s");
+  const std::vector<double> inj = array("injected_m3"), bh = array("borehole_Pa");
   const std::vector<double> p = array("pressure_Pa"), vol = array("volume_m3"), fl = array("fluid_m3");
-  if (t.size() != samples || inj.size() != samples || bh.size() != samples ||
-      p.size() != samples * bins || vol.size() != samples * bins ||
-      (!fl.empty() && fl.size() != samples * bins)) {
-    throw Error(fmt::format("band_trace of run {} pre-fracture {}: array sizes do not match", run_id,
-                            prefracture));
+  const std::size_t samples = head.size();
+  const std::size_t bins = samples > 0 ? p.size() / samples : 0;
+  if (inj.size() != samples || bh.size() != samples || p.size() != samples * bins ||
+      vol.size() != samples * bins || (!fl.empty() && fl.size() != samples * bins)) {
+    throw bad("array sizes do not match");
   }
   out.resize(samples);
   for (std::size_t s = 0; s < samples; ++s) {
     engine::BandSample& b = out[s];
-    b.time = t[s];
+    b.time = head[s];
     b.injected_volume = inj[s];
     b.borehole_pressure = bh[s];
     const auto from = static_cast<std::ptrdiff_t>(s * bins), to = static_cast<std::ptrdiff_t>((s + 1) * bins);

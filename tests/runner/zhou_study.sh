@@ -63,6 +63,12 @@ check "classify exit code" "$?" 0
 printf 'preset = "zhou2008-lab"\n[analysis]\ncross_min_cracks = 1000000000\ndilate_min_tensile = 1000000000\n' > strict.toml
 "$fracmap" classify --db z.db --study zhou2008@draft --analysis strict.toml --json > strict.json
 check "classify --analysis exit code" "$?" 0
+# Other bins: the band is read again from the stored final pore field (the
+# path runs before model 7 take); it must run and classify every run.
+printf 'preset = "zhou2008-lab"\n[analysis]\nbin_diameters = 3\n' > bins.toml
+"$fracmap" classify --db z.db --study zhou2008@draft --analysis bins.toml --json > bins.json
+check "classify with other bins exit code" "$?" 0
+check "classify with other bins: every run" "$(python3 -c 'import json,sys; print(sum(r["class"] is not None for r in json.load(open(sys.argv[1]))))' bins.json)" 12
 python3 - same.json strict.json fractions.txt <<'PY' || fail=1
 import json, sys
 same, strict = (json.load(open(f)) for f in sys.argv[1:3])
