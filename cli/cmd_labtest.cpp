@@ -238,9 +238,9 @@ int run_labtest(const LabArgs& a) {
                  k.fracture_toughness, k.notch_half_length, k.tensile_strength);
     }
     fmt::print(",\"targets\":{{\"youngs_modulus_Pa\":{},\"poisson_ratio\":{},"
-               "\"tensile_strength_Pa\":{}}},\"genesis_s\":{:.3f},\"tests_s\":{:.3f},"
-               "\"status\":\"{}\"}}\n",
-               c.target_E, c.target_nu, c.target_T, genesis_s, tests_s,
+               "\"tensile_strength_Pa\":{},\"ucs_Pa\":{}}},\"genesis_s\":{:.3f},"
+               "\"tests_s\":{:.3f},\"status\":\"{}\"}}\n",
+               c.target_E, c.target_nu, c.target_T, c.target_ucs, genesis_s, tests_s,
                ok ? "ok" : "failed");
   } else {
     fmt::print("material {} at fidelity {}: {} particles, {} bonds, porosity {:.3f}\n",
@@ -249,7 +249,8 @@ int run_labtest(const LabArgs& a) {
     if (ucs) {
       fmt::print("{:<22} {:>12.3f} {:>12.3f}\n", "E (GPa)", e.youngs_modulus / 1e9, c.target_E / 1e9);
       fmt::print("{:<22} {:>12.3f} {:>12.3f}\n", "nu", e.poisson_ratio, c.target_nu);
-      fmt::print("{:<22} {:>12.2f} {:>12}\n", "UCS (MPa)", u.ucs / 1e6, "-");
+      fmt::print("{:<22} {:>12.2f} {:>12}\n", "UCS (MPa)", u.ucs / 1e6,
+                 c.target_ucs > 0.0 ? fmt::format("{:.2f}", c.target_ucs / 1e6) : "-");
       fmt::print("{:<22} {:>12} {:>12}\n", "UCS cracks (t/s)",
                  fmt::format("{}/{}", u.cracks_tensile, u.cracks_shear), "-");
     }
@@ -269,6 +270,8 @@ int run_labtest(const LabArgs& a) {
 
 struct CalArgs : LabArgs {
   double target_e = 0.0, target_nu = -1.0, target_t = 0.0;
+  double target_ucs = -1.0;   // MPa, < 0: the set's (0: no UCS target)
+  double shear_ratio = 0.0;   // -, start tau_c/sigma_c; 0: the set's
   int iterations = 8;
   std::vector<std::uint64_t> seeds{1, 2, 3};
 };
@@ -284,7 +287,13 @@ int run_calibrate(const CalArgs& a) {
   const engine::CalibratedMaterial& c = lookup(a);
   engine::CalibrationTargets targets{a.target_e > 0 ? a.target_e * 1e9 : c.target_E,
                                      a.target_nu >= 0 ? a.target_nu : c.target_nu,
-                                     a.target_t > 0 ? a.target_t * 1e6 : c.target_T};
+                                     a.target_t > 0 ? a.target_t * 1e6 : c.target_T,
+                                     a.target_ucs >= 0 ? a.target_ucs * 1e6 : c.target_ucs};
+  engine::Material start = c.micro;
+  if (a.shear_ratio > 0.0) {  // the tensile strengths' std/mean for shear too
+    start.bond_shear_mean = a.shear_ratio * start.bond_tensile_mean;
+    start.bond_shear_std = a.shear_ratio * start.bond_tensile_std;
+  }
   engine::CalibrationOptions o;
   o.specimen = lab_spec(c, a);
   o.seeds = a.seeds;
@@ -293,36 +302,48 @@ int run_calibrate(const CalArgs& a) {
   auto t0 = std::chrono::steady_clock::now();
   auto progress = [&](const engine::CalibrationStep& s) {
     if (a.json) return;
-    fmt::print("E_c {:.5g} Pa  kappa {:.4f}  sigma_c {:.5g} Pa  ->  E {:.4g} GPa  nu {:.4f}  T {:.4g} MPa\n",
+    fmt::print("E_c {:.5g} Pa  kappa {:.4f}  sigma_c {:.5g} Pa  tau_c/sigma_c {:.4f}  ->  E {:.4g} GPa"
+               "  nu {:.4f}  T {:.4g} MPa{}  ({:.0f} s)\n",
                s.material.contact_modulus, s.material.stiffness_ratio,
-               s.material.bond_tensile_mean, s.youngs_modulus / 1e9, s.poisson_ratio,
-               s.tensile_strength / 1e6);
+               s.material.bond_tensile_mean, s.shear_ratio(), s.youngs_modulus / 1e9,
+               s.poisson_ratio, s.tensile_strength / 1e6,
+               s.seed_ucs.empty() ? "" : fmt::format("  UCS {:.4g} MPa", s.ucs / 1e6),
+               seconds_since(t0));
     std::fflush(stdout);
   };
-  engine::CalibrationResult r = engine::calibrate(c.micro, targets, o, progress);
+  engine::CalibrationResult r = engine::calibrate(start, targets, o, progress);
   const engine::Material& m = r.material;
   if (a.json) {
-    fmt::print("{{\"converged\":{},\"iterations\":{},\"contact_modulus_Pa\":{},"
+    fmt::print("{{\"converged\":{},\"ucs_limited\":{},\"iterations\":{},\"contact_modulus_Pa\":{},"
                "\"bond_modulus_Pa\":{},\"stiffness_ratio\":{},\"bond_stiffness_ratio\":{},"
                "\"bond_tensile_mean_Pa\":{},\"bond_tensile_std_Pa\":{},\"bond_shear_mean_Pa\":{},"
-               "\"bond_shear_std_Pa\":{},\"youngs_modulus_Pa\":{},\"poisson_ratio\":{},"
-               "\"tensile_strength_Pa\":{},\"ucs_Pa\":{},\"seeds\":[{}],"
+               "\"bond_shear_std_Pa\":{},\"shear_ratio\":{},\"youngs_modulus_Pa\":{},"
+               "\"poisson_ratio\":{},\"tensile_strength_Pa\":{},\"ucs_Pa\":{},"
+               "\"target_ucs_Pa\":{},\"seeds\":[{}],"
                "\"seed_youngs_modulus_Pa\":[{}],\"seed_poisson_ratio\":[{}],"
-               "\"seed_tensile_strength_Pa\":[{}],\"wall_s\":{:.2f}}}\n",
-               r.converged, r.history.size(), m.contact_modulus, m.bond_modulus,
+               "\"seed_tensile_strength_Pa\":[{}],\"seed_ucs_Pa\":[{}],\"wall_s\":{:.2f}}}\n",
+               r.converged, r.ucs_limited, r.history.size(), m.contact_modulus, m.bond_modulus,
                m.stiffness_ratio, m.bond_stiffness_ratio, m.bond_tensile_mean,
-               m.bond_tensile_std, m.bond_shear_mean, m.bond_shear_std, r.youngs_modulus,
-               r.poisson_ratio, r.tensile_strength, r.ucs, fmt::join(a.seeds, ","),
-               fmt::join(r.final_step.seed_youngs_modulus, ","),
+               m.bond_tensile_std, m.bond_shear_mean, m.bond_shear_std, r.final_step.shear_ratio(),
+               r.youngs_modulus, r.poisson_ratio, r.tensile_strength, r.ucs, targets.ucs,
+               fmt::join(a.seeds, ","), fmt::join(r.final_step.seed_youngs_modulus, ","),
                fmt::join(r.final_step.seed_poisson_ratio, ","),
-               fmt::join(r.final_step.seed_tensile_strength, ","), seconds_since(t0));
+               fmt::join(r.final_step.seed_tensile_strength, ","),
+               fmt::join(r.final_step.seed_ucs, ","), seconds_since(t0));
   } else {
     fmt::print("{} after {} iterations ({:.0f} s)\n", r.converged ? "converged" : "NOT converged",
                r.history.size(), seconds_since(t0));
+    if (r.ucs_limited) {
+      fmt::print("UCS target {:.4g} MPa out of reach: UCS/T stopped growing with tau_c/sigma_c;"
+                 " the ratio is held where UCS/T came nearest its target\n",
+                 targets.ucs / 1e6);
+    }
     fmt::print("found: E_c = E_b = {:.17g} Pa, kappa = kappa_b = {:.17g}\n", m.contact_modulus,
                m.stiffness_ratio);
-    fmt::print("       sigma_c = tau_c = {:.17g} Pa (sd {:.17g} Pa)\n", m.bond_tensile_mean,
+    fmt::print("       sigma_c = {:.17g} Pa (sd {:.17g} Pa)\n", m.bond_tensile_mean,
                m.bond_tensile_std);
+    fmt::print("       tau_c = {:.17g} Pa (sd {:.17g} Pa), tau_c/sigma_c = {:.17g}\n",
+               m.bond_shear_mean, m.bond_shear_std, r.final_step.shear_ratio());
     fmt::print("achieved (mean of seeds {}): E {:.4g} GPa, nu {:.4f}, T {:.4g} MPa, UCS {:.4g} MPa\n",
                fmt::join(a.seeds, ","), r.youngs_modulus / 1e9, r.poisson_ratio,
                r.tensile_strength / 1e6, r.ucs / 1e6);
@@ -330,6 +351,9 @@ int run_calibrate(const CalArgs& a) {
                seed_list(r.final_step.seed_youngs_modulus, 1e9, 3),
                seed_list(r.final_step.seed_poisson_ratio, 1.0, 3),
                seed_list(r.final_step.seed_tensile_strength, 1e6, 3));
+    if (!r.final_step.seed_ucs.empty()) {
+      fmt::print("          UCS (MPa) {}\n", seed_list(r.final_step.seed_ucs, 1e6, 3));
+    }
   }
   return r.converged ? kExitOk : kExitRuntime;
 }
@@ -384,6 +408,13 @@ void add_calibrate(CLI::App& app, Outcome& outcome) {
   sub->add_option("--E", a.target_e, "Target Young's modulus in GPa (default: the set's)");
   sub->add_option("--nu", a.target_nu, "Target Poisson ratio");
   sub->add_option("--T", a.target_t, "Target tensile strength in MPa");
+  sub->add_option("--ucs", a.target_ucs,
+                  "Target UCS in MPa, met with the bond shear-to-tensile strength ratio (default: "
+                  "the set's, 28.5 for lab; none for field; 0: no UCS target, ratio unchanged)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--shear-ratio", a.shear_ratio,
+                  "Starting bond shear-to-tensile strength ratio tau_c/sigma_c (default: the set's)")
+      ->check(CLI::PositiveNumber);
   sub->add_option("--iterations", a.iterations, "Most iterations")->check(CLI::Range(1, 50))
       ->capture_default_str();
   sub->add_option("--seeds", a.seeds,

@@ -14,23 +14,29 @@ double hex_modulus_factor(double kappa) {
   return 2.0 * std::sqrt(3.0) * (1.0 + ks) / (3.0 + ks);
 }
 
+double mean(const std::vector<double>& v) {
+  double sum = 0.0;
+  for (double x : v) sum += x;
+  return v.empty() ? 0.0 : sum / static_cast<double>(v.size());
+}
+
+// with_ucs: also the compression test to failure (the ratio lever's measure).
 CalibrationStep evaluate(const std::vector<Specimen>& packings, const Material& m,
-                         const CalibrationOptions& o) {
-  CalibrationStep step{m, 0.0, 0.0, 0.0, {}, {}, {}};
+                         const CalibrationOptions& o, bool with_ucs) {
+  CalibrationStep step;
+  step.material = m;
   for (const Specimen& p : packings) {
-    ElasticTensile r = elastic_and_tension(with_material(p, m), o.lab, o.elastic_strain);
+    Specimen s = with_material(p, m);
+    ElasticTensile r = elastic_and_tension(s, o.lab, o.elastic_strain);
     step.seed_youngs_modulus.push_back(r.elastic.youngs_modulus);
     step.seed_poisson_ratio.push_back(r.elastic.poisson_ratio);
     step.seed_tensile_strength.push_back(r.tension.tensile_strength);
+    if (with_ucs) step.seed_ucs.push_back(uniaxial_test(s, o.lab).ucs);
   }
-  auto mean = [](const std::vector<double>& v) {
-    double sum = 0.0;
-    for (double x : v) sum += x;
-    return v.empty() ? 0.0 : sum / static_cast<double>(v.size());
-  };
   step.youngs_modulus = mean(step.seed_youngs_modulus);
   step.poisson_ratio = mean(step.seed_poisson_ratio);
   step.tensile_strength = mean(step.seed_tensile_strength);
+  step.ucs = mean(step.seed_ucs);
   return step;
 }
 
@@ -57,15 +63,30 @@ CalibrationResult calibrate(const Material& start, const CalibrationTargets& tar
     spec.seed = seed;
     packings.push_back(make_specimen(m, spec, g));
   }
+  const bool ucs_lever = targets.ucs > 0.0;
+  auto ok_e = [&](const CalibrationStep& s) {
+    return std::fabs(s.youngs_modulus / targets.youngs_modulus - 1.0) <= o.tolerance_modulus;
+  };
+  auto ok_nu = [&](const CalibrationStep& s) {
+    return std::fabs(s.poisson_ratio - targets.poisson_ratio) <= o.tolerance_poisson;
+  };
+  auto ok_t = [&](const CalibrationStep& s) {
+    return std::fabs(s.tensile_strength / targets.tensile_strength - 1.0) <= o.tolerance_tensile;
+  };
+  auto ok_ucs = [&](const CalibrationStep& s) {
+    return !ucs_lever || std::fabs(s.ucs / targets.ucs - 1.0) <= o.tolerance_ucs;
+  };
+  auto q_of = [](const CalibrationStep& s) { return s.ucs / std::max(s.tensile_strength, 1.0); };
+  const double q_target = ucs_lever ? targets.ucs / targets.tensile_strength : 0.0;
+  std::size_t found = 0;  // index of the found set in the history
   for (int it = 0; it < o.max_iterations; ++it) {
-    CalibrationStep step = evaluate(packings, m, o);
+    CalibrationStep step = evaluate(packings, m, o, ucs_lever);
     r.history.push_back(step);
+    found = r.history.size() - 1;
     if (progress) progress(step);
-    bool ok_e = std::fabs(step.youngs_modulus / targets.youngs_modulus - 1.0) <= o.tolerance_modulus;
-    bool ok_nu = std::fabs(step.poisson_ratio - targets.poisson_ratio) <= o.tolerance_poisson;
-    bool ok_t = std::fabs(step.tensile_strength / targets.tensile_strength - 1.0) <= o.tolerance_tensile;
-    if (ok_e && ok_nu && ok_t) {
-      r.converged = true;
+    const bool three = ok_e(step) && ok_nu(step) && ok_t(step);
+    if (three && (ok_ucs(step) || r.ucs_limited)) {
+      r.converged = ok_ucs(step);
       break;
     }
     // Stiffness ratio: secant on the last two (kappa, nu), else the hexagonal slope.
@@ -77,28 +98,85 @@ CalibrationResult calibrate(const Material& start, const CalibrationTargets& tar
       double dn = step.poisson_ratio - a.poisson_ratio;
       if (std::fabs(dk) > 1e-6 && dn / dk > 1e-4) slope = dn / dk;
     }
-    double kappa_new = ok_nu ? kappa : kappa + (targets.poisson_ratio - step.poisson_ratio) / slope;
+    double kappa_new = ok_nu(step) ? kappa : kappa + (targets.poisson_ratio - step.poisson_ratio) / slope;
     kappa_new = std::clamp(kappa_new, std::max(1.0, 0.5 * kappa), 2.0 * kappa);
     double e_scale = targets.youngs_modulus / std::max(step.youngs_modulus, 1.0) *
                      hex_modulus_factor(kappa) / hex_modulus_factor(kappa_new);
     double t_scale = targets.tensile_strength / std::max(step.tensile_strength, 1.0);
+    // Shear-to-tensile ratio: secant on q = UCS/T against tau_c/sigma_c. q
+    // does not change when all strengths scale together, so the ratio meets
+    // UCS/T and t_scale then meets T (and with it UCS). Before two ratios
+    // are known, q is taken proportional to the ratio (shear-governed failure).
+    double ratio = step.shear_ratio();
+    double ratio_new = ratio;
+    if (ucs_lever && !ok_ucs(step) && !r.ucs_limited) {
+      double q = q_of(step);
+      double q_slope = q / ratio;
+      for (std::size_t h = r.history.size() - 1; h-- > 0;) {  // latest other ratio
+        const CalibrationStep& a = r.history[h];
+        double dr = ratio - a.shear_ratio();
+        if (std::fabs(dr) <= 1e-6) continue;
+        q_slope = (q - q_of(a)) / dr;
+        break;
+      }
+      if (q_slope * ratio / q >= 0.05) {
+        ratio_new = ratio + (q_target - q) / q_slope;
+        ratio_new = std::clamp(ratio_new, 0.5 * ratio, std::min(2.0 * ratio, o.max_shear_ratio));
+      } else {
+        // The lever is spent (d ln q / d ln ratio < 0.05: the bonds of the
+        // compression test now break in tension, 0017). Hold the smallest
+        // ratio whose q is within 1 % of the q nearest its target: more
+        // shear strength buys no UCS there, and only suppresses the shear
+        // cracks that arrest is made of.
+        r.ucs_limited = true;
+        std::size_t nearest = found;
+        for (std::size_t h = 0; h < r.history.size(); ++h) {
+          if (std::fabs(q_of(r.history[h]) - q_target) < std::fabs(q_of(r.history[nearest]) - q_target)) {
+            nearest = h;
+          }
+        }
+        std::size_t held = nearest;
+        for (std::size_t h = 0; h < r.history.size(); ++h) {
+          const CalibrationStep& a = r.history[h];
+          if (std::fabs(q_of(a) / q_of(r.history[nearest]) - 1.0) <= 0.01 &&
+              a.shear_ratio() < r.history[held].shear_ratio()) {
+            held = h;
+          }
+        }
+        const CalibrationStep& a = r.history[held];
+        if (ok_e(a) && ok_nu(a) && ok_t(a)) {  // that step is the set
+          found = held;
+          break;
+        }
+        ratio_new = a.shear_ratio();
+      }
+    }
     m.stiffness_ratio = m.bond_stiffness_ratio = kappa_new;
     m.contact_modulus *= e_scale;
     m.bond_modulus = m.contact_modulus;
     m.bond_tensile_mean *= t_scale;
     m.bond_tensile_std *= t_scale;
-    m.bond_shear_mean *= t_scale;
-    m.bond_shear_std *= t_scale;
+    if (ratio_new != ratio) {  // shear strengths keep the tensile ones' std/mean
+      m.bond_shear_mean = ratio_new * m.bond_tensile_mean;
+      m.bond_shear_std = ratio_new * m.bond_tensile_std;
+    } else {
+      m.bond_shear_mean *= t_scale;
+      m.bond_shear_std *= t_scale;
+    }
   }
-  const CalibrationStep& best = r.history.back();
+  const CalibrationStep& best = r.history[found];
   r.material = best.material;
   r.youngs_modulus = best.youngs_modulus;
   r.poisson_ratio = best.poisson_ratio;
   r.tensile_strength = best.tensile_strength;
   r.final_step = best;
-  double ucs = 0.0;
-  for (const Specimen& p : packings) ucs += uniaxial_test(with_material(p, r.material), o.lab).ucs;
-  r.ucs = ucs / static_cast<double>(packings.size());
+  if (ucs_lever) {
+    r.ucs = best.ucs;
+  } else {
+    double ucs = 0.0;
+    for (const Specimen& p : packings) ucs += uniaxial_test(with_material(p, r.material), o.lab).ucs;
+    r.ucs = ucs / static_cast<double>(packings.size());
+  }
   return r;
 }
 

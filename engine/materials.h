@@ -19,9 +19,10 @@ struct CalibratedMaterial {
   double radius_ratio;         // -, r_g
   double lab_width, lab_height;// m, calibration specimen
   // Targets and achieved macro properties on the calibration specimen
-  // (the mean over its calibration seeds).
-  double target_E, target_nu, target_T;  // Pa, -, Pa
-  double E, nu, T, ucs;                  // Pa, -, Pa, Pa
+  // (the mean over its calibration seeds). target_ucs 0: unknown, and the
+  // calibration leaves tau_c/sigma_c as it is (docs/decisions/0017).
+  double target_E, target_nu, target_T, target_ucs;  // Pa, -, Pa, Pa
+  double E, nu, T, ucs;                              // Pa, -, Pa, Pa
 };
 
 // All shipped sets.
