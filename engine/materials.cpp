@@ -24,13 +24,17 @@ Material micro(double modulus, double kappa, double strength, double strength_st
 
 // Found by `fracmap calibrate` (docs/decisions/0003 and 0011), on their
 // scene's own box (lab 0.3 m, field 500 m), as the mean of their
-// calibration seeds (fast: 1-3; standard and paper: 1).
+// calibration seeds (fast: 1-3; standard and paper: 1). The lab sets' last
+// argument is tau_c/sigma_c, raised towards the UCS target until UCS/T
+// stopped growing (0017).
 const std::array<CalibratedMaterial, 5> kSets{{
-    {"lab", "fast", micro(7.6492448894746132e9, 2.0, 1.9651614210517984e7, 3.930331264705264e6),
-     1.85e-3, 2.0, 0.30, 0.30, 8.3e9, 0.23, 6.4e6, 28.5e6, 8.300e9, 0.2263, 6.488e6, 20.1e6},
+    {"lab", "fast",
+     micro(7.6495991466014051e9, 2.0, 1.9361549044688296e7, 3.8723181072185803e6, 2.433874243884329),
+     1.85e-3, 2.0, 0.30, 0.30, 8.3e9, 0.23, 6.4e6, 28.5e6, 8.300e9, 0.2264, 6.405e6, 23.00e6},
     {"lab", "standard",
-     micro(6.9608322066138906e9, 2.0212773350217943, 2.0847571819441818e7, 4.1695060903529418e6),
-     1.015e-3, 2.0, 0.30, 0.30, 8.3e9, 0.23, 6.4e6, 28.5e6, 8.257e9, 0.2278, 6.362e6, 22.08e6},
+     micro(6.9608322066138906e9, 2.0212773350217943, 2.0847571819441818e7, 4.1695060903529418e6,
+           2.4339),
+     1.015e-3, 2.0, 0.30, 0.30, 8.3e9, 0.23, 6.4e6, 28.5e6, 8.257e9, 0.2278, 6.366e6, 24.96e6},
     {"lab", "paper",
      micro(6.6585364980926685e9, 2.0, 2.2080836497494761e7, 4.4161575247191871e6), 0.614e-3,
      2.0, 0.30, 0.30, 8.3e9, 0.23, 6.4e6, 28.5e6, 8.300e9, 0.2256, 6.309e6, 23.95e6},

@@ -76,6 +76,42 @@ TEST(LabTest, LabMaterialFastReachesTargetsOnUnseenPackings) {
   EXPECT_NEAR(t / c->target_T, 1.0, 0.10) << "mean T " << t;
 }
 
+// The fast set's ensemble (its calibration seeds 1-3) meets E, nu and T
+// within the calibration's tolerances, and its UCS is the recorded one.
+// The UCS target (28.5 MPa) is out of reach of the shear-to-tensile ratio:
+// doubling tau_c/sigma_c moves the mean UCS by under the 5 % tolerance
+// (the compression test's bonds break in tension, docs/decisions/0017).
+TEST(LabTest, LabMaterialFastUcsAsFarAsTheShearRatioReaches) {
+  const fe::CalibratedMaterial* c = fe::find_calibrated("lab", "fast");
+  ASSERT_NE(c, nullptr);
+  ASSERT_GT(c->target_ucs, 0.0);
+  fe::Material doubled = c->micro;
+  doubled.bond_shear_mean *= 2.0;
+  doubled.bond_shear_std *= 2.0;
+  double e = 0.0, nu = 0.0, t = 0.0, ucs = 0.0, ucs_doubled = 0.0;
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    fe::Specimen s = fe::make_specimen(c->micro, calibration_spec(*c, seed));
+    auto [u, ten] = fe::elastic_and_tension(s, fe::LabOptions{});
+    fe::UniaxialResult f = fe::uniaxial_test(s, fe::LabOptions{});
+    fe::UniaxialResult g = fe::uniaxial_test(fe::with_material(s, doubled), fe::LabOptions{});
+    ASSERT_EQ(f.status, fe::RunStatus::ok);
+    ASSERT_EQ(g.status, fe::RunStatus::ok);
+    std::printf("seed %llu: E %.3f GPa, nu %.3f, T %.3f MPa, UCS %.2f MPa (tau_c doubled: %.2f)\n",
+                static_cast<unsigned long long>(seed), u.youngs_modulus / 1e9, u.poisson_ratio,
+                ten.tensile_strength / 1e6, f.ucs / 1e6, g.ucs / 1e6);
+    e += u.youngs_modulus / 3.0;
+    nu += u.poisson_ratio / 3.0;
+    t += ten.tensile_strength / 3.0;
+    ucs += f.ucs / 3.0;
+    ucs_doubled += g.ucs / 3.0;
+  }
+  EXPECT_NEAR(e / c->target_E, 1.0, 0.03) << "mean E " << e;
+  EXPECT_NEAR(nu, c->target_nu, 0.01) << "mean nu";
+  EXPECT_NEAR(t / c->target_T, 1.0, 0.04) << "mean T " << t;
+  EXPECT_NEAR(ucs / c->ucs, 1.0, 0.01) << "mean UCS " << ucs;
+  EXPECT_NEAR(ucs_doubled / ucs, 1.0, 0.05) << "mean UCS, tau_c doubled " << ucs_doubled;
+}
+
 TEST(LabTest, FieldMaterialFastReachesTargets) { check_set("field", "fast"); }
 // The paper sets are calibrated on their scene's box (27,000 disks for lab,
 // a genesis of ~15 min here): a full-resolution check, not a ctest. Reproduce
