@@ -32,8 +32,9 @@ struct CalibrationOptions {
   double tolerance_modulus = 0.03;  // -, relative
   double tolerance_poisson = 0.01;  // -, absolute
   double tolerance_tensile = 0.04;  // -, relative
-  // -, relative: the 3-seed mean UCS of the fast box moves by ~3 % between
-  // iterations that change only the bond strengths' scale (0017).
+  // -, relative: about three standard errors of a 3-seed mean UCS on the
+  // fast box (single packings scatter by ~3 %, 0017); the peak of a
+  // compression curve is a noisier measure than T.
   double tolerance_ucs = 0.05;
   double max_shear_ratio = 8.0;     // -, bound of tau_c/sigma_c
   double elastic_strain = kElasticStrain;  // -, strain of the elastic test
