@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # `fracmap labtest --test toughness`, `--test permeability` and `fracmap
 # calibrate --seeds` on a small specimen: the JSON carries the toughness,
-# the permeabilities and the per-seed values.
+# the permeabilities and the per-seed values (UCS too: the lab sets have a
+# UCS target).
 set -euo pipefail
 fracmap="${1:?usage: labtest_cli.sh FRACMAP}"
 small=(--material lab --fidelity fast --width 0.08 --height 0.08)
@@ -39,6 +40,21 @@ assert d["seeds"] == [1, 2], d
 assert len(d["seed_tensile_strength_Pa"]) == 2, d
 mean = sum(d["seed_tensile_strength_Pa"]) / 2
 assert abs(mean - d["tensile_strength_Pa"]) <= 1e-9 * mean, d
+# The lab set has a UCS target (28.5 MPa): each iteration measures UCS.
+assert d["target_ucs_Pa"] == 28.5e6, d
+assert len(d["seed_ucs_Pa"]) == 2, d
+assert abs(sum(d["seed_ucs_Pa"]) / 2 - d["ucs_Pa"]) <= 1e-9 * d["ucs_Pa"], d
+assert d["shear_ratio"] > 0, d
+PY
+# --ucs 0: no UCS target, so no compression test per iteration and the
+# set's tau_c/sigma_c is kept.
+out=$("$fracmap" calibrate "${small[@]}" --seeds 1 --iterations 2 --ucs 0 --json) || true
+python3 - "$out" <<'PY'
+import json, sys
+d = json.loads(sys.argv[1])
+assert d["target_ucs_Pa"] == 0 and d["seed_ucs_Pa"] == [], d
+assert not d["ucs_limited"], d
+assert abs(d["shear_ratio"] - 2.433874243884329) < 1e-9, d
 PY
 # A bad notch is a usage error.
 if "$fracmap" labtest "${small[@]}" --test toughness --notch 0.9 >/dev/null 2>&1; then
