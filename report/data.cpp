@@ -53,8 +53,10 @@ std::vector<std::string> ReportData::studies() {
 std::vector<MapRow> ReportData::map(const std::string& study) {
   auto r = db::run_query(
       db_, fmt::format("SELECT point, theta_deg, sigma_Hmax_MPa, sigma_hmin_MPa, dsigma_MPa, alpha, "
-                       "beta, seed, fidelity, prefracture, class, subtype, status, run_id "
-                       "FROM interaction_map WHERE study = {} ORDER BY point, prefracture",
+                       "beta, seed, fidelity, prefracture, class, subtype, status, run_id, "
+                       "(SELECT json_extract(o.metrics_json, '$.crossed_later') FROM outcomes o "
+                       "WHERE o.run_id = m.run_id AND o.prefracture = m.prefracture) "
+                       "FROM interaction_map m WHERE study = {} ORDER BY point, prefracture",
                        sql_quote(study)));
   std::vector<MapRow> out;
   for (const auto& v : r.rows) {
@@ -73,6 +75,7 @@ std::vector<MapRow> ReportData::map(const std::string& study) {
     m.subtype = value_text(v[11]);
     m.status = value_text(v[12]);
     m.run_id = value_text(v[13]);
+    m.crossed_later = std::holds_alternative<std::int64_t>(v[14]) && value_int(v[14]) != 0;
     out.push_back(std::move(m));
   }
   return out;

@@ -24,6 +24,7 @@ struct MapRow {
   std::int64_t prefracture = 0;
   std::string cls;      // empty: no outcome
   std::string subtype;  // empty: none
+  bool crossed_later = false;  // dilate or arrest, broken through later (rules 2)
   std::string status;
   std::string run_id;
 };

@@ -259,15 +259,16 @@ Drawing map_figure(const MapPanel& panel, const CriteriaInputs& in) {
     double x = ax.x(r.theta_deg) + (k - 0.5 * (n - 1)) * 13.0;
     double y = ax.y(r.dsigma_MPa);
     std::string title = fmt::format(
-        "point {}: θ = {:g}°, σH = {:g} MPa, σh = {:g} MPa, Δσ = {:g} MPa, seed {}: {}{}{} [{}]",
+        "point {}: θ = {:g}°, σH = {:g} MPa, σh = {:g} MPa, Δσ = {:g} MPa, seed {}: {}{}{}{} [{}]",
         r.point, r.theta_deg, r.sigma_H_MPa, r.sigma_h_MPa, r.dsigma_MPa, r.seed, cs.label,
-        r.subtype.empty() ? "" : " / ", r.subtype, r.run_id);
+        r.subtype.empty() ? "" : " / ", r.subtype, r.crossed_later ? ", crossed later" : "", r.run_id);
     d.begin_group({"map-symbol",
                    {{"run", r.run_id}, {"class", cs.key}, {"point", std::to_string(r.point)},
                     {"status", r.status}},
                    title});
     draw_marker(d, cs.marker, x, y, 11.0, cs.colour, cs.filled);
     std::string letter = subtype_letter(r.subtype);
+    if (r.crossed_later) letter += "x";
     if (!letter.empty()) {
       d.text(Text{x + 7, y - 6, letter, 11, Anchor::start, 0.0, true, kBlack});
     }
@@ -292,7 +293,9 @@ Drawing map_figure(const MapPanel& panel, const CriteriaInputs& in) {
   }
   d.text(lx, ly, "letter: crossing subtype", 11);
   ly += 15;
-  d.text(lx, ly, "s single, m multiple, o offset", 11);
+  d.text(lx, ly, "s single, m multiple, o offset, t tip", 11);
+  ly += 15;
+  d.text(lx, ly, "x: dilated or arrested, crossed later", 11);
   ly += 26;
   d.text(Text{lx, ly, "criteria (crossing above)", 13, Anchor::start, 0.0, true, kBlack});
   ly += 20;
