@@ -335,7 +335,7 @@ int run_calibrate(const CalArgs& a) {
                r.history.size(), seconds_since(t0));
     if (r.ucs_limited) {
       fmt::print("UCS target {:.4g} MPa out of reach: UCS/T stopped growing with tau_c/sigma_c;"
-                 " the ratio is held where UCS/T came nearest its target\n",
+                 " the smallest ratio within the UCS tolerance of the best is held\n",
                  targets.ucs / 1e6);
     }
     fmt::print("found: E_c = E_b = {:.17g} Pa, kappa = kappa_b = {:.17g}\n", m.contact_modulus,

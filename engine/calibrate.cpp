@@ -79,6 +79,7 @@ CalibrationResult calibrate(const Material& start, const CalibrationTargets& tar
   auto q_of = [](const CalibrationStep& s) { return s.ucs / std::max(s.tensile_strength, 1.0); };
   const double q_target = ucs_lever ? targets.ucs / targets.tensile_strength : 0.0;
   std::size_t found = 0;  // index of the found set in the history
+  int flat_steps = 0;     // consecutive flat secants of the ratio lever
   for (int it = 0; it < o.max_iterations; ++it) {
     CalibrationStep step = evaluate(packings, m, o, ucs_lever);
     r.history.push_back(step);
@@ -119,15 +120,22 @@ CalibrationResult calibrate(const Material& start, const CalibrationTargets& tar
         q_slope = (q - q_of(a)) / dr;
         break;
       }
-      if (q_slope * ratio / q >= 0.05) {
+      // A flat secant (d ln q / d ln ratio < 0.05) is first checked with a
+      // doubled ratio: on one packing UCS can stay flat over a short step and
+      // rise further on (0017, standard: 22.3 MPa at 1 and 1.27, 25.0 at 2.43).
+      const bool flat = q_slope * ratio / q < 0.05;
+      flat_steps = flat ? flat_steps + 1 : 0;
+      if (!flat) {
         ratio_new = ratio + (q_target - q) / q_slope;
         ratio_new = std::clamp(ratio_new, 0.5 * ratio, std::min(2.0 * ratio, o.max_shear_ratio));
+      } else if (flat_steps == 1 && ratio < o.max_shear_ratio) {
+        ratio_new = std::min(2.0 * ratio, o.max_shear_ratio);
       } else {
-        // The lever is spent (d ln q / d ln ratio < 0.05: the bonds of the
-        // compression test now break in tension, 0017). Hold the smallest
-        // ratio whose q is within 1 % of the q nearest its target: more
-        // shear strength buys no UCS there, and only suppresses the shear
-        // cracks that arrest is made of.
+        // The lever is spent (two flat secants: the bonds of the compression
+        // test now break in tension, 0017). Hold the smallest ratio whose q
+        // is within the UCS tolerance of the q nearest its target: more shear
+        // strength buys less UCS than the tolerance there, and suppresses the
+        // shear cracks that arrest is made of.
         r.ucs_limited = true;
         std::size_t nearest = found;
         for (std::size_t h = 0; h < r.history.size(); ++h) {
@@ -138,7 +146,7 @@ CalibrationResult calibrate(const Material& start, const CalibrationTargets& tar
         std::size_t held = nearest;
         for (std::size_t h = 0; h < r.history.size(); ++h) {
           const CalibrationStep& a = r.history[h];
-          if (std::fabs(q_of(a) / q_of(r.history[nearest]) - 1.0) <= 0.01 &&
+          if (std::fabs(q_of(a) / q_of(r.history[nearest]) - 1.0) <= o.tolerance_ucs &&
               a.shear_ratio() < r.history[held].shear_ratio()) {
             held = h;
           }

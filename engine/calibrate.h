@@ -56,8 +56,8 @@ struct CalibrationResult {
   CalibrationStep final_step;       // the found set's ensemble, per seed
   bool converged = false;           // every target met
   // The UCS target is out of reach of the ratio lever: UCS/T stopped growing
-  // with tau_c/sigma_c; the set meets E, nu and T with the ratio held where
-  // UCS/T came nearest its target.
+  // with tau_c/sigma_c; the set meets E, nu and T with the smallest ratio
+  // tried whose UCS/T is within tolerance_ucs of the nearest to its target.
   bool ucs_limited = false;
   std::vector<CalibrationStep> history;
 };
