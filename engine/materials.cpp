@@ -24,17 +24,17 @@ Material micro(double modulus, double kappa, double strength, double strength_st
 
 // Found by `fracmap calibrate` (docs/decisions/0003 and 0011), on their
 // scene's own box (lab 0.3 m, field 500 m), as the mean of their
-// calibration seeds (fast: 1-3; standard and paper: 1). The lab sets' last
-// argument is tau_c/sigma_c, raised towards the UCS target until UCS/T
-// stopped growing (0017).
+// calibration seeds (fast: 1-3; standard and paper: 1). The last argument
+// of lab/fast and lab/standard is tau_c/sigma_c, raised towards the UCS
+// target until UCS/T stopped growing (0017); lab/paper is not recalibrated.
 const std::array<CalibratedMaterial, 5> kSets{{
     {"lab", "fast",
-     micro(7.6495991466014051e9, 2.0, 1.9361549044688296e7, 3.8723181072185803e6, 2.433874243884329),
-     1.85e-3, 2.0, 0.30, 0.30, 8.3e9, 0.23, 6.4e6, 28.5e6, 8.300e9, 0.2264, 6.405e6, 23.00e6},
+     micro(7.6493416609516277e9, 2.0, 1.9339554404817514e7, 3.8679191698176116e6, 1.4412450294664132),
+     1.85e-3, 2.0, 0.30, 0.30, 8.3e9, 0.23, 6.4e6, 28.5e6, 8.300e9, 0.2264, 6.400e6, 22.27e6},
     {"lab", "standard",
-     micro(6.9608322066138906e9, 2.0212773350217943, 2.0847571819441818e7, 4.1695060903529418e6,
-           2.4339),
-     1.015e-3, 2.0, 0.30, 0.30, 8.3e9, 0.23, 6.4e6, 28.5e6, 8.257e9, 0.2278, 6.366e6, 24.96e6},
+     micro(6.9973894765334005e9, 2.0212773350217943, 2.0950077291989539e7, 4.1900071441823216e6,
+           2.5466502038949335),
+     1.015e-3, 2.0, 0.30, 0.30, 8.3e9, 0.23, 6.4e6, 28.5e6, 8.300e9, 0.2278, 6.400e6, 24.70e6},
     {"lab", "paper",
      micro(6.6585364980926685e9, 2.0, 2.2080836497494761e7, 4.4161575247191871e6), 0.614e-3,
      2.0, 0.30, 0.30, 8.3e9, 0.23, 6.4e6, 28.5e6, 8.300e9, 0.2256, 6.309e6, 23.95e6},

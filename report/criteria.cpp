@@ -31,7 +31,7 @@ const engine::CalibratedMaterial* match_calibrated(const SceneParams& s) {
 // Defaults when the scene's material is not a shipped calibrated set: the
 // macro tensile strength is taken as 0.33 x the mean bond tensile strength,
 // the ratio the lab/fast calibration measured on the 0.3 m box
-// (6.405 MPa / 19.36 MPa, decision 0017; 6.49 / 19.65 before it).
+// (6.40 MPa / 19.34 MPa, decision 0017; 6.49 / 19.65 before it).
 inline constexpr double kMacroOverMicroTensile = 0.33;
 
 CriteriaInputs criteria_inputs(const SceneParams& scene, double alpha, const CriteriaOptions& o) {

@@ -54,7 +54,7 @@ import json, sys
 d = json.loads(sys.argv[1])
 assert d["target_ucs_Pa"] == 0 and d["seed_ucs_Pa"] == [], d
 assert not d["ucs_limited"], d
-assert abs(d["shear_ratio"] - 2.433874243884329) < 1e-9, d
+assert abs(d["shear_ratio"] - 1.4412450294664132) < 1e-9, d
 PY
 # A bad notch is a usage error.
 if "$fracmap" labtest "${small[@]}" --test toughness --notch 0.9 >/dev/null 2>&1; then

@@ -190,13 +190,13 @@ TEST(SnapshotPayload, RejectsMalformedBytes) {
 TEST(Criteria, MatchPhysicsSection6) {
   SceneParams scene;
   scene.friction = 0.5;
-  scene.bond_tensile_mean = 1.9361549044688296e7;  // the lab/fast calibrated set
-  scene.bond_shear_mean = 2.433874243884329 * 1.9361549044688296e7;
-  scene.contact_modulus = 7.6495991466014051e9;
+  scene.bond_tensile_mean = 1.9339554404817514e7;  // the lab/fast calibrated set
+  scene.bond_shear_mean = 1.4412450294664132 * 1.9339554404817514e7;
+  scene.contact_modulus = 7.6493416609516277e9;
   CriteriaInputs in = criteria_inputs(scene, 0.5, {});
-  EXPECT_DOUBLE_EQ(in.T0, 6.405);
+  EXPECT_DOUBLE_EQ(in.T0, 6.4);
   EXPECT_NE(in.T0_source.find("lab/fast"), std::string::npos);
-  EXPECT_DOUBLE_EQ(in.cohesion, 0.5 * 2.433874243884329 * 6.405);
+  EXPECT_DOUBLE_EQ(in.cohesion, 0.5 * 1.4412450294664132 * 6.4);
   EXPECT_DOUBLE_EQ(in.blanton_b, 1.0);
   // Renshaw-Pollard: sigma_H/(T0 + sigma_h) equals the threshold on the line.
   double sh = 3.0, ds = renshaw_pollard_dsigma(in, sh);
