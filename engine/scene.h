@@ -61,9 +61,10 @@ struct Fluid {
   double permeability = 0.1 * 9.869233e-16;
   double aperture_force = 0.0;          // N, F0 of w = w0*F0/(F+F0); 0: mean F of the pressed pairs at start
   bool drained_boundary = false;        // outer boundary P = 0 instead of sealed
-  // Pressure clamped at 0 (the fluid cavitates); false keeps suction, which
-  // blew up the standard laboratory scenes (decision 0015).
-  bool cavitation = true;
+  // Pressure clamped at 0 (the fluid cavitates) only when the scene asks;
+  // the reference's equation has no clamp. The presets ask: suction blew up
+  // the standard laboratory scenes (decision 0015).
+  bool cavitation = false;
 };
 
 enum class InjectionMode { rate, pressure };

@@ -51,6 +51,9 @@ engine::Scene zhou2008_lab() {
   // The laboratory value the reference specified (PHYSICS.md 5); its loaded
   // result, 0.021 md, is what the confined network gives (labtest --test permeability).
   s.fluid.permeability = 0.1 * kMilliDarcy;
+  // Clamped at 0: with suction the standard laboratory scenes overlapped
+  // without bound where a slipping band dilated (decision 0015).
+  s.fluid.cavitation = true;
   s.injection.mode = engine::InjectionMode::rate;
   s.injection.rate = 1.0e-6;
   s.injection.duration = 3.0;
@@ -88,6 +91,7 @@ engine::Scene bonner_field() {
   s.fluid.viscosity = 1.0e-3;
   s.fluid.bulk_modulus = 2.0e9;
   s.fluid.permeability = 0.043 * kMilliDarcy;
+  s.fluid.cavitation = true;  // as the laboratory preset (decision 0015)
   s.injection.mode = engine::InjectionMode::rate;
   s.injection.rate = 1.0e-3;
   s.injection.duration = 3.0 * 3600.0;

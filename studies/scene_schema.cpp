@@ -223,7 +223,7 @@ std::vector<FieldSpec> build_fields() {
        "outer boundary drained (P = 0) instead of sealed"}));
   f.push_back(scene_field<&Scene::fluid, &Fluid::cavitation>(
       {"fluid.cavitation", "fluid.cavitation", K::boolean, U::none, closed(0, 0),
-       "pore pressure clamped at 0 (the fluid cavitates; default); false keeps suction"}));
+       "pore pressure clamped at 0 (the fluid cavitates; the presets set it); false keeps suction"}));
   // injection
   f.push_back(scene_field<&Scene::inject>(
       {"injection.enabled", "inject", K::boolean, U::none, closed(0, 0),
