@@ -1,11 +1,34 @@
 // The `fracmap` command: parses the command line, runs one subcommand, and
 // turns failures into one line on stderr and an exit code (0, 1 or 2).
+#include <cstdio>
 #include <exception>
+#include <string_view>
 
 #include <fmt/format.h>
 
 #include "cli/commands.h"
 #include "studies/diagnostics.h"
+
+namespace {
+
+// One message on stderr. A stream that cannot be written (a full disk,
+// 2>/dev/full) loses the message but never turns the exit code into an
+// abort.
+void to_stderr(std::string_view text) noexcept {
+  std::fwrite(text.data(), 1, text.size(), stderr);
+  std::fflush(stderr);
+}
+
+// Output that could not be written (>/dev/full) is a failure, not exit 0.
+int with_output_checked(int rc) noexcept {
+  if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+    to_stderr("fracmap: error: the output could not be written (standard output)\n");
+    return rc == fracmap::cli::kExitOk ? fracmap::cli::kExitRuntime : rc;
+  }
+  return rc;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace fracmap::cli;
@@ -36,24 +59,29 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     int rc = app.exit(e);
-    return rc == 0 ? kExitOk : kExitUsage;
+    return with_output_checked(rc == 0 ? kExitOk : kExitUsage);
   } catch (const fracmap::study::InputError& e) {
-    for (const auto& d : e.diagnostics()) fmt::print(stderr, "{}\n", d.str());
-    return kExitUsage;
+    for (const auto& d : e.diagnostics()) to_stderr(d.str() + "\n");
+    return with_output_checked(kExitUsage);
   } catch (const UsageError& e) {
-    fmt::print(stderr, "fracmap: error: {}\n", e.what());
-    return kExitUsage;
+    to_stderr(fmt::format("fracmap: error: {}\n", e.what()));
+    return with_output_checked(kExitUsage);
   } catch (const std::exception& e) {
-    fmt::print(stderr, "fracmap: error: {}\n", e.what());
+    to_stderr(fmt::format("fracmap: error: {}\n", e.what()));
+    return with_output_checked(kExitRuntime);
+  }
+  try {
+    if (show_version) {
+      print_version();
+      return with_output_checked(kExitOk);
+    }
+    if (app.get_subcommands().empty()) {
+      to_stderr(app.help());
+      return kExitUsage;
+    }
+  } catch (const std::exception& e) {
+    to_stderr(fmt::format("fracmap: error: {}\n", e.what()));
     return kExitRuntime;
   }
-  if (show_version) {
-    print_version();
-    return kExitOk;
-  }
-  if (app.get_subcommands().empty()) {
-    fmt::print(stderr, "{}", app.help());
-    return kExitUsage;
-  }
-  return outcome.exit_code;
+  return with_output_checked(outcome.exit_code);
 }

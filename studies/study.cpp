@@ -766,6 +766,13 @@ void StudyReader::expand(Study& s, const std::vector<std::int64_t>& seeds,
     add_point({&overrides_, &p.layer}, p.shown, true, false);
   }
   if (resolve_failed) return;  // duplicates would only echo those errors
+  if (s.points.empty()) {
+    // Every product point excluded and no extra point: nothing to run.
+    d_.error(excludes_.empty() ? study_at_ : excludes_.front().at,
+             "the study has no points: its exclusions remove every point of the product; "
+             "drop an [[exclude]] table or add [[points]]");
+    return;
+  }
   // The same scene twice would be one run listed twice.
   std::map<std::string, std::size_t> by_id;
   for (const StudyPoint& p : s.points) {

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The fracmap command's exit codes: 0 success, 2 usage error.
+# The fracmap command's exit codes: 0 success, 1 runtime failure, 2 usage error.
 set -u
 fracmap="${1:?usage: cli_exit_codes.sh FRACMAP}"
 fail=0
@@ -14,4 +14,11 @@ expect 0 --help
 expect 2 --bogus
 expect 2 no-such-subcommand
 expect 2
+# Streams that cannot be written (issue 19): an error in the exit code, never an abort.
+got=$("$fracmap" --bogus 2>/dev/full >/dev/null; echo $?)
+[[ $got -eq 2 ]] || { echo "fracmap --bogus 2>/dev/full: exit $got, expected 2"; fail=1; }
+got=$("$fracmap" validate /nonexistent/study.toml 2>/dev/full >/dev/null; echo $?)
+[[ $got -eq 2 ]] || { echo "fracmap validate missing 2>/dev/full: exit $got, expected 2"; fail=1; }
+got=$("$fracmap" --version >/dev/full 2>/dev/null; echo $?)
+[[ $got -eq 1 ]] || { echo "fracmap --version >/dev/full: exit $got, expected 1"; fail=1; }
 exit $fail

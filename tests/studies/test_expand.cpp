@@ -126,6 +126,23 @@ TEST(StudyExpand, ExclusionsDropMatchingProductPoints) {
   for (std::size_t i = 0; i < row.points.size(); ++i) EXPECT_EQ(row.points[i].index, i);
 }
 
+TEST(StudyExpand, ExclusionsThatRemoveEveryPointAreAnInputError) {
+  // Issue 19: such a study crashed `fracmap validate` and ran 0 runs.
+  const std::string text = kHead + "[axes]\ntheta_deg = [30, 60]\n"
+                                   "[[exclude]]\ntheta_deg = 30\n[[exclude]]\ntheta_deg = 60\n";
+  try {
+    load(text);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    const auto& d = e.diagnostics();
+    ASSERT_EQ(d.size(), 1U) << e.what();
+    EXPECT_EQ(d[0].where.line, 6U);  // the first [[exclude]]
+    EXPECT_NE(d[0].message.find("the study has no points"), std::string::npos) << d[0].message;
+  }
+  // With an extra point there is something to run.
+  EXPECT_EQ(load(text + "[[points]]\ntheta_deg = 45\n").points.size(), 1U);
+}
+
 TEST(StudyExpand, ExtraPointsComeAfterTheProduct) {
   const Study s = load(kHead + "seeds = [1, 2]\n[axes]\ntheta_deg = [30, 60]\n"
                                "[[points]]\ntheta_deg = 45\nsigma_H_MPa = 12\n"
