@@ -432,6 +432,7 @@ void StudyReader::read_axis(const Entry& e) {
   }
   const UnitSpelling* unit = tables ? group_unit(e.name) : nullptr;
   std::vector<std::string> first_keys;
+  std::map<std::vector<std::pair<std::string, Value>>, std::size_t> seen_values;
   for (std::size_t i = 0; i < arr->size(); ++i) {
     const toml::node& v = *arr->get(i);
     const Location vat = locate(file_, v.source());
@@ -468,22 +469,17 @@ void StudyReader::read_axis(const Entry& e) {
       entry.layer.sets.push_back(Assignment{match->ref, std::move(*value), vat, e.name});
     }
     // Two entries that set the same values would give the same run twice.
-    bool duplicate = false;
-    for (const AxisEntry& other : axis.entries) {
-      if (other.layer.sets.size() != entry.layer.sets.size()) continue;
-      bool same = true;
-      for (std::size_t j = 0; j < other.layer.sets.size() && same; ++j) {
-        same = other.layer.sets[j].ref == entry.layer.sets[j].ref &&
-               other.layer.sets[j].value == entry.layer.sets[j].value;
-      }
-      if (same) {
-        d_.error(vat, fmt::format("axis '{}': duplicate value {} (also at {}:{})", e.name,
-                                  entry.shown.label, other.at.line, other.at.column));
-        duplicate = true;
-        break;
-      }
+    // Looked up in an ordered index, so 10^5 values cost n log n, not n^2.
+    std::vector<std::pair<std::string, Value>> key;
+    for (const Assignment& a : entry.layer.sets) key.emplace_back(a.ref.path(), a.value);
+    auto [it, fresh] = seen_values.emplace(std::move(key), axis.entries.size());
+    if (!fresh) {
+      const AxisEntry& other = axis.entries[it->second];
+      d_.error(vat, fmt::format("axis '{}': duplicate value {} (also at {}:{})", e.name,
+                                entry.shown.label, other.at.line, other.at.column));
+      continue;
     }
-    if (!duplicate) axis.entries.push_back(std::move(entry));
+    axis.entries.push_back(std::move(entry));
   }
   axes_.push_back(std::move(axis));
 }

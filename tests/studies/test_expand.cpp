@@ -1,5 +1,6 @@
 // Expansion golden tests: counts, order, linked axes, exclusions, extra
 // points, ranges, seeds, overrides, fidelity and scene files.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -141,6 +142,20 @@ TEST(StudyExpand, ExclusionsThatRemoveEveryPointAreAnInputError) {
   }
   // With an extra point there is something to run.
   EXPECT_EQ(load(text + "[[points]]\ntheta_deg = 45\n").points.size(), 1U);
+}
+
+TEST(StudyExpand, DuplicateAxisValuesAreFoundInALongAxis) {
+  // Issue 19: the duplicate scan was quadratic (10^5 values took 61 s).
+  std::string values;
+  for (int i = 0; i < 20000; ++i) values += fmt::format("{}{}", i ? ", " : "", 0.1 + 1e-6 * i);
+  try {
+    load(kHead + "[axes]\nalpha = [" + values + ", 0.1]\n");
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    ASSERT_EQ(e.diagnostics().size(), 1U) << e.what();
+    EXPECT_NE(e.diagnostics()[0].message.find("duplicate value 0.1 (also at 5:10)"), std::string::npos)
+        << e.diagnostics()[0].message;
+  }
 }
 
 TEST(StudyExpand, ExtraPointsComeAfterTheProduct) {
