@@ -591,10 +591,18 @@ void Runner::worker(std::size_t slot_index) {
 
 RunSummary Runner::run() {
   const std::filesystem::path db_path(options_.db_path);
+  // The database's folder must exist: a mistyped --db path is an error,
+  // not a new folder tree (issue 19).
+  const std::filesystem::path folder =
+      db_path.has_parent_path() ? db_path.parent_path() : std::filesystem::path(".");
+  std::error_code ec;
+  if (!std::filesystem::is_directory(folder, ec)) {
+    throw std::runtime_error(fmt::format("cannot create the database {}: the folder {} does not exist",
+                                         db_path.string(), folder.string()));
+  }
   std::filesystem::path side = db_path;
   side += ".cache";
-  std::error_code ec;
-  std::filesystem::create_directories(side, ec);
+  std::filesystem::create_directory(side, ec);
   if (ec) throw std::runtime_error(fmt::format("cannot create {}: {}", side.string(), ec.message()));
   RunnerLock runner_lock(side / "runner.lock", options_.db_path);
 

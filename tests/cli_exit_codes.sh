@@ -21,4 +21,10 @@ got=$("$fracmap" validate /nonexistent/study.toml 2>/dev/full >/dev/null; echo $
 [[ $got -eq 2 ]] || { echo "fracmap validate missing 2>/dev/full: exit $got, expected 2"; fail=1; }
 got=$("$fracmap" --version >/dev/full 2>/dev/null; echo $?)
 [[ $got -eq 1 ]] || { echo "fracmap --version >/dev/full: exit $got, expected 1"; fail=1; }
+# A --db in a folder that does not exist: exit 1 with a message, and no folder made.
+study="$(dirname "${BASH_SOURCE[0]}")/../studies/zhou2008.toml"
+gone="/tmp/fracmap-no-such-folder-$$"
+got=$("$fracmap" run "$study" --db "$gone/sub/x.db" --no-report >/dev/null 2>&1; echo $?)
+[[ $got -eq 1 ]] || { echo "fracmap run --db $gone/sub/x.db: exit $got, expected 1"; fail=1; }
+[[ ! -e "$gone" ]] || { echo "fracmap run made $gone"; rm -rf "$gone"; fail=1; }
 exit $fail
