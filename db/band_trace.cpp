@@ -9,20 +9,6 @@
 
 namespace fracmap::db {
 
-namespace {
-
-std::string sql_text(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) {
-    if (c == '\'') out += '\'';
-    out += c;
-  }
-  return out + "'";
-}
-
-
-}  // namespace
-
 std::string band_trace_json(std::size_t prefracture, const std::vector<engine::BandSample>& trace) {
   const std::size_t bins = trace.empty() ? 0 : trace.front().pressure.size();
   const bool fluid = !trace.empty() && trace.front().fluid.size() == bins;
@@ -55,15 +41,14 @@ std::vector<engine::BandSample> read_band_trace(Connection& guarded, const std::
                                                 std::size_t prefracture) {
   // The payload read whole and its flat arrays parsed here: the query
   // guard refuses table-valued functions such as json_each.
-  auto r = run_query(guarded, fmt::format("SELECT payload FROM snapshots WHERE run_id = {} AND kind = '{}' "
-                                          "AND encoding = 'json' AND json_extract(payload, '$.prefracture') = {} "
-                                          "ORDER BY seq LIMIT 1",
-                                          sql_text(run_id), kSnapshotKindBandTrace, prefracture));
+  Statement q(guarded,
+              "SELECT payload FROM snapshots WHERE run_id = ?1 AND kind = ?2 AND encoding = 'json' "
+              "AND json_extract(payload, '$.prefracture') = ?3 ORDER BY seq LIMIT 1");
+  q.bind(1, run_id).bind(2, kSnapshotKindBandTrace).bind(3, static_cast<std::int64_t>(prefracture));
   std::vector<engine::BandSample> out;
-  if (r.rows.empty()) return out;
-  const auto* text = std::get_if<std::string>(&r.rows[0][0]);
-  if (!text) throw Error(fmt::format("band_trace of run {}: the payload is not text", run_id));
-  const std::string_view json(*text);
+  if (!q.step()) return out;
+  const std::string text = q.column_text(0);
+  const std::string_view json(text);
   auto bad = [&](const char* what) {
     return Error(fmt::format("band_trace of run {} pre-fracture {}: {}", run_id, prefracture, what));
   };

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "db/query.h"
+#include "db/sqlite.h"
 #include "engine/classify.h"
 
 namespace fracmap::db {
@@ -22,7 +22,7 @@ inline constexpr const char* kSnapshotKindBandTrace = "band_trace";
 std::string band_trace_json(std::size_t prefracture, const std::vector<engine::BandSample>& trace);
 
 // The stored trace of one run's pre-fracture; empty when there is none.
-// `guarded` is a connection from open_guarded().
+// `guarded` is a connection from open_guarded() (reads only).
 std::vector<engine::BandSample> read_band_trace(Connection& guarded, const std::string& run_id,
                                                 std::size_t prefracture);
 

@@ -219,11 +219,11 @@ SimulationResult simulate(const Scene& scene, const Specimen& specimen,
     for (Crack& c : now.cracks) c.time = to_injected(c.time);
     now.particle_diameter = r.particle_diameter;
     now.injection_start = t0;
-    now.band_trace = r.band_trace;
-    for (const PrefractureOutcome& o : classify_run(scene, now, cx, cy)) {
-      if (!o.metrics.settled) return false;
-    }
-    return true;
+    now.band_trace = std::move(r.band_trace);  // borrowed, not copied, each sample
+    const std::vector<PrefractureOutcome> outcomes = classify_run(scene, now, cx, cy);
+    r.band_trace = std::move(now.band_trace);
+    return std::all_of(outcomes.begin(), outcomes.end(),
+                       [](const PrefractureOutcome& o) { return o.metrics.settled; });
   };
   bool decided = false;
   auto record = [&] {

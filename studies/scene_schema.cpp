@@ -1,6 +1,7 @@
 #include "studies/scene_schema.h"
 
 #include <algorithm>
+#include <span>
 #include <array>
 #include <cctype>
 #include <cmath>
@@ -78,6 +79,11 @@ constexpr std::array<std::string_view, 2> kInjectionModes{"rate", "pressure"};
 constexpr std::array<std::string_view, 2> kInjectionUntil{"duration", "decided"};
 
 Range closed(double lo, double hi) { return {lo, hi, false, false}; }
+
+FieldSpec with_choices(FieldSpec f, std::span<const std::string_view> choices) {
+  f.choices = choices;
+  return f;
+}
 Range open_min(double lo, double hi) { return {lo, hi, true, false}; }
 
 struct Row {
@@ -228,13 +234,10 @@ std::vector<FieldSpec> build_fields() {
   f.push_back(scene_field<&Scene::inject>(
       {"injection.enabled", "inject", K::boolean, U::none, closed(0, 0),
        "false: no injection and no fluid network"}));
-  {
-    FieldSpec mode = scene_field<&Scene::injection, &Injection::mode>(
-        {"injection.mode", "injection.mode", K::enumeration, U::none, closed(0, 0),
-         "rate (constant q_i) or pressure (constant borehole pressure)"});
-    mode.choices = kInjectionModes;
-    f.push_back(mode);
-  }
+  f.push_back(with_choices(scene_field<&Scene::injection, &Injection::mode>(
+                               {"injection.mode", "injection.mode", K::enumeration, U::none, closed(0, 0),
+                                "rate (constant q_i) or pressure (constant borehole pressure)"}),
+                           kInjectionModes));
   f.push_back(scene_field<&Scene::injection, &Injection::rate>(
       {"injection.rate", "injection.rate", K::number, U::flow_rate, closed(0, 1e3),
        "q_i, per metre of thickness"}));
@@ -244,13 +247,11 @@ std::vector<FieldSpec> build_fields() {
   f.push_back(scene_field<&Scene::injection, &Injection::duration>(
       {"injection.duration", "injection.duration", K::number, U::time, open_min(0, 1e9),
        "injected time (run length; the cap when until = \"decided\")"}));
-  {
-    FieldSpec until = scene_field<&Scene::injection, &Injection::until>(
-        {"injection.until", "injection.until", K::enumeration, U::none, closed(0, 0),
-         "duration (inject for duration_s) or decided (stop once every pre-fracture's class has its evidence)"});
-    until.choices = kInjectionUntil;
-    f.push_back(until);
-  }
+  f.push_back(with_choices(
+      scene_field<&Scene::injection, &Injection::until>(
+          {"injection.until", "injection.until", K::enumeration, U::none, closed(0, 0),
+           "duration (inject for duration_s) or decided (stop once every pre-fracture's class has its evidence)"}),
+      kInjectionUntil));
   // numerics
   f.push_back(scene_field<&Scene::numerics, &Numerics::timestep_safety>(
       {"numerics.timestep_safety", "numerics.timestep_safety", K::number, U::none,

@@ -112,6 +112,19 @@ fe::Specimen specimen(double side, double rmin, std::uint64_t seed) {
   return fe::make_specimen(lab().micro, s);
 }
 
+// Grains fixed and settled, and a water network (1 mPa s, 2 GPa) of uniform
+// apertures (F0 huge: the geometry alone) still to be built on them.
+fe::FluidNetwork frozen_water_network(fe::World& w) {
+  for (auto& f : w.particles.fixed) f = 1;
+  w.step();
+  w.clear_topology_changed();
+  fe::FluidNetwork net;
+  net.params.viscosity = 1e-3;
+  net.params.bulk_modulus = 2e9;
+  net.params.aperture_force = 1e300;
+  return net;
+}
+
 }  // namespace
 
 TEST(Fluid, OneDimensionalDiffusionMatchesErfcExplicit) { diffusion_case(0.5); }
@@ -122,13 +135,7 @@ TEST(Fluid, DarcyPermeabilityMatchesPipeSum) {
   fe::Specimen sp = specimen(0.03, 0.5e-3, 5);
   fe::WorldSettings ws;
   auto w = fe::make_world(sp, ws);
-  for (auto& f : w->particles.fixed) f = 1;
-  w->step();
-  w->clear_topology_changed();
-  fe::FluidNetwork net;
-  net.params.viscosity = 1e-3;
-  net.params.bulk_modulus = 2e9;
-  net.params.aperture_force = 1e300;  // uniform apertures: the geometry alone
+  fe::FluidNetwork net = frozen_water_network(*w);
   build_fluid_network(*w, 1e-15, net);
   // Held bands at the left and right faces, steady state by implicit steps
   // (engine/labtest.h, shared with the permeability test).
@@ -281,13 +288,7 @@ LeakOff leak_off(const fe::Specimen& sp, double half_length, double r_bh) {
     if (std::fabs(w->particles.x[i] - cx) < half_length && std::fabs(w->particles.y[i] - cy) < rmin) keep[i] = 0;
   }
   w->remove_particles(keep);
-  for (auto& f : w->particles.fixed) f = 1;
-  w->step();
-  w->clear_topology_changed();
-  fe::FluidNetwork net;
-  net.params.viscosity = 1e-3;
-  net.params.bulk_modulus = 2e9;
-  net.params.aperture_force = 1e300;  // uniform apertures
+  fe::FluidNetwork net = frozen_water_network(*w);
   net.params.rate = 0.0;
   net.params.borehole_x = cx;
   net.params.borehole_y = cy;

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <functional>
+#include <initializer_list>
 
 #include <gtest/gtest.h>
 
@@ -23,6 +25,30 @@ fe::SpecimenSpec calibration_spec(const fe::CalibratedMaterial& c, std::uint64_t
   spec.radius_ratio = c.radius_ratio;
   spec.seed = seed;
   return spec;
+}
+
+// Means of E, nu and T (elastic and direct tension tests) over the packings
+// of `seeds` of set c, each printed; `each`, when given, measures more on
+// every specimen.
+struct Means {
+  double e = 0.0, nu = 0.0, t = 0.0;
+};
+void ensemble_means(const fe::CalibratedMaterial& c, std::initializer_list<std::uint64_t> seeds,
+                    Means& out, const std::function<void(const fe::Specimen&)>& each = {}) {
+  const double n = static_cast<double>(seeds.size());
+  for (std::uint64_t seed : seeds) {
+    fe::Specimen s = fe::make_specimen(c.micro, calibration_spec(c, seed));
+    auto [u, ten] = fe::elastic_and_tension(s, fe::LabOptions{});
+    ASSERT_EQ(u.status, fe::RunStatus::ok);
+    ASSERT_EQ(ten.status, fe::RunStatus::ok);
+    std::printf("seed %llu: E %.3f GPa, nu %.3f, T %.3f MPa\n", static_cast<unsigned long long>(seed),
+                u.youngs_modulus / 1e9, u.poisson_ratio, ten.tensile_strength / 1e6);
+    out.e += u.youngs_modulus / n;
+    out.nu += u.poisson_ratio / n;
+    out.t += ten.tensile_strength / n;
+    if (each) each(s);
+    if (::testing::Test::HasFatalFailure()) return;
+  }
 }
 
 void check_set(std::string_view material, std::string_view fidelity) {
@@ -57,20 +83,9 @@ TEST(LabTest, LabMaterialFastReachesTargets) { check_set("lab", "fast"); }
 TEST(LabTest, LabMaterialFastReachesTargetsOnUnseenPackings) {
   const fe::CalibratedMaterial* c = fe::find_calibrated("lab", "fast");
   ASSERT_NE(c, nullptr);
-  double e = 0.0, nu = 0.0, t = 0.0;
-  const std::uint64_t seeds[] = {4, 5, 6};
-  for (std::uint64_t seed : seeds) {
-    fe::Specimen s = fe::make_specimen(c->micro, calibration_spec(*c, seed));
-    auto [u, ten] = fe::elastic_and_tension(s, fe::LabOptions{});
-    ASSERT_EQ(u.status, fe::RunStatus::ok);
-    ASSERT_EQ(ten.status, fe::RunStatus::ok);
-    std::printf("seed %llu: E %.3f GPa, nu %.3f, T %.3f MPa\n",
-                static_cast<unsigned long long>(seed), u.youngs_modulus / 1e9, u.poisson_ratio,
-                ten.tensile_strength / 1e6);
-    e += u.youngs_modulus / 3.0;
-    nu += u.poisson_ratio / 3.0;
-    t += ten.tensile_strength / 3.0;
-  }
+  Means m;
+  ASSERT_NO_FATAL_FAILURE(ensemble_means(*c, {4, 5, 6}, m));
+  const double e = m.e, nu = m.nu, t = m.t;
   EXPECT_NEAR(e / c->target_E, 1.0, 0.10) << "mean E " << e;
   EXPECT_NEAR(nu, c->target_nu, 0.03) << "mean nu";
   EXPECT_NEAR(t / c->target_T, 1.0, 0.10) << "mean T " << t;
@@ -88,23 +103,18 @@ TEST(LabTest, LabMaterialFastUcsAsFarAsTheShearRatioReaches) {
   fe::Material doubled = c->micro;
   doubled.bond_shear_mean *= 2.0;
   doubled.bond_shear_std *= 2.0;
-  double e = 0.0, nu = 0.0, t = 0.0, ucs = 0.0, ucs_doubled = 0.0;
-  for (std::uint64_t seed : {1u, 2u, 3u}) {
-    fe::Specimen s = fe::make_specimen(c->micro, calibration_spec(*c, seed));
-    auto [u, ten] = fe::elastic_and_tension(s, fe::LabOptions{});
+  double ucs = 0.0, ucs_doubled = 0.0;
+  Means m;
+  ASSERT_NO_FATAL_FAILURE(ensemble_means(*c, {1, 2, 3}, m, [&](const fe::Specimen& s) {
     fe::UniaxialResult f = fe::uniaxial_test(s, fe::LabOptions{});
     fe::UniaxialResult g = fe::uniaxial_test(fe::with_material(s, doubled), fe::LabOptions{});
     ASSERT_EQ(f.status, fe::RunStatus::ok);
     ASSERT_EQ(g.status, fe::RunStatus::ok);
-    std::printf("seed %llu: E %.3f GPa, nu %.3f, T %.3f MPa, UCS %.2f MPa (tau_c doubled: %.2f)\n",
-                static_cast<unsigned long long>(seed), u.youngs_modulus / 1e9, u.poisson_ratio,
-                ten.tensile_strength / 1e6, f.ucs / 1e6, g.ucs / 1e6);
-    e += u.youngs_modulus / 3.0;
-    nu += u.poisson_ratio / 3.0;
-    t += ten.tensile_strength / 3.0;
+    std::printf("  UCS %.2f MPa (tau_c doubled: %.2f)\n", f.ucs / 1e6, g.ucs / 1e6);
     ucs += f.ucs / 3.0;
     ucs_doubled += g.ucs / 3.0;
-  }
+  }));
+  const double e = m.e, nu = m.nu, t = m.t;
   EXPECT_NEAR(e / c->target_E, 1.0, 0.03) << "mean E " << e;
   EXPECT_NEAR(nu, c->target_nu, 0.01) << "mean nu";
   EXPECT_NEAR(t / c->target_T, 1.0, 0.04) << "mean T " << t;
