@@ -5,6 +5,8 @@
 #include <limits>
 #include <numbers>
 
+#include "engine/vec.h"
+
 namespace fracmap::engine {
 
 namespace {
@@ -52,6 +54,97 @@ void count_cracks(const World& w, std::size_t& tensile, std::size_t& shear) {
 }
 
 }  // namespace
+
+namespace {
+
+// Diffusivity k K_f / (mu phi) over the domains other than `slot`: k the
+// affine permeability (network_permeability's sum, x and y averaged), phi the
+// porosity.
+double rock_diffusivity(const World& w, const FluidNetwork& net, std::size_t slot) {
+  double pore = 0.0, area = 0.0;
+  for (std::size_t d = 0; d < net.domain_count(); ++d) {
+    if (d == slot) continue;
+    pore += net.volume[d];
+    area += net.area[d];
+  }
+  double sum = 0.0;
+  for (std::size_t k = 0; k < net.pipe_p.size(); ++k) {
+    if (net.pipe_b[k] < 0 || net.pipe_open[k]) continue;
+    const auto a = static_cast<std::size_t>(net.pipe_a[k]), b = static_cast<std::size_t>(net.pipe_b[k]);
+    if (a == slot || b == slot) continue;
+    const double dx = net.cx[b] - net.cx[a], dy = net.cy[b] - net.cy[a];
+    const double wk = net.pipe_aperture[k];
+    sum += 0.5 * wk * wk * wk * (dx * dx + dy * dy) / net.pipe_length[k];
+  }
+  if (area <= 0.0 || pore <= 0.0) return 0.0;
+  const double k = sum / (12.0 * area);
+  const double phi = pore / (w.settings.thickness * area);
+  return k * net.params.bulk_modulus / (net.params.viscosity * phi);
+}
+
+}  // namespace
+
+LeakOffResult leak_off_test(const Specimen& specimen, const LeakOffOptions& o) {
+  LeakOffResult out;
+  WorldSettings ws;
+  auto w = make_world(specimen, ws);
+  const double cx = 0.5 * (specimen.walls[kLeft] + specimen.walls[kRight]);
+  const double cy = 0.5 * (specimen.walls[kBottom] + specimen.walls[kTop]);
+  cut_borehole(*w, cx, cy, o.borehole_radius);
+  const double rmin = w->min_radius();
+  std::vector<std::uint8_t> keep(w->particles.size(), 1);
+  for (std::size_t i = 0; i < keep.size(); ++i) {
+    if (std::fabs(w->particles.x[i] - cx) < o.half_length && std::fabs(w->particles.y[i] - cy) < o.cut * rmin) {
+      keep[i] = 0;
+    }
+  }
+  w->remove_particles(keep);
+  for (auto& f : w->particles.fixed) f = 1;  // a rigid skeleton: fluid only
+  w->step();
+  w->clear_topology_changed();
+  FluidNetwork net;
+  net.params.viscosity = 1e-3;
+  net.params.bulk_modulus = 2e9;
+  net.params.aperture_force = 1e300;  // every pipe at w0
+  net.params.borehole_x = cx;
+  net.params.borehole_y = cy;
+  build_fluid_network(*w, 1e-15, net);
+  if (net.borehole < 0) return out;
+  const auto slot = static_cast<std::size_t>(net.borehole);
+  const std::uint32_t b0 = net.first[slot], n = net.first[slot + 1] - b0;
+  for (std::uint32_t k = 0; k < n; ++k) {
+    std::uint32_t i = net.vertex[b0 + k], j = net.vertex[b0 + next_around(k, n)];
+    out.perimeter += length(w->particles.x[j] - w->particles.x[i], w->particles.y[j] - w->particles.y[i]);
+  }
+  out.diffusivity = rock_diffusivity(*w, net, slot);
+  if (!(out.diffusivity > 0.0)) return out;
+  const double t_lo = o.length_lo * o.length_lo / out.diffusivity;
+  const double t_hi = o.length_hi * o.length_hi / out.diffusivity;
+  net.held.assign(net.domain_count(), std::numeric_limits<double>::quiet_NaN());
+  net.held[slot] = o.pressure;
+  const double dt = t_hi / o.steps;
+  std::vector<double> ts, vs;
+  bool converged = true;
+  for (int s = 1; s <= o.steps; ++s) {
+    converged = fluid_step(*w, net, dt) && converged;
+    const double t = s * dt;
+    if (t >= t_lo) {
+      ts.push_back(std::log(t));
+      vs.push_back(std::log(net.injected - net.mass[slot]));
+    }
+  }
+  out.slope = fit_slope(ts, vs);
+  out.coefficient = (net.injected - net.mass[slot]) / (out.perimeter * std::sqrt(t_hi));
+  const auto part = static_cast<std::ptrdiff_t>(ts.size() / 4);
+  for (std::ptrdiff_t q = 0; q < 4 && part > 1; ++q) {
+    std::vector<double> tq(ts.begin() + q * part, ts.begin() + (q + 1) * part);
+    std::vector<double> vq(vs.begin() + q * part, vs.begin() + (q + 1) * part);
+    out.part_slope[q] = fit_slope(tq, vq);
+    out.part_length[q] = std::sqrt(out.diffusivity * std::exp(tq.front()));
+  }
+  out.ok = converged;
+  return out;
+}
 
 double fit_slope(const std::vector<double>& x, const std::vector<double>& y) {
   std::size_t n = std::min(x.size(), y.size());

@@ -143,6 +143,41 @@ PermeabilityResult permeability_test(const Specimen& specimen, const Permeabilit
 // pressure forces it wrote into the particles.
 double darcy_permeability(World& w, FluidNetwork& net, bool along_x);
 
+// Leak-off from an open slot (the open-fractures issue, decisions 0015 and
+// 0021). A slot of half-length L through a borehole of radius r_bh is cut
+// from the fixed specimen (disks whose centres lie within `cut` smallest
+// radii of its line are removed); its one domain is held at `pressure` and
+// the fluid it loses into the uniform network (F0 huge: every pipe at w0) is
+// V(t), the volume injected to hold it less what the slot itself stores by
+// compression. Carter's 1D law, V = 2 C P sqrt(t) with P the wetted
+// perimeter, holds while the diffusion length sqrt(D t) is short against the
+// slot and long against a pore. The window is given in diffusion lengths, D
+// the rock's diffusivity around the slot (the slot's own pipes, which span
+// from its centroid, left out).
+struct LeakOffOptions {
+  double half_length = 8e-3;    // m, L
+  double borehole_radius = 2e-3;// m, r_bh
+  double cut = 1.0;             // -, slot half-height in smallest radii
+  double length_lo = 2e-3;      // m, window start (diffusion length)
+  double length_hi = 5e-3;      // m, window end
+  double pressure = 1e5;        // Pa, held in the slot
+  int steps = 800;              // fluid steps over [0, t_hi]
+};
+
+struct LeakOffResult {
+  double slope = 0.0;           // -, d log V / d log t over the window
+  double coefficient = 0.0;     // m/s^1/2, V / (P sqrt t) at the window's end
+  double perimeter = 0.0;       // m, the slot domain's wetted perimeter
+  double diffusivity = 0.0;     // m^2/s, D = k K_f / (mu phi) of the rock
+  // Local slopes over four equal parts of the window in t, with the
+  // diffusion length where each starts (m): how the slope nears 1/2.
+  double part_slope[4] = {0.0, 0.0, 0.0, 0.0};
+  double part_length[4] = {0.0, 0.0, 0.0, 0.0};
+  bool ok = false;              // the slot is a domain and every step converged
+};
+
+LeakOffResult leak_off_test(const Specimen& specimen, const LeakOffOptions& options);
+
 // Least-squares slope of y against x.
 double fit_slope(const std::vector<double>& x, const std::vector<double>& y);
 
