@@ -9,6 +9,8 @@ add_executable(fracmap
   cmd_validate.cpp
   cmd_expand.cpp
   cmd_run.cpp
+  cmd_merge.cpp
+  cmd_slurm.cpp
   cmd_labtest.cpp
   cmd_scene.cpp
 )

@@ -1,4 +1,5 @@
-// `fracmap run FILE [--db PATH] [-j J] [-t T] [--fidelity NAME] [--points LIST] [--no-report]`:
+// `fracmap run FILE [--db PATH] [-j J] [-t T] [--fidelity NAME] [--points LIST] [--cache DIR]
+// [--no-report]`:
 // runs what is missing of a study (studies/runner.h) with a live progress
 // line, then rewrites the study's report beside the database.
 //
@@ -148,6 +149,7 @@ struct RunArgs {
   std::string fidelity;
   std::vector<std::size_t> points;
   bool no_report = false;
+  std::string cache;
 };
 
 // Rewrites the study's report beside the database; a failure is reported and
@@ -181,6 +183,7 @@ int run_command(const RunArgs& a) {
   options.db_path = a.db;
   options.jobs = a.jobs;
   options.threads = a.threads;
+  options.cache_dir = a.cache;
   const bool tty = ::isatty(STDERR_FILENO) == 1;
   options.progress_interval_s = tty ? 0.5 : 1.0;
 
@@ -247,6 +250,9 @@ void add_run(CLI::App& app, Outcome& outcome) {
                   "Run only these point indices (comma list, as `fracmap expand` numbers them); the "
                   "others stay registered and pending")
       ->delimiter(',');
+  cmd->add_option("--cache", args->cache,
+                  "Specimen cache folder, may be shared by concurrent runs on other databases "
+                  "(default: <db>.cache/specimens)");
   cmd->add_flag("--no-report", args->no_report,
                 "Do not rewrite the study's report (default: <db folder>/<db name>-report/<study>)");
   cmd->callback([args, &outcome] { outcome.exit_code = run_command(*args); });

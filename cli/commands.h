@@ -40,6 +40,9 @@ void add_validate(CLI::App& app, Outcome& outcome);
 void add_expand(CLI::App& app, Outcome& outcome);
 // run FILE: the study runner (studies/runner.h).
 void add_run(CLI::App& app, Outcome& outcome);
+// Beyond one machine: merge SHARD.db... (cmd_merge.cpp), slurm submit|status|resubmit.
+void add_merge(CLI::App& app, Outcome& outcome);
+void add_slurm(CLI::App& app, Outcome& outcome);
 
 // Engine subcommands: labtest, calibrate.
 void add_labtest(CLI::App& app, Outcome& outcome);

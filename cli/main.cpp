@@ -51,6 +51,8 @@ int main(int argc, char** argv) {
   add_validate(app, outcome);
   add_expand(app, outcome);
   add_run(app, outcome);
+  add_merge(app, outcome);
+  add_slurm(app, outcome);
   add_labtest(app, outcome);
   add_calibrate(app, outcome);
   add_scene(app, outcome);

@@ -2,6 +2,7 @@ add_library(fracmap_db
   band_trace.cpp
   export.cpp
   json_text.cpp
+  merge.cpp
   query.cpp
   reader.cpp
   records.cpp
@@ -10,6 +11,7 @@ add_library(fracmap_db
   snapshot_payload.cpp
   sqlite.cpp
   sqlite_info.cpp
+  submissions.cpp
   writer.cpp
 )
 add_library(fracmap::db ALIAS fracmap_db)

@@ -318,8 +318,49 @@ std::string migration4() {
          "ALTER TABLE outcomes_v4 RENAME TO outcomes;\n" + migration2();
 }
 
+// Version 5: SLURM submissions (`fracmap slurm`, docs/decisions/0018): what
+// each job array was asked to run, so that `slurm status` and `resubmit`
+// find each run's task, shard database and log. Tables of their own only.
+constexpr const char* kMigration5 = R"sql(
+CREATE TABLE slurm_submissions (
+  submission INTEGER PRIMARY KEY,
+  job_id TEXT NOT NULL,                   -- the array job id sbatch --parsable printed
+  study TEXT NOT NULL,                    -- the registered study name
+  study_file TEXT NOT NULL,               -- absolute path the tasks read
+  fidelity TEXT,                          -- run --fidelity; NULL: the study's own
+  partition TEXT,                         -- NULL: the cluster's default
+  time_limit TEXT,                        -- per task; NULL: the partition's default
+  cpus_per_task INTEGER NOT NULL,         -- threads per run
+  runs_per_task INTEGER NOT NULL,
+  tasks INTEGER NOT NULL,                 -- array size
+  shard_dir TEXT NOT NULL,                -- shards <job>_<task>.db, logs, exit codes
+  script TEXT NOT NULL,                   -- the job script, verbatim
+  resubmit_of INTEGER REFERENCES slurm_submissions(submission),
+  submitted_utc TEXT NOT NULL
+) STRICT;
+CREATE TABLE slurm_tasks (
+  submission INTEGER NOT NULL REFERENCES slurm_submissions(submission) ON DELETE CASCADE,
+  task INTEGER NOT NULL,                  -- SLURM_ARRAY_TASK_ID
+  shard TEXT NOT NULL,                    -- its shard database
+  log TEXT NOT NULL,                      -- its standard output and error
+  exit_file TEXT NOT NULL,                -- written with fracmap's exit code when it ends
+  command TEXT NOT NULL,                  -- the exact fracmap run command
+  PRIMARY KEY (submission, task)
+) STRICT;
+CREATE TABLE slurm_task_runs (
+  submission INTEGER NOT NULL,
+  task INTEGER NOT NULL,
+  point INTEGER NOT NULL,                 -- study point index (run --points)
+  run_id TEXT NOT NULL REFERENCES runs(run_id),
+  PRIMARY KEY (submission, task, point),
+  FOREIGN KEY (submission, task) REFERENCES slurm_tasks(submission, task) ON DELETE CASCADE
+) STRICT;
+CREATE INDEX slurm_task_runs_run_id ON slurm_task_runs(run_id);
+)sql";
+
 const std::vector<std::string>& migrations() {
-  static const std::vector<std::string> list = {kMigration1, migration2(), kMigration3, migration4()};
+  static const std::vector<std::string> list = {kMigration1, migration2(), kMigration3, migration4(),
+                                                kMigration5};
   return list;
 }
 

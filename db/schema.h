@@ -5,6 +5,7 @@
 // with any other application_id (or a non-empty SQLite file without one) is
 // refused. PRAGMA user_version is the schema version: migration i (0-based)
 // takes version i to i+1; a file newer than this binary is refused.
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -14,6 +15,11 @@
 namespace fracmap::db {
 
 inline constexpr std::int32_t kApplicationId = 0x46524D50;  // 'F' 'R' 'M' 'P'
+
+// The tables that hold a run's own rows, keyed by run_id beside the runs
+// row: what writing a run replaces and what `fracmap merge` copies.
+inline constexpr std::array<const char*, 6> kRunRowTables = {
+    "run_results", "outcomes", "cracks", "events", "timeseries", "snapshots"};
 
 // SQL text of each migration, in order; migrations()[i] goes from i to i+1.
 const std::vector<std::string>& migrations();

@@ -164,7 +164,7 @@ Statements::Statements(const Connection& db)
       insert_snapshot(db,
           "INSERT INTO snapshots(run_id, seq, time_s, kind, encoding, payload) "
           "VALUES (?1, ?2, ?3, ?4, ?5, ?6)") {
-  for (const char* table : {"run_results", "outcomes", "cracks", "events", "timeseries", "snapshots"}) {
+  for (const char* table : kRunRowTables) {
     delete_children.emplace_back(db, fmt::format("DELETE FROM {} WHERE run_id = ?1", table));
   }
 }

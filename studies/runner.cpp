@@ -631,14 +631,7 @@ RunSummary Runner::run() {
     for (const db::WriteResult& w : stale) w.get();
     summary_.stale = stale.size();
   }
-  db::StudyRecord record;
-  record.name = study_.name;
-  record.text = study_.source_text;
-  for (const StudyPoint& p : study_.points) {
-    record.points.push_back({static_cast<std::int64_t>(p.index), axes_json(p), p.run_id,
-                             p.canonical_json});
-  }
-  writer_->register_study(std::move(record)).get();
+  writer_->register_study(study_record(study_)).get();
   {
     db::Reader reader(options_.db_path);
     prepare_jobs(reader);
@@ -712,6 +705,17 @@ double estimated_particle_steps(const engine::Scene& scene) {
     if (dt > 0.0 && std::isfinite(dt)) steps += scene.injection.duration / (scale * dt);
   }
   return n * steps;
+}
+
+db::StudyRecord study_record(const Study& study) {
+  db::StudyRecord record;
+  record.name = study.name;
+  record.text = study.source_text;
+  for (const StudyPoint& p : study.points) {
+    record.points.push_back({static_cast<std::int64_t>(p.index), axes_json(p), p.run_id,
+                             p.canonical_json});
+  }
+  return record;
 }
 
 std::string registered_name(const Study& study, std::string_view file_fidelity) {

@@ -102,6 +102,10 @@ double estimated_particle_steps(const engine::Scene& scene);
 // `fidelity_override` changes the file's fidelity (so both run lists stay).
 std::string registered_name(const Study& study, std::string_view file_fidelity);
 
+// What registering `study` writes (its text, points and run ids), as the
+// runner registers it.
+db::StudyRecord study_record(const Study& study);
+
 // Runs what is missing of `study`. Throws db::Error / db::SchemaError when the
 // database cannot be used and std::runtime_error when another runner holds it.
 RunSummary run_study(const Study& study, const RunnerOptions& options,

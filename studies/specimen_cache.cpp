@@ -17,6 +17,14 @@ namespace {
 
 std::atomic<std::uint64_t> g_temp_counter{0};
 
+// Part of the temporary file name: the cache folder may be shared by tasks
+// on several hosts (a SLURM array), where process ids repeat.
+std::string host_tag() {
+  char buf[256] = {};
+  if (::gethostname(buf, sizeof buf - 1) != 0) return "host";
+  return buf;
+}
+
 }  // namespace
 
 SpecimenCache::SpecimenCache(std::filesystem::path dir) : dir_(std::move(dir)) {}
@@ -133,7 +141,7 @@ void SpecimenCache::store_file(const std::string& key, const engine::Specimen& s
   const std::vector<std::uint8_t> bytes = engine::to_bytes(s);
   const std::filesystem::path final_path = file_for(key);
   std::filesystem::path temp = final_path;
-  temp += fmt::format(".tmp.{}.{}", ::getpid(), g_temp_counter.fetch_add(1));
+  temp += fmt::format(".tmp.{}.{}.{}", host_tag(), ::getpid(), g_temp_counter.fetch_add(1));
   {
     std::ofstream out(temp, std::ios::binary | std::ios::trunc);
     out.write(reinterpret_cast<const char*>(bytes.data()),

@@ -4,7 +4,10 @@
 // A specimen depends only on (material, spec) (engine/genesis.h), so it is
 // keyed by engine::specimen_key(material, spec). get() looks in memory, then
 // in `<dir>/<key>.bin` (engine::to_bytes), and only then runs genesis, which
-// writes the file atomically (temporary file in the same folder + rename).
+// writes the file atomically (temporary file in the same folder, named by
+// host, process and counter, + rename): processes on several hosts sharing
+// the folder (SLURM tasks) may generate the same specimen at once, and each
+// reader sees no file or a whole one.
 // A file that does not decode, or decodes to another key, is regenerated.
 // Concurrent get() calls for the same key wait for a single genesis.
 //

@@ -11,3 +11,10 @@ add_test(NAME zhou_study_draft
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/zhou_study.sh $<TARGET_FILE:fracmap>
           ${PROJECT_SOURCE_DIR}/studies/zhou2008.toml)
 set_tests_properties(zhou_study_draft PROPERTIES TIMEOUT 1200)
+
+# `fracmap merge` (issue 22): shards of `run --points` merge into what a local
+# run makes; idempotent; other model versions and conflicting results refused.
+add_test(NAME merge_cli
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/merge_cli.sh $<TARGET_FILE:fracmap>
+          ${PROJECT_SOURCE_DIR}/tests/scenes/tiny_lab.toml)
+set_tests_properties(merge_cli PROPERTIES TIMEOUT 300)

@@ -1,0 +1,106 @@
+#!/usr/bin/env bash
+# `fracmap merge` end to end on a tiny draft study (4 points, ~1.5 s a run):
+#   a) shards made by `fracmap run --points ... --db shard.db` merge into a
+#      database equal, run by run, to the one a local run makes
+#   b) merging the same shards again changes nothing
+#   c) a shard of another model version is refused, nothing of it merged
+#   d) a shard whose results differ for a run id already merged is refused
+#      whole: its new runs are not merged either
+#   e) a missing file and a file that is not a fracmap database are refused
+set -u
+fracmap="${1:?usage: merge_cli.sh FRACMAP TINY_SCENE}"
+scene="${2:?usage: merge_cli.sh FRACMAP TINY_SCENE}"
+source "$(dirname "${BASH_SOURCE[0]}")/../check.sh"
+source "$(dirname "${BASH_SOURCE[0]}")/shard_dump.sh"
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work" || exit 1
+q() { query_db "$1" "$2"; }
+
+cat > tiny.toml <<EOF2
+[study]
+name = "tiny"
+scene = "$scene"
+fidelity = "draft"
+seeds = [1]
+[axes]
+theta_deg = [60, 90]
+stress_MPa = [{ sigma_H = 2, sigma_h = 1 }, { sigma_H = 3, sigma_h = 1 }]
+EOF2
+
+"$fracmap" run tiny.toml --db local.db --no-report > local.out 2>&1
+check "local run" "$?" 0
+# Three shards sharing one specimen cache, as the tasks of a job array do.
+"$fracmap" run tiny.toml --db s0.db --points 0,1 --cache cache --no-report > s0.out 2>&1
+check "shard 0" "$?" 0
+"$fracmap" run tiny.toml --db s1.db --points 2 --cache cache --no-report > s1.out 2>&1
+check "shard 1" "$?" 0
+"$fracmap" run tiny.toml --db s2.db --points 3 --cache cache --no-report > s2.out 2>&1
+check "shard 2" "$?" 0
+check "shared cache: one genesis" "$(grep -h '^specimens:' s0.out s1.out s2.out | grep -c '1 generated')" 1
+check "shard 0: 2 of 4 done" "$(q s0.db "SELECT count(*) FROM runs WHERE status = 'done'")" 2
+
+# --- a) merged equals local ----------------------------------------------------
+"$fracmap" merge s0.db s1.db s2.db --db merged.db > m1.out 2> m1.err
+check "a: exit code" "$?" 0
+check "a: summary" "$(tail -n 1 m1.out)" \
+  "merge into merged.db: 4 run(s) merged, 0 skipped, 0 of 3 shard(s) refused"
+check "a: study added once" "$(grep -c 'studies added: tiny' m1.out)" 1
+check "a: shard 0 leaves its 2 pending runs" "$(grep -c '^s0.db: 2 merged, 0 skipped (already in merged.db), 2 not done' m1.out)" 1
+dump_results local.db > local.dump
+dump_results merged.db > merged.dump
+check "a: 4 done runs with results" "$(q merged.db "SELECT count(*) FROM runs r JOIN run_results USING (run_id) WHERE r.status = 'done'")" 4
+check "a: outcomes stored" "$(q merged.db "SELECT count(*) FROM outcomes")" 4
+check "a: the dump holds the 106 cracks" "$(grep -c ',tensile,\|,shear,' local.dump)" 106
+check "a: merged = local, run by run" "$(cmp -s local.dump merged.dump && echo same || diff local.dump merged.dump | head -5)" same
+check "a: provenance kept" "$(q merged.db "SELECT count(*) FROM runs WHERE host <> '' AND wall_s > 0 AND
+  study = 'tiny' AND study_text_id IS NOT NULL AND attempts = 1")" 4
+check "a: integrity" "$(q merged.db "PRAGMA integrity_check")" ok
+check "a: foreign keys" "$(q merged.db "PRAGMA foreign_key_check" | wc -l)" 0
+check "a: status reads it" "$("$fracmap" status --db merged.db | grep -c '^tiny  *4  *4 ')" 1
+
+# --- b) again: nothing changes -------------------------------------------------
+dump_all merged.db > before.dump
+"$fracmap" merge s0.db s1.db s2.db --db merged.db > m2.out 2>&1
+check "b: exit code" "$?" 0
+check "b: summary" "$(tail -n 1 m2.out)" \
+  "merge into merged.db: 0 run(s) merged, 4 skipped, 0 of 3 shard(s) refused"
+dump_all merged.db > after.dump
+check "b: the dump is not empty" "$(wc -l < before.dump | awk '$1 > 100 {print "long"}')" long
+check "b: every row as it was" "$(cmp -s before.dump after.dump && echo same)" same
+
+# --- c) another model version ----------------------------------------------------
+cp s1.db other.db
+sqlite3 other.db "UPDATE runs SET model_version = 'other-model' WHERE status = 'done'"
+"$fracmap" merge other.db --db fresh.db > c.out 2> c.err
+check "c: exit code" "$?" 1
+check "c: reason" "$(grep -c "refused: other.db: 1 done run(s) of model version 'other-model'" c.err)" 1
+check "c: nothing merged" "$(q fresh.db "SELECT count(*) FROM runs")" 0
+
+# --- d) conflicting results: the shard is refused whole --------------------------
+"$fracmap" merge s1.db --db fresh.db > d0.out 2>&1
+check "d: fresh has one run" "$(q fresh.db "SELECT count(*) FROM runs WHERE status = 'done'")" 1
+conflict_id=$(q s1.db "SELECT run_id FROM runs WHERE status = 'done'")
+cp local.db conflict.db
+sqlite3 conflict.db "UPDATE outcomes SET slip_m = slip_m + 1e-6 WHERE run_id = '$conflict_id'"
+dump_all fresh.db > d_before.dump
+"$fracmap" merge conflict.db --db fresh.db > d.out 2> d.err
+check "d: exit code" "$?" 1
+check "d: names the run" "$(grep -c "refused: conflict.db: 1 run(s) done in both with different results, first $conflict_id" d.err)" 1
+dump_all fresh.db > d_after.dump
+check "d: its 3 new runs not merged" "$(cmp -s d_before.dump d_after.dump && echo same)" same
+# The same shard merges into a database without that run.
+"$fracmap" merge conflict.db --db other_main.db > d2.out 2>&1
+check "d: merges elsewhere" "$?" 0
+
+# --- e) files that are not shards ------------------------------------------------
+echo "not a database" > junk.db
+"$fracmap" merge junk.db missing.db s1.db --db merged.db > e.out 2> e.err
+check "e: exit code" "$?" 1
+check "e: junk refused" "$(grep -c '^refused: junk.db: .*not a database' e.err)" 1
+check "e: missing refused" "$(grep -c '^refused: missing.db: not found' e.err)" 1
+check "e: the good one still read" "$(tail -n 1 e.out)" \
+  "merge into merged.db: 0 run(s) merged, 1 skipped, 2 of 3 shard(s) refused"
+"$fracmap" merge s1.db --db merged.db --help | grep -q "idempotent\|twice changes nothing"
+check "help text" "$?" 0
+exit "$fail"
