@@ -6,7 +6,8 @@ set -euo pipefail
 pkgs=(cmake ninja-build g++ pkg-config git
       libeigen3-dev libsqlite3-dev libtbb-dev libfmt-dev libtomlplusplus-dev
       libgtest-dev libgmock-dev libcli11-dev libcairo2-dev fonts-dejavu-core libxml2-utils
-      python3 sqlite3)
+      python3 sqlite3
+      slurm-wlm munge)  # the single-node SLURM cluster of tests/runner/slurm_cluster.sh
 if [[ "${1:-}" == "--with-browser" ]]; then
   pkgs+=(chromium)
 fi

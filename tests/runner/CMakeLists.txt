@@ -18,3 +18,12 @@ add_test(NAME merge_cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/merge_cli.sh $<TARGET_FILE:fracmap>
           ${PROJECT_SOURCE_DIR}/tests/scenes/tiny_lab.toml)
 set_tests_properties(merge_cli PROPERTIES TIMEOUT 300)
+
+# `fracmap slurm` on a single-node SLURM cluster the script starts and stops
+# (issue 22; needs root and the slurm-wlm and munge packages, which
+# scripts/install_deps.sh installs): submit, scancel mid-run, status,
+# resubmit, merge, equal to a local run.
+add_test(NAME slurm_cluster
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_cluster.sh $<TARGET_FILE:fracmap>
+          ${PROJECT_SOURCE_DIR}/tests/scenes/tiny_lab.toml)
+set_tests_properties(slurm_cluster PROPERTIES TIMEOUT 600)
