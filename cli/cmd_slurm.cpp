@@ -278,15 +278,24 @@ int resubmit_command(const SlurmArgs& a, const CLI::App& cmd) {
   return rc;
 }
 
-void add_job_options(CLI::App* cmd, SlurmArgs& a) {
-  cmd->add_option("--partition", a.partition, "SLURM partition (default: the cluster's)");
-  cmd->add_option("--time", a.time_limit, "Time limit per task, HH:MM:SS (default: the partition's)");
-  cmd->add_option("--cpus-per-task", a.cpus_per_task, "CPUs per task = threads per run (run -t)")
-      ->check(CLI::Range(1, 1024))
-      ->capture_default_str();
-  cmd->add_option("--runs-per-task", a.runs_per_task, "Runs each array task runs one after another")
-      ->check(CLI::Range(1, 1000000))
-      ->capture_default_str();
+void add_job_options(CLI::App* cmd, SlurmArgs& a, bool resubmit) {
+  // resubmit: each unset option keeps the value of the run's old submission.
+  auto dflt = [resubmit](const char* fresh) {
+    return std::string(resubmit ? " (default: the old submission's)" : fresh);
+  };
+  cmd->add_option("--partition", a.partition, "SLURM partition" + dflt(" (default: the cluster's)"));
+  cmd->add_option("--time", a.time_limit,
+                  "Time limit per task, HH:MM:SS" + dflt(" (default: the partition's)"));
+  auto* cpus = cmd->add_option("--cpus-per-task", a.cpus_per_task,
+                               "CPUs per task = threads per run (run -t)" + dflt(""))
+                   ->check(CLI::Range(1, 1024));
+  auto* runs = cmd->add_option("--runs-per-task", a.runs_per_task,
+                               "Runs each array task runs one after another" + dflt(""))
+                   ->check(CLI::Range(1, 1000000));
+  if (!resubmit) {
+    cpus->capture_default_str();
+    runs->capture_default_str();
+  }
   cmd->add_flag("--dry-run", a.dry_run, "Print the job script; submit and record nothing");
 }
 
@@ -310,7 +319,7 @@ void add_slurm(CLI::App& app, Outcome& outcome) {
   submit->add_option("--fidelity", args->fidelity,
                      "Fidelity instead of the study's, as for `fracmap run --fidelity`");
   submit->add_option("--shards", args->shards, "Folder of the shards, logs and scripts (default: MAIN.shards)");
-  add_job_options(submit, *args);
+  add_job_options(submit, *args, false);
   submit->callback([args, &outcome] {
     with_db_errors([&] { outcome.exit_code = submit_command(*args); });
   });
@@ -325,7 +334,7 @@ void add_slurm(CLI::App& app, Outcome& outcome) {
   CLI::App* resubmit = slurm->add_subcommand(
       "resubmit", "Submit the failed and lost runs again (each with its old submission's settings)");
   resubmit->add_option("--db", args->db, "Main database")->capture_default_str();
-  add_job_options(resubmit, *args);
+  add_job_options(resubmit, *args, true);
   resubmit->callback([args, resubmit, &outcome] {
     with_db_errors([&] { outcome.exit_code = resubmit_command(*args, *resubmit); });
   });

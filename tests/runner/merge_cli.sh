@@ -7,6 +7,7 @@
 #   d) a shard whose results differ for a run id already merged is refused
 #      whole: its new runs are not merged either
 #   e) a missing file and a file that is not a fracmap database are refused
+#   f) `slurm submit --dry-run` and `slurm status` without a cluster
 set -u
 fracmap="${1:?usage: merge_cli.sh FRACMAP TINY_SCENE}"
 scene="${2:?usage: merge_cli.sh FRACMAP TINY_SCENE}"
@@ -101,6 +102,17 @@ check "e: junk refused" "$(grep -c '^refused: junk.db: .*not a database' e.err)"
 check "e: missing refused" "$(grep -c '^refused: missing.db: not found' e.err)" 1
 check "e: the good one still read" "$(tail -n 1 e.out)" \
   "merge into merged.db: 0 run(s) merged, 1 skipped, 2 of 3 shard(s) refused"
+
+# --- f) fracmap slurm without a cluster: the dry run and the errors ----------------
+"$fracmap" slurm submit tiny.toml --db none.db --runs-per-task 3 --dry-run > f.sh 2> f.err
+check "f: dry run exit code" "$?" 0
+check "f: 4 runs in 2 tasks" "$(grep -c '^#SBATCH --array=0-1$' f.sh) $(sed -n '/^points=(/,/^)/p' f.sh | tr -d ' \n')" "1 points=(0,1,23)"
+check "f: nothing created" "$(ls -d none.db* 2> /dev/null | wc -l)" 0
+"$fracmap" slurm submit tiny.toml --db merged.db --dry-run > f2.out 2>&1
+check "f: all done: nothing to submit" "$(grep -c '^nothing to submit' f2.out)" 1
+"$fracmap" slurm status --db missing.db > /dev/null 2>&1
+check "f: status of a missing database is an input error" "$?" 2
+check "f: no submissions" "$("$fracmap" slurm status --db merged.db)" "no SLURM submissions recorded in $work/merged.db"
 "$fracmap" merge s1.db --db merged.db --help | grep -q "idempotent\|twice changes nothing"
 check "help text" "$?" 0
 exit "$fail"
