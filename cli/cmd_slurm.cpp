@@ -143,6 +143,12 @@ int submit_command(const SlurmArgs& a) {
   o.fidelity = a.fidelity;
   o.shard_dir = a.shards.empty() ? main_db + ".shards" : absolute_path(a.shards);
   o.cache_dir = study::SpecimenCache::dir_for_database(main_db).string();
+  // `#SBATCH --output=` takes the folder unquoted and reads % as a pattern.
+  if (o.shard_dir.find_first_of(" \t\n%") != std::string::npos) {
+    throw UsageError(fmt::format("shard folder '{}': SLURM's --output cannot take a path with "
+                                 "blanks or '%'; choose another with --shards DIR",
+                                 o.shard_dir));
+  }
   o.partition = a.partition;
   o.time_limit = a.time_limit;
   o.cpus_per_task = a.cpus_per_task;

@@ -234,12 +234,14 @@ MergeSummary merge_shards(const std::string& main_db, const std::vector<std::str
       summary.shards.push_back(std::move(out));
       continue;
     }
-    {
-      Statement attach(db, "ATTACH DATABASE ?1 AS shard");
-      attach.bind(1, shard);
-      attach.step();
-    }
+    bool attached = false;
     try {
+      {
+        Statement attach(db, "ATTACH DATABASE ?1 AS shard");
+        attach.bind(1, shard);
+        attach.step();
+        attached = true;
+      }
       db.exec("BEGIN IMMEDIATE");
       try {
         ShardMerger merger(db, model_version);
@@ -252,7 +254,7 @@ MergeSummary merge_shards(const std::string& main_db, const std::vector<std::str
     } catch (const Error& e) {
       out = ShardMerge{shard, true, e.what(), 0, 0, out.not_done, {}, std::move(out.conflicts)};
     }
-    db.exec("DETACH DATABASE shard");
+    if (attached) db.exec("DETACH DATABASE shard");
     summary.shards.push_back(std::move(out));
   }
   return summary;
