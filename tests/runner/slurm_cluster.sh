@@ -28,6 +28,14 @@ mkdir -p "$work/munge" "$work/state" "$work/spool" "$work/log"
 chmod 755 "$work/munge"
 stop_daemons() {
   local f pid
+  # Jobs of this cluster (SLURM_CONF is ours) end before their daemons do.
+  if [[ -s "$work/slurmctld.pid" ]]; then
+    scancel --quiet --user="$(id -un)" 2> /dev/null
+    for _ in $(seq 50); do
+      [[ -z "$(squeue --noheader --format=%i 2> /dev/null)" ]] && break
+      sleep 0.1
+    done
+  fi
   for f in slurmd slurmctld munged; do
     [[ -s "$work/$f.pid" ]] || continue
     pid=$(cat "$work/$f.pid")
