@@ -1,4 +1,5 @@
 fracmap_test(test_runner test_runner.cpp LIBS fracmap::runner fracmap::study fracmap::db TIMEOUT 120)
+fracmap_test(test_slurm test_slurm.cpp LIBS fracmap::runner fracmap::db TIMEOUT 60)
 
 # `fracmap run` through the real binary: kill -9, SIGINT, readers while it
 # runs, the specimen cache, determinism across -j/-t.
