@@ -7,10 +7,12 @@
 //   resubmit --db MAIN [--partition P] [--time T] [--runs-per-task K] [--dry-run]
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -195,7 +197,7 @@ int submit_command(const SlurmArgs& a) {
   return submit_runs(o, runs, a, std::nullopt, main_db);
 }
 
-void print_states(const std::vector<study::slurm::RunView>& views) {
+void print_states(const std::vector<study::slurm::RunView>& views, const std::string& main_db) {
   std::map<RunState, std::size_t> counts;
   for (const auto& v : views) {
     ++counts[v.state];
@@ -211,10 +213,10 @@ void print_states(const std::vector<study::slurm::RunView>& views) {
   }
   fmt::print("{}\n", total);
   if (counts[RunState::done_in_shard] > 0) {
-    fmt::print("merge the done ones with: fracmap merge <shards> --db MAIN\n");
+    fmt::print("merge the done ones with: fracmap merge <shard>.db... --db {}\n", main_db);
   }
   if (counts[RunState::failed] + counts[RunState::lost] > 0) {
-    fmt::print("submit the failed and lost ones again with: fracmap slurm resubmit --db MAIN\n");
+    fmt::print("submit the failed and lost ones again with: fracmap slurm resubmit --db {}\n", main_db);
   }
 }
 
@@ -232,7 +234,7 @@ int status_command(const SlurmArgs& a) {
                s.resubmit_of ? fmt::format(", resubmits {}", *s.resubmit_of) : std::string());
   }
   std::vector<std::string> warnings;
-  print_states(study::slurm::run_states(main_db, subs, warnings));
+  print_states(study::slurm::run_states(main_db, subs, warnings), main_db);
   print_warnings(warnings);
   return kExitOk;
 }

@@ -161,7 +161,9 @@ echo "ok: job $job over at $((SECONDS - t_start)) s"
 "$fracmap" slurm status --db main.db > status1.out 2>&1
 check "status: exit code" "$?" 0
 check "status: tasks 0 and 1 done in their shards" "$(grep -c " job ${job}_[01]  done in shard" status1.out)" 4
-cancelled=$(grep -c " job ${job}_2  failed: task CANCELLED without an exit code, log .*/${job}_2.log" status1.out)
+# SLURM signals the script and fracmap together: the script may or may not
+# live to write the exit code.
+cancelled=$(grep -cE " job ${job}_2  failed: task (CANCELLED without an exit code|exit code [0-9]+ \(CANCELLED\)), log .*/${job}_2\.log" status1.out)
 check "status: the cancelled task's runs failed, with the log" "$((cancelled >= 1))" 1
 check "status: its other runs done in its shard" "$(grep -c " job ${job}_2  done in shard" status1.out)" "$((2 - cancelled))"
 
