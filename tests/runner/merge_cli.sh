@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # `fracmap merge` end to end on a tiny draft study (4 points, ~1.5 s a run):
-#   a) shards made by `fracmap run --points ... --db shard.db` merge into a
+#   a) shards made by `fracmap run --points ... --db shard.db` (sharing one
+#      specimen cache, two of them at once) merge into a
 #      database equal, run by run, to the one a local run makes
 #   b) merging the same shards again changes nothing
 #   c) a shard of another model version is refused, nothing of it merged
@@ -31,14 +32,20 @@ EOF2
 
 "$fracmap" run tiny.toml --db local.db --no-report > local.out 2>&1
 check "local run" "$?" 0
-# Three shards sharing one specimen cache, as the tasks of a job array do.
-"$fracmap" run tiny.toml --db s0.db --points 0,1 --cache cache --no-report > s0.out 2>&1
-check "shard 0" "$?" 0
-"$fracmap" run tiny.toml --db s1.db --points 2 --cache cache --no-report > s1.out 2>&1
-check "shard 1" "$?" 0
+# Three shards sharing one specimen cache, as the tasks of a job array do:
+# two start together (each may make the specimen and write it), the third
+# reads the file they left.
+"$fracmap" run tiny.toml --db s1.db --points 2 --cache cache --no-report > s1.out 2>&1 &
+pid1=$!
 "$fracmap" run tiny.toml --db s2.db --points 3 --cache cache --no-report > s2.out 2>&1
 check "shard 2" "$?" 0
-check "shared cache: one genesis" "$(grep -h '^specimens:' s0.out s1.out s2.out | grep -c '1 generated')" 1
+wait "$pid1"
+check "shard 1" "$?" 0
+"$fracmap" run tiny.toml --db s0.db --points 0,1 --cache cache --no-report > s0.out 2>&1
+check "shard 0" "$?" 0
+check "shared cache: one file, no temporary left" "$(ls cache | sed 's/^[0-9a-f]*\.bin$/KEY.bin/')" KEY.bin
+check "shared cache: shard 0 loaded it" "$(grep -c '^specimens: 0 generated, 1 loaded from cache' s0.out)" 1
+echo "specimens made by the two concurrent shards: $(grep -h '^specimens:' s1.out s2.out | grep -c '1 generated')"
 check "shard 0: 2 of 4 done" "$(q s0.db "SELECT count(*) FROM runs WHERE status = 'done'")" 2
 
 # --- a) merged equals local ----------------------------------------------------
