@@ -1,19 +1,29 @@
 // Opening threshold of a cohesionless band (Warpinski-Teufel, PHYSICS.md 6;
-// the open-fractures issue, decision 0015). A band of broken bonds crosses a
-// 50 mm specimen confined at (sigma_H, sigma_h) = (4, 2) MPa; the band's pores
-// within `source` of its centre (a pressurised slot) are held at a pressure
-// rising slowly from 0 to 4 sigma_n, the fluid too viscous to diffuse
-// meanwhile. Prints the pressure at which the pressurised region (the held
-// pores and those joined to them through open pairs) first reaches
-// half the band's half-length from its centre, against sigma_n = sigma_h +
-// dsigma sin^2(theta), for a one-pore source and a 6 mm slot. The prediction
-// (decision 0015) was sigma_n within 10 %; this is a measurement, not a
-// test, because the model does not meet it.
-//   opening_threshold
+// the open-fractures issue, decisions 0015 and 0020). A band of broken bonds
+// crosses a 50 mm specimen confined at (sigma_H, sigma_h) = (4, 2) MPa; the
+// band's pores within `source` of its centre (a pressurised slot) are held
+// at a pressure. Reading: the reach of the pressurised region (the held
+// pores and those joined to them through open pairs) along the band from its
+// centre, against half the band's half-length; sigma_n = sigma_h + dsigma
+// sin^2(theta).
+// - dry (default): the fluid too viscous to move; the held pressure ramps
+//   from 0 to 4 sigma_n and the pressure at which the region first reaches
+//   half the half-length is printed. A dry-tip propagation threshold
+//   (decision 0020), not the opening condition.
+// - --wet [viscosity_Pa_s [beta [seed [f...]]]]: the slot ramps to f sigma_n
+//   (default f = 0.9, 1.1; beta 0: the band has the rock's apertures; seed
+//   of the packing, default 4) over
+//   10 k steps and is held for 60 k while the fluid permeates the band; the
+//   reach and the band's pressure 9-11 mm from the centre are printed. The
+//   opening condition: reach >= half the half-length iff f > 1 (0020).
+//   opening_threshold [--wet [viscosity_Pa_s [beta [seed [f...]]]]]
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <limits>
+#include <memory>
 #include <vector>
 
 #include "engine/fluid.h"
@@ -27,102 +37,193 @@ namespace fe = fracmap::engine;
 
 namespace {
 
-double opening_pressure(double theta, double sigma_H, double sigma_h, double source_half) {
+constexpr double kSigmaH = 4e6, kSigmah = 2e6;
+
+// The confined block with its band, the fluid network on it.
+struct Rig {
+  std::unique_ptr<fe::World> w;
+  std::unique_ptr<fe::FluidNetwork> net;
+  fe::PreFracture band;
+  double cx = 0.0, cy = 0.0;  // m, band centre
+  double ux = 0.0, uy = 0.0;  // band direction
+  double sigma_n = 0.0;       // Pa
+};
+
+std::uint64_t g_seed = 4;  // the packing's genesis seed
+
+bool make_rig(double theta, double viscosity, double beta, Rig& rig) {
   fe::SpecimenSpec s;
   s.width = s.height = 0.05;
   s.radius_min = 0.5e-3;
-  s.seed = 4;
+  s.seed = g_seed;
   static const fe::Specimen sp = fe::make_specimen(fe::find_calibrated("lab", "fast")->micro, s);
   fe::WorldSettings ws;
-  auto w = fe::make_world(sp, ws);
-  const double cx = 0.5 * (sp.walls[fe::kLeft] + sp.walls[fe::kRight]);
-  const double cy = 0.5 * (sp.walls[fe::kBottom] + sp.walls[fe::kTop]);
-  fe::PreFracture band;
-  band.theta = theta;
-  band.distance = 0.0;
-  band.half_length = 0.02;
-  band.thickness = 2.5e-3;
-  for (std::size_t k = 0; k < w->bonds.size(); ++k) {
-    const std::uint32_t a = w->bonds.a[k], b = w->bonds.b[k];
-    double mx = 0.5 * (w->particles.x[a] + w->particles.x[b]);
-    double my = 0.5 * (w->particles.y[a] + w->particles.y[b]);
-    if (fe::in_band(band, cx, cy, mx, my)) w->bonds.intact[k] = 0;
+  rig.w = fe::make_world(sp, ws);
+  fe::World& w = *rig.w;
+  rig.cx = 0.5 * (sp.walls[fe::kLeft] + sp.walls[fe::kRight]);
+  rig.cy = 0.5 * (sp.walls[fe::kBottom] + sp.walls[fe::kTop]);
+  rig.band.theta = theta;
+  rig.band.distance = 0.0;
+  rig.band.half_length = 0.02;
+  rig.band.thickness = 2.5e-3;
+  for (std::size_t k = 0; k < w.bonds.size(); ++k) {
+    const std::uint32_t a = w.bonds.a[k], b = w.bonds.b[k];
+    double mx = 0.5 * (w.particles.x[a] + w.particles.x[b]);
+    double my = 0.5 * (w.particles.y[a] + w.particles.y[b]);
+    if (fe::in_band(rig.band, rig.cx, rig.cy, mx, my)) w.bonds.intact[k] = 0;
   }
   for (std::size_t k = 0; k < 4; ++k) {
-    w->walls.mode[k] = fe::WallMode::servo;
-    w->walls.target[k] = k < 2 ? sigma_H : sigma_h;
+    w.walls.mode[k] = fe::WallMode::servo;
+    w.walls.target[k] = k < 2 ? kSigmaH : kSigmah;
   }
-  w->invalidate();
-  fe::run_to_equilibrium(*w, 1e-3, 0.02, 200000, 100);
-  if (!w->health.ok()) return std::numeric_limits<double>::quiet_NaN();
-  fe::FluidNetwork net;
-  net.params.viscosity = 1e3;  // no diffusion over the ramp
+  w.invalidate();
+  fe::run_to_equilibrium(w, 1e-3, 0.02, 200000, 100);
+  if (!w.health.ok()) return false;
+  rig.net = std::make_unique<fe::FluidNetwork>();
+  fe::FluidNetwork& net = *rig.net;
+  net.params.viscosity = viscosity;
   net.params.bulk_modulus = 2e9;
   net.params.borehole_x = 10.0;  // no borehole
   net.params.borehole_y = 10.0;
-  fe::build_fluid_network(*w, 1e-15, net);
-  w->fluid = &net;
-  w->clear_topology_changed();
-  w->compute_timestep();
-  const double ux = std::cos(theta), uy = std::sin(theta);
-  // The source: the pore nearest the band's centre and the band's pores
-  // within source_half of it along the band.
-  auto hold = [&](double p) {
-    if (net.held.size() != net.domain_count()) {
-      net.held.assign(net.domain_count(), std::numeric_limits<double>::quiet_NaN());
+  if (beta > 0.0) {  // the band's pipes get residual aperture times beta
+    rig.band.aperture_ratio = beta;
+    net.params.bands = {rig.band};
+    net.params.band_origin_x = rig.cx;
+    net.params.band_origin_y = rig.cy;
+  }
+  fe::build_fluid_network(w, 1e-15, net);
+  w.fluid = &net;
+  w.clear_topology_changed();
+  w.compute_timestep();
+  rig.ux = std::cos(theta);
+  rig.uy = std::sin(theta);
+  rig.sigma_n = kSigmah + (kSigmaH - kSigmah) * std::sin(theta) * std::sin(theta);
+  return true;
+}
+
+// Distance of domain d from the band's centre along the band, m.
+double along(const Rig& rig, std::size_t d) {
+  return std::fabs((rig.net->cx[d] - rig.cx) * rig.ux + (rig.net->cy[d] - rig.cy) * rig.uy);
+}
+
+// The source: the pore nearest the band's centre and the band's pores
+// within source_half of it along the band. Again each step: a rebuild
+// renumbers the pores and clears `held`.
+void hold(Rig& rig, double source_half, double p) {
+  fe::FluidNetwork& net = *rig.net;
+  if (net.held.size() != net.domain_count()) {
+    net.held.assign(net.domain_count(), std::numeric_limits<double>::quiet_NaN());
+  }
+  std::size_t nearest = 0;
+  double best = 1e300;
+  for (std::size_t d = 0; d < net.domain_count(); ++d) {
+    double dist = fe::length(net.cx[d] - rig.cx, net.cy[d] - rig.cy);
+    if (dist < best) {
+      best = dist;
+      nearest = d;
     }
-    std::size_t nearest = 0;
-    double best = 1e300;
-    for (std::size_t d = 0; d < net.domain_count(); ++d) {
-      double rx = net.cx[d] - cx, ry = net.cy[d] - cy;
-      double dist = fe::length(rx, ry);
-      if (dist < best) {
-        best = dist;
-        nearest = d;
-      }
-      if (std::fabs(rx * ux + ry * uy) < source_half && fe::in_band(band, cx, cy, net.cx[d], net.cy[d])) {
-        net.held[d] = p;
-      }
+    if (along(rig, d) < source_half && fe::in_band(rig.band, rig.cx, rig.cy, net.cx[d], net.cy[d])) {
+      net.held[d] = p;
     }
-    net.held[nearest] = p;
-  };
-  const double sigma_n = sigma_h + (sigma_H - sigma_h) * std::sin(theta) * std::sin(theta);
-  const double p_end = 4.0 * sigma_n;
+  }
+  net.held[nearest] = p;
+}
+
+// Reach of the held pores' clusters along the band, m; -1 while the
+// clusters are stale (just after a rebuild).
+double held_reach(const Rig& rig) {
+  const fe::FluidNetwork& net = *rig.net;
+  if (net.cluster_of.size() != net.domain_count()) return -1.0;
+  std::vector<std::uint8_t> held_cluster(net.cluster_count(), 0);
+  for (std::size_t d = 0; d < net.held.size(); ++d) {
+    if (!std::isnan(net.held[d])) held_cluster[net.cluster_of[d]] = 1;
+  }
+  double reach = 0.0;
+  for (std::size_t d = 0; d < net.domain_count(); ++d) {
+    if (held_cluster[net.cluster_of[d]]) reach = std::max(reach, along(rig, d));
+  }
+  return reach;
+}
+
+double dry_opening_pressure(double theta, double source_half) {
+  Rig rig;
+  if (!make_rig(theta, 1e3, 0.0, rig)) return std::numeric_limits<double>::quiet_NaN();
+  const double p_end = 4.0 * rig.sigma_n;
   const std::uint64_t ramp = 120000;
-  for (std::uint64_t step = 1; step <= ramp && w->health.ok(); ++step) {
+  for (std::uint64_t step = 1; step <= ramp && rig.w->health.ok(); ++step) {
     const double p = p_end * static_cast<double>(step) / static_cast<double>(ramp);
-    hold(p);  // again each step: a rebuild renumbers the pores and clears `held`
-    w->step();
-    if (step % 100 != 0) continue;
-    // The pressurised region: the clusters of the held pores.
-    if (net.cluster_of.size() != net.domain_count()) continue;
-    std::vector<std::uint8_t> held_cluster(net.cluster_count(), 0);
-    for (std::size_t d = 0; d < net.held.size(); ++d) {
-      if (!std::isnan(net.held[d])) held_cluster[net.cluster_of[d]] = 1;
-    }
-    double reach = 0.0;
-    for (std::size_t d = 0; d < net.domain_count(); ++d) {
-      if (!held_cluster[net.cluster_of[d]]) continue;
-      reach = std::max(reach, std::fabs((net.cx[d] - cx) * ux + (net.cy[d] - cy) * uy));
-    }
-    if (reach >= 0.5 * band.half_length) {
-      return p;
-    }
+    hold(rig, source_half, p);
+    rig.w->step();
+    if (step % 100 == 0 && held_reach(rig) >= 0.5 * rig.band.half_length) return p;
   }
   return std::numeric_limits<double>::infinity();  // not open by 4 sigma_n
 }
 
+struct WetReading {
+  double reach = 0.0;          // m
+  double far_pressure = 0.0;   // -, mean band pressure 9-11 mm out over the slot's
+  double seconds = 0.0;        // s, simulated
+  bool ok = false;
+};
+
+WetReading wet_reach(double theta, double f, double viscosity, double beta, double source_half) {
+  WetReading r;
+  Rig rig;
+  if (!make_rig(theta, viscosity, beta, rig)) return r;
+  const double p_end = f * rig.sigma_n;
+  const std::uint64_t ramp = 10000, held_steps = 60000;
+  double reach = -1.0;
+  for (std::uint64_t step = 1; step <= ramp + held_steps && rig.w->health.ok(); ++step) {
+    const double p = p_end * std::min(1.0, static_cast<double>(step) / static_cast<double>(ramp));
+    hold(rig, source_half, p);
+    rig.w->step();
+    r.seconds += rig.w->dt;
+    if (step % 100 == 0) reach = std::max(reach, held_reach(rig));
+  }
+  r.ok = rig.w->health.ok();
+  r.reach = reach;
+  const fe::FluidNetwork& net = *rig.net;
+  double sum = 0.0;
+  int n = 0;
+  for (std::size_t d = 0; d < net.domain_count(); ++d) {
+    const double a = along(rig, d);
+    if (a < 0.009 || a > 0.011 || !fe::in_band(rig.band, rig.cx, rig.cy, net.cx[d], net.cy[d])) continue;
+    sum += net.pressure[d];
+    ++n;
+  }
+  r.far_pressure = n > 0 ? sum / n / p_end : 0.0;
+  return r;
+}
+
 }  // namespace
 
-int main() {
-  const double sigma_H = 4e6, sigma_h = 2e6;
+int main(int argc, char** argv) {
+  const bool wet = argc > 1 && std::strcmp(argv[1], "--wet") == 0;
+  const double viscosity = wet && argc > 2 ? std::atof(argv[2]) : 1e-3;
+  const double beta = wet && argc > 3 ? std::atof(argv[3]) : 0.0;
+  if (wet && argc > 4) g_seed = static_cast<std::uint64_t>(std::atoll(argv[4]));
+  std::vector<double> fs;
+  for (int k = 5; wet && k < argc; ++k) fs.push_back(std::atof(argv[k]));
+  if (fs.empty()) fs = {0.9, 1.1};
   for (double theta_deg : {30.0, 60.0, 90.0}) {
     const double theta = theta_deg * 3.141592653589793 / 180.0;
-    const double sigma_n = sigma_h + (sigma_H - sigma_h) * std::sin(theta) * std::sin(theta);
-    for (double source_half : {0.0, 3e-3}) {
-      const double p = opening_pressure(theta, sigma_H, sigma_h, source_half);
-      std::printf("opening_over_sigma_n theta=%.0f source_mm=%.0f sigma_n_MPa=%.3f value=%.3f\n", theta_deg,
-                  2e3 * source_half, sigma_n / 1e6, p / sigma_n);
+    const double sigma_n = kSigmah + (kSigmaH - kSigmah) * std::sin(theta) * std::sin(theta);
+    if (!wet) {
+      for (double source_half : {0.0, 3e-3}) {
+        const double p = dry_opening_pressure(theta, source_half);
+        std::printf("opening_over_sigma_n theta=%.0f source_mm=%.0f sigma_n_MPa=%.3f value=%.3f\n", theta_deg,
+                    2e3 * source_half, sigma_n / 1e6, p / sigma_n);
+      }
+      continue;
+    }
+    for (double f : fs) {
+      const WetReading r = wet_reach(theta, f, viscosity, beta, 3e-3);
+      std::printf(
+          "wet_reach seed=%llu theta=%.0f f=%.2f viscosity=%.3g beta=%.3g sigma_n_MPa=%.3f ok=%d t_s=%.4g "
+          "far_pressure_over_held=%.3f reach_mm=%.2f opened=%d\n",
+          static_cast<unsigned long long>(g_seed), theta_deg, f, viscosity, beta, sigma_n / 1e6, r.ok ? 1 : 0, r.seconds, r.far_pressure, 1e3 * r.reach,
+          r.reach >= 0.01 ? 1 : 0);
+      std::fflush(stdout);
     }
   }
   return 0;
