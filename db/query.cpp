@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <chrono>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -166,6 +167,17 @@ std::string cell_text(const Value& v) {
   return std::visit(V{}, v);
 }
 
+struct Deadline {
+  std::chrono::steady_clock::time_point at{};
+  bool passed = false;
+};
+
+int past_deadline(void* context) {
+  auto* d = static_cast<Deadline*>(context);
+  d->passed = d->passed || std::chrono::steady_clock::now() > d->at;
+  return d->passed ? 1 : 0;
+}
+
 }  // namespace
 
 Connection open_guarded(const std::string& path) {
@@ -173,13 +185,14 @@ Connection open_guarded(const std::string& path) {
   sqlite3_db_config(db.handle(), SQLITE_DBCONFIG_DEFENSIVE, 1, nullptr);
   sqlite3_db_config(db.handle(), SQLITE_DBCONFIG_ENABLE_LOAD_EXTENSION, 0, nullptr);
   db.exec("PRAGMA query_only = ON");
+  sqlite3_limit(db.handle(), SQLITE_LIMIT_LENGTH, kMaxValueBytes);
   if (sqlite3_set_authorizer(db.handle(), authorize, nullptr) != SQLITE_OK) {
     db.fail("cannot install the read-only authorizer");
   }
   return db;
 }
 
-QueryResult run_query(Connection& db, std::string_view sql) {
+QueryStats stream_query(Connection& db, std::string_view sql, const QueryLimits& limits, RowSink& sink) {
   // Find the first statement (skipping empty ones), refusing any that is
   // denied by the authorizer or not read-only.
   sqlite3_stmt* raw = nullptr;
@@ -215,20 +228,44 @@ QueryResult run_query(Connection& db, std::string_view sql) {
   }
   if (!sqlite3_stmt_readonly(raw)) refuse("the statement would write");
 
-  QueryResult result;
+  std::vector<std::string> columns;
   int n = sqlite3_column_count(raw);
   for (int i = 0; i < n; ++i) {
     const char* name = sqlite3_column_name(raw, i);
-    result.columns.emplace_back(name ? name : "");
+    columns.emplace_back(name ? name : "");
   }
+  sink.columns(columns);
+  // The wall-time bound: SQLite calls the handler every few thousand virtual
+  // machine steps; a non-zero answer interrupts the statement.
+  Deadline deadline;
+  if (limits.timeout_s > 0.0) {
+    deadline.at = std::chrono::steady_clock::now() +
+                  std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                      std::chrono::duration<double>(limits.timeout_s));
+    sqlite3_progress_handler(db.handle(), 10000, past_deadline, &deadline);
+  }
+  struct ClearHandler {
+    sqlite3* h;
+    ~ClearHandler() { sqlite3_progress_handler(h, 0, nullptr, nullptr); }
+  } clear{db.handle()};
+  QueryStats stats;
+  std::vector<Value> row;
+  row.reserve(static_cast<std::size_t>(n));
   for (;;) {
     int rc = sqlite3_step(raw);
     if (rc == SQLITE_DONE) break;
+    if (rc == SQLITE_INTERRUPT && deadline.passed) {
+      throw QueryTimeout(fmt::format("query stopped after {} s (--timeout); {} row{} written", limits.timeout_s,
+                                     stats.rows, stats.rows == 1 ? "" : "s"));
+    }
     if (rc != SQLITE_ROW) {
       throw Error(fmt::format("query failed: {}", sqlite3_errmsg(db.handle())));
     }
-    std::vector<Value> row;
-    row.reserve(static_cast<std::size_t>(n));
+    if (limits.max_rows > 0 && stats.rows == limits.max_rows) {
+      stats.truncated = true;
+      break;
+    }
+    row.clear();
     for (int i = 0; i < n; ++i) {
       switch (sqlite3_column_type(raw, i)) {
         case SQLITE_INTEGER: row.emplace_back(std::int64_t{sqlite3_column_int64(raw, i)}); break;
@@ -248,9 +285,20 @@ QueryResult run_query(Connection& db, std::string_view sql) {
         default: row.emplace_back(std::monostate{}); break;
       }
     }
-    result.rows.push_back(std::move(row));
+    sink.row(row);
+    ++stats.rows;
   }
-  return result;
+  return stats;
+}
+
+QueryResult run_query(Connection& db, std::string_view sql) {
+  struct Collect : RowSink {
+    QueryResult r;
+    void columns(const std::vector<std::string>& names) override { r.columns = names; }
+    void row(const std::vector<Value>& values) override { r.rows.push_back(values); }
+  } collect;
+  stream_query(db, sql, QueryLimits{}, collect);
+  return std::move(collect.r);
 }
 
 QueryResult run_query(const std::string& path, std::string_view sql) {
@@ -317,22 +365,49 @@ std::string csv_field(const std::string& s) {
   }
   return out + "\"";
 }
+std::string csv_header(const std::vector<std::string>& columns) {
+  std::string out;
+  for (std::size_t c = 0; c < columns.size(); ++c) {
+    if (c) out += ',';
+    out += csv_field(columns[c]);
+  }
+  return out + "\r\n";
+}
+
+std::string csv_row(const std::vector<Value>& row) {
+  std::string out;
+  for (std::size_t c = 0; c < row.size(); ++c) {
+    if (c) out += ',';
+    out += csv_field(cell_text(row[c]));
+  }
+  return out + "\r\n";
+}
+
+// One row as a JSON object.
+std::string json_row(const std::vector<std::string>& columns, const std::vector<Value>& row) {
+  std::string out = "{";
+  for (std::size_t c = 0; c < columns.size(); ++c) {
+    if (c) out += ", ";
+    out += json_quote(columns[c]) + ": ";
+    const Value& v = row[c];
+    if (std::holds_alternative<std::monostate>(v)) {
+      out += "null";
+    } else if (const double* d = std::get_if<double>(&v); d && !std::isfinite(*d)) {
+      out += "null";  // JSON has no infinities
+    } else if (std::holds_alternative<std::string>(v) || std::holds_alternative<Blob>(v)) {
+      out += json_quote(cell_text(v));
+    } else {
+      out += cell_text(v);
+    }
+  }
+  return out + '}';
+}
+
 }  // namespace
 
 std::string format_csv(const QueryResult& r) {
-  std::string out;
-  for (std::size_t c = 0; c < r.columns.size(); ++c) {
-    if (c) out += ',';
-    out += csv_field(r.columns[c]);
-  }
-  out += "\r\n";
-  for (const auto& row : r.rows) {
-    for (std::size_t c = 0; c < row.size(); ++c) {
-      if (c) out += ',';
-      out += csv_field(cell_text(row[c]));
-    }
-    out += "\r\n";
-  }
+  std::string out = csv_header(r.columns);
+  for (const auto& row : r.rows) out += csv_row(row);
   return out;
 }
 
@@ -340,22 +415,7 @@ std::string format_json(const QueryResult& r) {
   std::string out = "[";
   for (std::size_t i = 0; i < r.rows.size(); ++i) {
     out += i ? ",\n " : "\n ";
-    out += '{';
-    for (std::size_t c = 0; c < r.columns.size(); ++c) {
-      if (c) out += ", ";
-      out += json_quote(r.columns[c]) + ": ";
-      const Value& v = r.rows[i][c];
-      if (std::holds_alternative<std::monostate>(v)) {
-        out += "null";
-      } else if (const double* d = std::get_if<double>(&v); d && !std::isfinite(*d)) {
-        out += "null";  // JSON has no infinities
-      } else if (std::holds_alternative<std::string>(v) || std::holds_alternative<Blob>(v)) {
-        out += json_quote(cell_text(v));
-      } else {
-        out += cell_text(v);
-      }
-    }
-    out += '}';
+    out += json_row(r.columns, r.rows[i]);
   }
   out += r.rows.empty() ? "]\n" : "\n]\n";
   return out;
@@ -368,6 +428,26 @@ std::string format_result(const QueryResult& r, Format f) {
     case Format::json: return format_json(r);
   }
   return format_table(r);
+}
+
+void FormattedSink::columns(const std::vector<std::string>& names) {
+  table_.columns = names;
+  if (format_ == Format::csv) write_(context_, csv_header(names));
+  if (format_ == Format::json) write_(context_, "[");
+}
+
+void FormattedSink::row(const std::vector<Value>& values) {
+  switch (format_) {
+    case Format::table: table_.rows.push_back(values); break;
+    case Format::csv: write_(context_, csv_row(values)); break;
+    case Format::json: write_(context_, (rows_ ? ",\n " : "\n ") + json_row(table_.columns, values)); break;
+  }
+  ++rows_;
+}
+
+void FormattedSink::finish() {
+  if (format_ == Format::table) write_(context_, format_table(table_));
+  if (format_ == Format::json) write_(context_, rows_ == 0 ? "]\n" : "\n]\n");
 }
 
 }  // namespace fracmap::db

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <thread>
 
@@ -92,6 +93,46 @@ TEST(DbCli, QueryFormats) {
   Result syntax = fracmap(dir, "query " + quote("SELEC 1"));
   EXPECT_EQ(syntax.rc, 2);
   EXPECT_EQ(lines(syntax.err), 1u) << syntax.err;
+}
+
+// The issue-19 bounds: an endless CTE stops at --max-rows with a note on
+// stderr (the rows before it written), an endless count(*) at --timeout
+// (exit 1), a gigabyte blob at SQLite's length limit; SQL from -f and stdin.
+TEST(DbCli, QueryIsBoundedAndReadsSqlFromAFileOrStdin) {
+  TempDir dir;
+  make_db(dir);
+  const std::string endless = "WITH RECURSIVE n(i) AS (SELECT 1 UNION ALL SELECT i + 1 FROM n) ";
+  Result rows = fracmap(dir, "query --format csv --max-rows 3 " + quote(endless + "SELECT i FROM n"));
+  EXPECT_EQ(rows.rc, 0) << rows.err;
+  EXPECT_EQ(rows.out, "i\r\n1\r\n2\r\n3\r\n");
+  EXPECT_NE(rows.err.find("stopped at 3 rows (--max-rows)"), std::string::npos) << rows.err;
+  const auto t0 = std::chrono::steady_clock::now();
+  Result slow = fracmap(dir, "query --timeout 0.5 " + quote(endless + "SELECT count(*) FROM n"));
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(slow.rc, 1);
+  EXPECT_NE(slow.err.find("--timeout"), std::string::npos) << slow.err;
+  EXPECT_LT(wall, 30.0);  // interrupted, not run to the end (which never comes)
+  for (const char* big : {"SELECT length(randomblob(1000000000))", "SELECT zeroblob(1000000000)"}) {
+    Result b = fracmap(dir, std::string("query ") + quote(big));
+    EXPECT_EQ(b.rc, 1) << big;
+    EXPECT_NE(b.err.find("too big"), std::string::npos) << b.err;
+  }
+  {
+    std::ofstream(dir.file("q.sql")) << "-- counts\nSELECT count(*) AS n FROM runs;\n";
+  }
+  Result file = fracmap(dir, "query --format csv -f q.sql");
+  EXPECT_EQ(file.rc, 0) << file.err;
+  EXPECT_EQ(file.out, "n\r\n4\r\n");
+  Result in = fracmap(dir, "query --format csv - < q.sql");
+  EXPECT_EQ(in.rc, 0) << in.err;
+  EXPECT_EQ(in.out, "n\r\n4\r\n");
+  Result missing = fracmap(dir, "query -f nothing.sql");
+  EXPECT_EQ(missing.rc, 2);
+  EXPECT_NE(missing.err.find("nothing.sql"), std::string::npos) << missing.err;
+  Result none = fracmap(dir, "query");
+  EXPECT_EQ(none.rc, 2);
+  Result both = fracmap(dir, "query -f q.sql " + quote("SELECT 1"));
+  EXPECT_EQ(both.rc, 2);
 }
 
 TEST(DbCli, QueryRefusesWritesWithExit2AndTheFileUnchanged) {

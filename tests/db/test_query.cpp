@@ -171,6 +171,44 @@ TEST(DbQuery, AllowsReads) {
   EXPECT_EQ(std::get<std::string>(ic.rows.at(0).at(0)), "ok");
 }
 
+// Rows stream to the sink one at a time and stop at max_rows; a statement
+// past its wall time throws QueryTimeout; run_query collects everything.
+TEST(DbQuery, StreamsRowsWithinItsLimits) {
+  TempDir dir;
+  std::string path = make_db(dir);
+  Connection db = open_guarded(path);
+  struct Count : RowSink {
+    std::vector<std::string> names;
+    std::int64_t last = 0, calls = 0;
+    void columns(const std::vector<std::string>& n) override { names = n; }
+    void row(const std::vector<Value>& v) override {
+      last = std::get<std::int64_t>(v.at(0));
+      ++calls;
+    }
+  };
+  const std::string endless = "WITH RECURSIVE n(i) AS (SELECT 1 UNION ALL SELECT i + 1 FROM n) ";
+  Count c;
+  QueryLimits rows;
+  rows.max_rows = 1000;
+  QueryStats s = stream_query(db, endless + "SELECT i FROM n", rows, c);
+  EXPECT_TRUE(s.truncated);
+  EXPECT_EQ(s.rows, 1000u);
+  EXPECT_EQ(c.calls, 1000);
+  EXPECT_EQ(c.last, 1000);
+  EXPECT_EQ(c.names, std::vector<std::string>{"i"});
+  Count all;
+  QueryStats fits = stream_query(db, "SELECT run_id IS NOT NULL FROM runs", rows, all);
+  EXPECT_FALSE(fits.truncated);
+  EXPECT_EQ(fits.rows, 6u);
+  QueryLimits time;
+  time.timeout_s = 0.2;
+  Count none;
+  EXPECT_THROW(stream_query(db, endless + "SELECT count(*) FROM n", time, none), QueryTimeout);
+  // The connection stays usable after the interrupt.
+  EXPECT_EQ(std::get<std::int64_t>(run_query(db, "SELECT count(*) FROM runs").rows.at(0).at(0)), 6);
+  EXPECT_THROW(run_query(db, "SELECT randomblob(1000000000)"), Error);
+}
+
 TEST(DbQuery, BadSqlIsAnInputError) {
   TempDir dir;
   std::string path = make_db(dir);
