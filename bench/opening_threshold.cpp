@@ -10,13 +10,15 @@
 //   from 0 to 4 sigma_n and the pressure at which the region first reaches
 //   half the half-length is printed. A dry-tip propagation threshold
 //   (decision 0020), not the opening condition.
-// - --wet [viscosity_Pa_s [beta [seed [f...]]]]: the slot ramps to f sigma_n
-//   (default f = 0.9, 1.1; beta 0: the band has the rock's apertures; seed
-//   of the packing, default 4) over
+// - --wet [viscosity_Pa_s [beta [seed [f... | t=MM]]]]: the slot ramps to
+//   f sigma_n (default f = 0.9, 1.1; beta 0: the band has the rock's
+//   apertures; seed of the packing, default 4; t=MM the band's width, default
+//   2.5 mm) over
 //   10 k steps and is held for 60 k while the fluid permeates the band; the
-//   reach and the band's pressure 9-11 mm from the centre are printed. The
+//   reach and the band's pressure 9-11 mm from the centre are printed, each
+//   after a line on the pairs that bar the front (bonded or touching). The
 //   opening condition: reach >= half the half-length iff f > 1 (0020).
-//   opening_threshold [--wet [viscosity_Pa_s [beta [seed [f...]]]]]
+//   opening_threshold [--wet [viscosity_Pa_s [beta [seed [f... | t=MM]]]]]
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -49,7 +51,8 @@ struct Rig {
   double sigma_n = 0.0;       // Pa
 };
 
-std::uint64_t g_seed = 4;  // the packing's genesis seed
+std::uint64_t g_seed = 4;        // the packing's genesis seed
+double g_thickness = 2.5e-3;     // m, the band's width
 
 bool make_rig(double theta, double viscosity, double beta, Rig& rig) {
   fe::SpecimenSpec s;
@@ -65,7 +68,7 @@ bool make_rig(double theta, double viscosity, double beta, Rig& rig) {
   rig.band.theta = theta;
   rig.band.distance = 0.0;
   rig.band.half_length = 0.02;
-  rig.band.thickness = 2.5e-3;
+  rig.band.thickness = g_thickness;
   for (std::size_t k = 0; k < w.bonds.size(); ++k) {
     const std::uint32_t a = w.bonds.a[k], b = w.bonds.b[k];
     double mx = 0.5 * (w.particles.x[a] + w.particles.x[b]);
@@ -145,6 +148,55 @@ double held_reach(const Rig& rig) {
   return reach;
 }
 
+// The pairs that bar the held clusters' way along the band: pipes in the band
+// (within 1 mm of it) from a held cluster's pore to a pore outside it, at
+// the front (within 2 mm of the reach). Prints how many are bonded (intact
+// rock bonds: the band's own were broken) or touching without a bond, and the touching ones' mean
+// normal stress over sigma_n (fn over the pair's contact width 2 min(r) t).
+void print_front(const Rig& rig, double reach) {
+  const fe::FluidNetwork& net = *rig.net;
+  const fe::World& w = *rig.w;
+  if (net.cluster_of.size() != net.domain_count()) return;
+  std::vector<std::uint8_t> held_cluster(net.cluster_count(), 0);
+  for (std::size_t d = 0; d < net.held.size(); ++d) {
+    if (!std::isnan(net.held[d])) held_cluster[net.cluster_of[d]] = 1;
+  }
+  int bonded = 0, touching = 0, apart = 0;
+  double stress = 0.0;
+  for (std::size_t k = 0; k < net.pipe_p.size(); ++k) {
+    if (net.pipe_b[k] < 0) continue;
+    const auto a = static_cast<std::size_t>(net.pipe_a[k]), b = static_cast<std::size_t>(net.pipe_b[k]);
+    if (held_cluster[net.cluster_of[a]] == held_cluster[net.cluster_of[b]]) continue;
+    const std::uint32_t p = net.pipe_p[k], q = net.pipe_q[k];
+    const double mx = 0.5 * (w.particles.x[p] + w.particles.x[q]), my = 0.5 * (w.particles.y[p] + w.particles.y[q]);
+    if (!fe::in_band(rig.band, rig.cx, rig.cy, mx, my, 1e-3)) continue;
+    const double along_m = std::fabs((mx - rig.cx) * rig.ux + (my - rig.cy) * rig.uy);
+    if (along_m < reach - 2e-3) continue;
+    const std::int64_t bond = net.pipe_bond[k];
+    if (bond >= 0 && w.bonds.intact[static_cast<std::size_t>(bond)]) {
+      ++bonded;
+      continue;
+    }
+    const std::uint32_t lo = std::min(p, q), hi = std::max(p, q);
+    double fn = 0.0;
+    bool touch = false;
+    for (std::uint32_t c = w.contacts.first_a[lo]; c < w.contacts.first_a[lo + 1]; ++c) {
+      if (w.contacts.b[c] != hi) continue;
+      touch = w.contacts.touching[c] != 0;
+      fn = w.contacts.fn[c];
+    }
+    if (!touch) {
+      ++apart;
+      continue;
+    }
+    ++touching;
+    const double width = 2.0 * std::min(w.particles.radius[p], w.particles.radius[q]) * w.settings.thickness;
+    stress += fn / width / rig.sigma_n;
+  }
+  std::printf("  front bonded=%d touching=%d mean_normal_over_sigma_n=%.3f apart_not_open=%d\n", bonded, touching,
+              touching ? stress / touching : 0.0, apart);
+}
+
 double dry_opening_pressure(double theta, double source_half) {
   Rig rig;
   if (!make_rig(theta, 1e3, 0.0, rig)) return std::numeric_limits<double>::quiet_NaN();
@@ -182,6 +234,7 @@ WetReading wet_reach(double theta, double f, double viscosity, double beta, doub
   }
   r.ok = rig.w->health.ok();
   r.reach = reach;
+  print_front(rig, reach);
   const fe::FluidNetwork& net = *rig.net;
   double sum = 0.0;
   int n = 0;
@@ -203,7 +256,13 @@ int main(int argc, char** argv) {
   const double beta = wet && argc > 3 ? std::atof(argv[3]) : 0.0;
   if (wet && argc > 4) g_seed = static_cast<std::uint64_t>(std::atoll(argv[4]));
   std::vector<double> fs;
-  for (int k = 5; wet && k < argc; ++k) fs.push_back(std::atof(argv[k]));
+  for (int k = 5; wet && k < argc; ++k) {
+    if (std::strncmp(argv[k], "t=", 2) == 0) {
+      g_thickness = 1e-3 * std::atof(argv[k] + 2);
+    } else {
+      fs.push_back(std::atof(argv[k]));
+    }
+  }
   if (fs.empty()) fs = {0.9, 1.1};
   for (double theta_deg : {30.0, 60.0, 90.0}) {
     const double theta = theta_deg * 3.141592653589793 / 180.0;
@@ -219,9 +278,9 @@ int main(int argc, char** argv) {
     for (double f : fs) {
       const WetReading r = wet_reach(theta, f, viscosity, beta, 3e-3);
       std::printf(
-          "wet_reach seed=%llu theta=%.0f f=%.2f viscosity=%.3g beta=%.3g sigma_n_MPa=%.3f ok=%d t_s=%.4g "
+          "wet_reach seed=%llu width_mm=%.1f theta=%.0f f=%.2f viscosity=%.3g beta=%.3g sigma_n_MPa=%.3f ok=%d t_s=%.4g "
           "far_pressure_over_held=%.3f reach_mm=%.2f opened=%d\n",
-          static_cast<unsigned long long>(g_seed), theta_deg, f, viscosity, beta, sigma_n / 1e6, r.ok ? 1 : 0, r.seconds, r.far_pressure, 1e3 * r.reach,
+          static_cast<unsigned long long>(g_seed), 1e3 * g_thickness, theta_deg, f, viscosity, beta, sigma_n / 1e6, r.ok ? 1 : 0, r.seconds, r.far_pressure, 1e3 * r.reach,
           r.reach >= 0.01 ? 1 : 0);
       std::fflush(stdout);
     }

@@ -43,6 +43,10 @@ constexpr std::array<std::string_view, 14> kSettingPragmas = {
     "freelist_count", "encoding",       "data_version",   "auto_vacuum", "foreign_keys",
     "query_only",     "synchronous",    "cache_size",     "max_page_count"};
 
+// Functions refused even in a read: load_extension loads code (and is off
+// anyway), fts3_tokenizer returns or takes a raw pointer.
+constexpr std::array<std::string_view, 2> kDeniedFunctions = {"load_extension", "fts3_tokenizer"};
+
 // Why the authorizer refused the statement being prepared on this thread.
 thread_local std::string denial;
 thread_local bool denial_internal = false;  // denial is about an sqlite_* table
@@ -83,13 +87,27 @@ std::string_view action_name(int action) {
   }
 }
 
-int authorize(void*, int action, const char* a1, const char* a2, const char*, const char*) {
+int authorize(void*, int action, const char* a1, const char* a2, const char* a3, const char*) {
   switch (action) {
+    case SQLITE_FUNCTION:
+      // Functions that load code or hand out a pointer stay off.
+      if (one_of(opt(a2), kDeniedFunctions)) {
+        if (denial.empty()) denial = fmt::format("the function {}()", opt(a2));
+        return SQLITE_DENY;
+      }
+      return SQLITE_OK;
     case SQLITE_SELECT:
     case SQLITE_READ:
-    case SQLITE_FUNCTION:
     case SQLITE_RECURSIVE:
       return SQLITE_OK;
+    case SQLITE_UPDATE:
+      // A table-valued function (json_each, pragma_table_info) makes its
+      // eponymous virtual table on first use, and SQLite asks for sqlite_master's
+      // columns as it does; nothing is written. A real UPDATE of the schema is
+      // still refused: defensive mode, sqlite3_stmt_readonly, the read-only
+      // open and query_only each stop it.
+      if (opt(a1) == "sqlite_master" && opt(a3) == "main") return SQLITE_OK;
+      break;
     case SQLITE_PRAGMA:
       if (one_of(opt(a1), kReportPragmas)) return SQLITE_OK;
       if (one_of(opt(a1), kSettingPragmas) && a2 == nullptr) return SQLITE_OK;

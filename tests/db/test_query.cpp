@@ -148,6 +148,9 @@ TEST(DbQuery, AllowsReads) {
       "WITH RECURSIVE n(i) AS (SELECT 1 UNION ALL SELECT i + 1 FROM n WHERE i < 5) SELECT * FROM n",
       "SELECT json_extract(scene_json, '$.sigma_H') FROM runs",
       "PRAGMA table_info(runs)",
+      "SELECT name FROM pragma_table_info('runs')",
+      "SELECT value FROM json_each('[1, 2, 3]')",
+      "SELECT r.run_id, j.key FROM runs r, json_each(r.scene_json) j LIMIT 3",
       "PRAGMA user_version",
       "PRAGMA application_id",
       "PRAGMA page_size",
@@ -207,6 +210,20 @@ TEST(DbQuery, StreamsRowsWithinItsLimits) {
   // The connection stays usable after the interrupt.
   EXPECT_EQ(std::get<std::int64_t>(run_query(db, "SELECT count(*) FROM runs").rows.at(0).at(0)), 6);
   EXPECT_THROW(run_query(db, "SELECT randomblob(1000000000)"), Error);
+}
+
+// Functions that load code or hand out raw pointers are refused as input
+// errors (QueryError: exit 2), like every other refusal.
+TEST(DbQuery, RefusesCodeLoadingAndPointerFunctions) {
+  TempDir dir;
+  std::string path = make_db(dir);
+  for (const char* sql : {"SELECT load_extension('libm')", "SELECT fts3_tokenizer('simple')",
+                          "SELECT 1 WHERE load_extension('x') IS NULL"}) {
+    EXPECT_THROW(run_query(path, sql), QueryError) << sql;
+  }
+  // A real write to the schema stays refused although eponymous tables may
+  // ask about sqlite_master.
+  EXPECT_THROW(run_query(path, "UPDATE sqlite_master SET name = 'x' WHERE 0"), QueryError);
 }
 
 TEST(DbQuery, BadSqlIsAnInputError) {
