@@ -1,7 +1,6 @@
 #include "studies/runner.h"
 
 #include <fcntl.h>
-#include <sys/file.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -50,25 +49,31 @@ constexpr double kConfinementSteps = 2.0e4;
 // 1e7 particle-steps per second per core).
 constexpr double kDefaultSecondsPerParticleStep = 1.0e-7;
 
-// flock on a file beside the database: released by the kernel when the
-// process dies, so a killed runner never leaves the database locked.
+// One writer per database file: an open-file-description lock on one byte
+// of the database file itself, far past the bytes SQLite locks (its lock
+// bytes sit at 1 GiB), so it follows the inode through symlinks, hard links
+// and relative paths, never meets SQLite's own locks, and the kernel drops
+// it when the process dies (a killed runner never leaves the file locked).
 class RunnerLock {
  public:
-  RunnerLock(const std::filesystem::path& file, const std::string& db_path) {
-    fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  explicit RunnerLock(const std::string& db_path) {
+    fd_ = ::open(db_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
     if (fd_ < 0) {
       throw std::runtime_error(
-          fmt::format("cannot open lock file {}: {}", file.string(), std::strerror(errno)));
+          fmt::format("cannot open database '{}' for writing: {}", db_path, std::strerror(errno)));
     }
-    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    struct flock byte {};
+    byte.l_type = F_WRLCK;
+    byte.l_whence = SEEK_SET;
+    byte.l_start = kLockByte;
+    byte.l_len = 1;
+    if (::fcntl(fd_, F_OFD_SETLK, &byte) != 0) {
       const int err = errno;
       ::close(fd_);
-      if (err == EWOULDBLOCK) {
-        throw std::runtime_error(fmt::format(
-            "another `fracmap run` is using database '{}' (lock {})", db_path, file.string()));
+      if (err == EAGAIN || err == EACCES) {
+        throw std::runtime_error(fmt::format("another `fracmap run` is using database '{}'", db_path));
       }
-      throw std::runtime_error(
-          fmt::format("cannot lock {}: {}", file.string(), std::strerror(err)));
+      throw std::runtime_error(fmt::format("cannot lock database '{}': {}", db_path, std::strerror(err)));
     }
   }
   ~RunnerLock() { ::close(fd_); }
@@ -76,6 +81,7 @@ class RunnerLock {
   RunnerLock& operator=(const RunnerLock&) = delete;
 
  private:
+  static constexpr off_t kLockByte = off_t{1} << 62;
   int fd_ = -1;
 };
 
@@ -604,7 +610,7 @@ RunSummary Runner::run() {
   side += ".cache";
   std::filesystem::create_directory(side, ec);
   if (ec) throw std::runtime_error(fmt::format("cannot create {}: {}", side.string(), ec.message()));
-  RunnerLock runner_lock(side / "runner.lock", options_.db_path);
+  RunnerLock runner_lock(options_.db_path);
 
   writer_ = std::make_unique<db::Writer>(options_.db_path);
   cache_ = std::make_unique<SpecimenCache>(

@@ -10,8 +10,9 @@
 // Stopping: once callbacks.stop_requested() returns true, nothing new is
 // dispatched and running runs stop at their next poll and are recorded
 // `interrupted`. On start, `running` rows left by a runner that died (kill -9,
-// second Ctrl-C) are marked `interrupted` and redone. A lock file
-// (`<db>.cache/runner.lock`, flock) keeps two runners off one database.
+// second Ctrl-C) are marked `interrupted` and redone. A lock on the database
+// file itself (an open-file-description lock on one byte past SQLite's) keeps
+// two runners off one database, whatever path or link each uses.
 //
 // Outcomes: engine status ok -> `done`; interrupted -> `interrupted`; any
 // other status (or an exception) -> `failed` with the reason. Provenance per

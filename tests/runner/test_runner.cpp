@@ -257,5 +257,32 @@ TEST(Runner, SecondRunnerOnTheSameDatabaseIsRefused) {
   EXPECT_TRUE(inner_refused);
 }
 
+// The lock is on the database file, not its name: a hard link, a symlink
+// and a relative path to the same file are refused while a runner holds it.
+TEST(Runner, SecondRunnerThroughALinkIsRefused) {
+  TempDir dir;
+  const Study study = load_study_text(study_text("", "theta_deg = [30]"), "unit.toml", ".");
+  { std::ofstream(dir.file("lock.db")); }  // an empty file is a new database
+  std::filesystem::create_hard_link(dir.file("lock.db"), dir.file("hard.db"));
+  std::filesystem::create_symlink(dir.file("lock.db"), dir.file("sym.db"));
+  RunnerOptions o;
+  o.db_path = dir.file("lock.db");
+  std::vector<std::string> refused;
+  RunnerCallbacks cb;
+  cb.finished = [&](const RunEvent&, const RunProgress&) {
+    for (const std::string& other : {dir.file("hard.db"), dir.file("sym.db"), dir.file("") + "/./lock.db"}) {
+      RunnerOptions again = o;
+      again.db_path = other;
+      try {
+        run_study(study, again);
+      } catch (const std::runtime_error& e) {
+        if (std::string(e.what()).find("another `fracmap run`") != std::string::npos) refused.push_back(other);
+      }
+    }
+  };
+  run_study(study, o, cb);
+  EXPECT_EQ(refused.size(), 3u);
+}
+
 }  // namespace
 }  // namespace fracmap::study
