@@ -76,6 +76,7 @@ void add_query(CLI::App& app, Outcome& outcome) {
     with_db_errors([&] {
       sqlite3_hard_heap_limit64(kQueryHeapBytes);
       db::Connection db = db::open_guarded(args->db);
+      if (db.immutable()) note_immutable(args->db);
       db::FormattedSink sink(args->format, write_stdout, nullptr);
       db::QueryLimits limits;
       limits.max_rows = args->max_rows;

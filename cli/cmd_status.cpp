@@ -53,6 +53,7 @@ void add_status(CLI::App& app, Outcome& outcome) {
   cmd->callback([db_path, &outcome] {
     with_db_errors([&] {
       db::Reader reader(*db_path);
+      if (reader.immutable()) note_immutable(*db_path);
       print_status(reader.status());
     });
     outcome.exit_code = kExitOk;

@@ -32,6 +32,8 @@ class Reader {
   // Throws NotFound when the file is missing (it is never created),
   // SchemaError when it is not a fracmap database or is too new.
   explicit Reader(const std::string& path);
+  // Opened immutable: the folder is read-only (open_read_only).
+  bool immutable() const { return db_.immutable(); }
 
   // Totals and per-study counts, from one snapshot.
   StatusReport status();

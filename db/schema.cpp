@@ -1,6 +1,7 @@
 #include "db/schema.h"
 
 #include <sqlite3.h>
+#include <unistd.h>
 
 #include <filesystem>
 
@@ -391,6 +392,24 @@ Connection open_read_only(const std::string& path, int busy_timeout_ms) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
     throw NotFound(fmt::format("database '{}' not found", path));
+  }
+  // A database in a folder this process cannot write: WAL mode keeps its
+  // -shm index beside the file, so a plain read-only open fails there. With
+  // no write-ahead log pending the file is whole and is opened immutable; a
+  // pending log cannot be read without a writable folder.
+  const std::filesystem::path file(path);
+  const std::filesystem::path folder = file.has_parent_path() ? file.parent_path() : std::filesystem::path(".");
+  if (::access(folder.c_str(), W_OK) != 0) {
+    const std::string wal = path + "-wal";
+    if (std::filesystem::is_regular_file(wal, ec) && std::filesystem::file_size(wal, ec) > 0) {
+      throw Error(fmt::format(
+          "database '{}' is in a folder this process cannot write and has a write-ahead log ({}) "
+          "that SQLite reads only from a writable folder: copy the database with its -wal file to one",
+          path, wal));
+    }
+    Connection db = Connection::open_immutable(path);
+    check_identity(path, read_identity(db), false);
+    return db;
   }
   Connection db(path, SQLITE_OPEN_READONLY);
   sqlite3_busy_timeout(db.handle(), busy_timeout_ms);

@@ -19,18 +19,38 @@ Connection::Connection(const std::string& path, int flags) : path_(path) {
   sqlite3_extended_result_codes(db_, 1);
 }
 
+Connection Connection::open_immutable(const std::string& path) {
+  // A URI names the file: '%', '?' and '#' are escaped, as is anything
+  // outside printable ASCII.
+  std::string uri = "file:";
+  for (char ch : path) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c == '%' || c == '?' || c == '#' || c < 0x21 || c > 0x7e) {
+      uri += fmt::format("%{:02X}", static_cast<unsigned>(c));
+    } else {
+      uri += static_cast<char>(c);
+    }
+  }
+  uri += "?immutable=1";
+  Connection db(uri, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI);
+  db.path_ = path;
+  db.immutable_ = true;
+  return db;
+}
+
 Connection::~Connection() {
   if (db_) sqlite3_close_v2(db_);
 }
 
 Connection::Connection(Connection&& other) noexcept
-    : db_(std::exchange(other.db_, nullptr)), path_(std::move(other.path_)) {}
+    : db_(std::exchange(other.db_, nullptr)), path_(std::move(other.path_)), immutable_(other.immutable_) {}
 
 Connection& Connection::operator=(Connection&& other) noexcept {
   if (this != &other) {
     if (db_) sqlite3_close_v2(db_);
     db_ = std::exchange(other.db_, nullptr);
     path_ = std::move(other.path_);
+    immutable_ = other.immutable_;
   }
   return *this;
 }

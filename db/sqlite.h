@@ -36,8 +36,14 @@ class Connection {
   Connection(const Connection&) = delete;
   Connection& operator=(const Connection&) = delete;
 
+  // Opens path read-only and immutable (SQLite's immutable=1: no locks, no
+  // -shm, the file taken as unchanging). For a database in a folder this
+  // process cannot write, whose write-ahead log is empty or gone.
+  static Connection open_immutable(const std::string& path);
+
   sqlite3* handle() const { return db_; }
   const std::string& path() const { return path_; }
+  bool immutable() const { return immutable_; }
   // Runs one or more statements that return no rows of interest.
   void exec(const std::string& sql);
   // First column of the first row of a single-row query, as an integer.
@@ -49,6 +55,7 @@ class Connection {
  private:
   sqlite3* db_ = nullptr;
   std::string path_;
+  bool immutable_ = false;
 };
 
 class Statement {

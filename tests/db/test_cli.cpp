@@ -2,6 +2,7 @@
 // errors, refusals that leave the file alone, and status/query while a
 // writer is committing.
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -37,14 +38,20 @@ std::string quote(const std::string& s) {
   return q + "'";
 }
 
-// Runs `fracmap ARGS` in dir; stdout and stderr captured.
-Result fracmap(const TempDir& dir, const std::string& args, const std::string& tag = "cmd") {
+// Runs `RUNNER fracmap ARGS` in dir (RUNNER: a command that runs fracmap,
+// e.g. as another user, or empty); stdout and stderr captured.
+Result fracmap_as(const TempDir& dir, const std::string& runner, const std::string& args,
+                  const std::string& tag = "cmd") {
   std::string out = dir.file(tag + ".out"), err = dir.file(tag + ".err");
-  std::string cmd = fmt::format("cd {} && {} {} >{} 2>{}", quote(dir.file("")), FRACMAP_EXE, args,
+  std::string cmd = fmt::format("cd {} && {}{} {} >{} 2>{}", quote(dir.file("")), runner, FRACMAP_EXE, args,
                                 quote(out), quote(err));
   int status = std::system(cmd.c_str());
   int rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return {rc, read_bytes(out), read_bytes(err)};
+}
+
+Result fracmap(const TempDir& dir, const std::string& args, const std::string& tag = "cmd") {
+  return fracmap_as(dir, "", args, tag);
 }
 
 std::size_t lines(const std::string& s) {
@@ -133,6 +140,42 @@ TEST(DbCli, QueryIsBoundedAndReadsSqlFromAFileOrStdin) {
   EXPECT_EQ(none.rc, 2);
   Result both = fracmap(dir, "query -f q.sql " + quote("SELECT 1"));
   EXPECT_EQ(both.rc, 2);
+}
+
+// A database in a folder the reader cannot write (WAL mode keeps its -shm
+// beside the file): query and status open it immutable and say so on stderr;
+// with a pending write-ahead log they fail with a message, never with
+// "attempt to write a readonly database". Root ignores folder permissions,
+// so as root fracmap runs as nobody (setpriv, util-linux).
+TEST(DbCli, ReadsADatabaseInAReadOnlyFolder) {
+  TempDir dir;
+  std::filesystem::create_directory(dir.file("ro"));
+  make_db(dir, "ro/fracmap.db");
+  namespace fs = std::filesystem;
+  const auto open_perms = fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
+                          fs::perms::others_read | fs::perms::others_exec;
+  fs::permissions(dir.file(""), open_perms);
+  const std::string as_reader = ::geteuid() == 0 ? "setpriv --reuid=nobody --regid=nogroup --clear-groups " : "";
+  auto read_only = [&](bool on) {
+    fs::permissions(dir.file("ro"), on ? open_perms & ~fs::perms::owner_write : open_perms);
+  };
+  read_only(true);
+  auto run = [&](const std::string& args) { return fracmap_as(dir, as_reader, args); };
+  Result q = run("query --format csv --db ro/fracmap.db " + quote("SELECT count(*) AS n FROM runs"));
+  EXPECT_EQ(q.rc, 0) << q.err;
+  EXPECT_EQ(q.out, "n\r\n4\r\n");
+  EXPECT_NE(q.err.find("read-only"), std::string::npos) << q.err;
+  Result st = run("status --db ro/fracmap.db");
+  EXPECT_EQ(st.rc, 0) << st.err;
+  EXPECT_NE(st.out.find("runs: 4"), std::string::npos) << st.out;
+  read_only(false);
+  { std::ofstream(dir.file("ro/fracmap.db-wal")) << "not empty"; }
+  read_only(true);
+  Result wal = run("query --db ro/fracmap.db " + quote("SELECT 1"));
+  EXPECT_EQ(wal.rc, 1);
+  EXPECT_NE(wal.err.find("write-ahead log"), std::string::npos) << wal.err;
+  EXPECT_EQ(lines(wal.err), 1u) << wal.err;
+  read_only(false);
 }
 
 TEST(DbCli, QueryRefusesWritesWithExit2AndTheFileUnchanged) {
