@@ -1,6 +1,7 @@
 // Opening threshold of a cohesionless band (Warpinski-Teufel, PHYSICS.md 6;
 // the open-fractures issue, decisions 0015 and 0020). A band of broken bonds
-// crosses a 50 mm specimen confined at (sigma_H, sigma_h) = (4, 2) MPa; the
+// crosses a 50 mm specimen confined at (sigma_H, sigma_h) = (4, 2) MPa (or as
+// given); the
 // band's pores within `source` of its centre (a pressurised slot) are held
 // at a pressure. Reading: the reach of the pressurised region (the held
 // pores and those joined to them through open pairs) along the band from its
@@ -10,15 +11,17 @@
 //   from 0 to 4 sigma_n and the pressure at which the region first reaches
 //   half the half-length is printed. A dry-tip propagation threshold
 //   (decision 0020), not the opening condition.
-// - --wet [viscosity_Pa_s [beta [seed [f... | t=MM]]]]: the slot ramps to
-//   f sigma_n (default f = 0.9, 1.1; beta 0: the band has the rock's
-//   apertures; seed of the packing, default 4; t=MM the band's width, default
-//   2.5 mm) over
+// - --wet [viscosity_Pa_s [beta [seed [f... | t=MM | sx=MPa | sy=MPa |
+//   theta=DEG]]]]: the slot ramps to f sigma_n (default f = 0.9, 1.1; beta 0:
+//   the band has the rock's apertures; seed of the packing, default 4; t=MM
+//   the band's width, default 2.5 mm; sx, sy the wall stresses, default 4
+//   and 2 MPa; theta=DEG one angle only) over
 //   10 k steps and is held for 60 k while the fluid permeates the band; the
 //   reach and the band's pressure 9-11 mm from the centre are printed, each
-//   after a line on the pairs that bar the front (bonded or touching). The
-//   opening condition: reach >= half the half-length iff f > 1 (0020).
-//   opening_threshold [--wet [viscosity_Pa_s [beta [seed [f... | t=MM]]]]]
+//   after a line on the pairs that bar the front (bonded or touching), and
+//   the band's contacts' mean normal force (2-8 mm out) over its dry value.
+//   The opening condition (0020): that ratio 1 - f below f = 1, about 0 above.
+//   opening_threshold [--wet [viscosity_Pa_s [beta [seed [f... | key=value]]]]]
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -39,7 +42,7 @@ namespace fe = fracmap::engine;
 
 namespace {
 
-constexpr double kSigmaH = 4e6, kSigmah = 2e6;
+double g_sigma_x = 4e6, g_sigma_y = 2e6;  // Pa, wall stresses: left/right (sigma_H), top/bottom
 
 // The confined block with its band, the fluid network on it.
 struct Rig {
@@ -77,7 +80,7 @@ bool make_rig(double theta, double viscosity, double beta, Rig& rig) {
   }
   for (std::size_t k = 0; k < 4; ++k) {
     w.walls.mode[k] = fe::WallMode::servo;
-    w.walls.target[k] = k < 2 ? kSigmaH : kSigmah;
+    w.walls.target[k] = k < 2 ? g_sigma_x : g_sigma_y;
   }
   w.invalidate();
   fe::run_to_equilibrium(w, 1e-3, 0.02, 200000, 100);
@@ -100,7 +103,7 @@ bool make_rig(double theta, double viscosity, double beta, Rig& rig) {
   w.compute_timestep();
   rig.ux = std::cos(theta);
   rig.uy = std::sin(theta);
-  rig.sigma_n = kSigmah + (kSigmaH - kSigmah) * std::sin(theta) * std::sin(theta);
+  rig.sigma_n = g_sigma_y + (g_sigma_x - g_sigma_y) * std::sin(theta) * std::sin(theta);
   return true;
 }
 
@@ -197,6 +200,28 @@ void print_front(const Rig& rig, double reach) {
               touching ? stress / touching : 0.0, apart);
 }
 
+// Mean normal force of the touching pairs with both disks in the band and
+// their midpoint 2-8 mm from its centre along it, N.
+double band_contact_force(const Rig& rig) {
+  const fe::World& w = *rig.w;
+  const fe::Particles& p = w.particles;
+  double sum = 0.0;
+  int n = 0;
+  for (std::size_t c = 0; c < w.contacts.size(); ++c) {
+    if (!w.contacts.touching[c]) continue;
+    const std::uint32_t a = w.contacts.a[c], b = w.contacts.b[c];
+    if (!fe::in_band(rig.band, rig.cx, rig.cy, p.x[a], p.y[a]) || !fe::in_band(rig.band, rig.cx, rig.cy, p.x[b], p.y[b])) {
+      continue;
+    }
+    const double mx = 0.5 * (p.x[a] + p.x[b]), my = 0.5 * (p.y[a] + p.y[b]);
+    const double s_along = std::fabs((mx - rig.cx) * rig.ux + (my - rig.cy) * rig.uy);
+    if (s_along < 2e-3 || s_along > 8e-3) continue;
+    sum += w.contacts.fn[c];
+    ++n;
+  }
+  return n > 0 ? sum / n : 0.0;
+}
+
 double dry_opening_pressure(double theta, double source_half) {
   Rig rig;
   if (!make_rig(theta, 1e3, 0.0, rig)) return std::numeric_limits<double>::quiet_NaN();
@@ -215,6 +240,7 @@ struct WetReading {
   double reach = 0.0;          // m
   double far_pressure = 0.0;   // -, mean band pressure 9-11 mm out over the slot's
   double seconds = 0.0;        // s, simulated
+  double force_ratio = 0.0;    // -, band contacts' mean normal force over the dry one
   bool ok = false;
 };
 
@@ -222,6 +248,7 @@ WetReading wet_reach(double theta, double f, double viscosity, double beta, doub
   WetReading r;
   Rig rig;
   if (!make_rig(theta, viscosity, beta, rig)) return r;
+  const double f_dry = band_contact_force(rig);
   const double p_end = f * rig.sigma_n;
   const std::uint64_t ramp = 10000, held_steps = 60000;
   double reach = -1.0;
@@ -235,6 +262,7 @@ WetReading wet_reach(double theta, double f, double viscosity, double beta, doub
   r.ok = rig.w->health.ok();
   r.reach = reach;
   print_front(rig, reach);
+  r.force_ratio = f_dry > 0.0 ? band_contact_force(rig) / f_dry : 0.0;
   const fe::FluidNetwork& net = *rig.net;
   double sum = 0.0;
   int n = 0;
@@ -256,17 +284,25 @@ int main(int argc, char** argv) {
   const double beta = wet && argc > 3 ? std::atof(argv[3]) : 0.0;
   if (wet && argc > 4) g_seed = static_cast<std::uint64_t>(std::atoll(argv[4]));
   std::vector<double> fs;
+  double only_theta = -1.0;
   for (int k = 5; wet && k < argc; ++k) {
     if (std::strncmp(argv[k], "t=", 2) == 0) {
       g_thickness = 1e-3 * std::atof(argv[k] + 2);
+    } else if (std::strncmp(argv[k], "sx=", 3) == 0) {
+      g_sigma_x = 1e6 * std::atof(argv[k] + 3);
+    } else if (std::strncmp(argv[k], "sy=", 3) == 0) {
+      g_sigma_y = 1e6 * std::atof(argv[k] + 3);
+    } else if (std::strncmp(argv[k], "theta=", 6) == 0) {
+      only_theta = std::atof(argv[k] + 6);
     } else {
       fs.push_back(std::atof(argv[k]));
     }
   }
   if (fs.empty()) fs = {0.9, 1.1};
   for (double theta_deg : {30.0, 60.0, 90.0}) {
+    if (only_theta >= 0.0 && theta_deg != only_theta) continue;
     const double theta = theta_deg * 3.141592653589793 / 180.0;
-    const double sigma_n = kSigmah + (kSigmaH - kSigmah) * std::sin(theta) * std::sin(theta);
+    const double sigma_n = g_sigma_y + (g_sigma_x - g_sigma_y) * std::sin(theta) * std::sin(theta);
     if (!wet) {
       for (double source_half : {0.0, 3e-3}) {
         const double p = dry_opening_pressure(theta, source_half);
@@ -279,9 +315,9 @@ int main(int argc, char** argv) {
       const WetReading r = wet_reach(theta, f, viscosity, beta, 3e-3);
       std::printf(
           "wet_reach seed=%llu width_mm=%.1f theta=%.0f f=%.2f viscosity=%.3g beta=%.3g sigma_n_MPa=%.3f ok=%d t_s=%.4g "
-          "far_pressure_over_held=%.3f reach_mm=%.2f opened=%d\n",
+          "far_pressure_over_held=%.3f reach_mm=%.2f opened=%d band_force_over_dry=%.3f\n",
           static_cast<unsigned long long>(g_seed), 1e3 * g_thickness, theta_deg, f, viscosity, beta, sigma_n / 1e6, r.ok ? 1 : 0, r.seconds, r.far_pressure, 1e3 * r.reach,
-          r.reach >= 0.01 ? 1 : 0);
+          r.reach >= 0.01 ? 1 : 0, r.force_ratio);
       std::fflush(stdout);
     }
   }
