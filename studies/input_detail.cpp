@@ -401,12 +401,66 @@ std::optional<Value> convert_value(const toml::node& node, const KeyMatch& key,
   return std::nullopt;
 }
 
+namespace {
+
+// The innermost '[' still open at (line, column) of text, outside strings
+// and comments; {0, 0} if none. A table header's brackets close on their
+// own line, so what remains open is an array.
+std::pair<std::uint32_t, std::uint32_t> open_bracket_before(std::string_view text, std::uint32_t line,
+                                                            std::uint32_t column) {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> open;
+  std::uint32_t l = 1, c = 1;
+  for (std::size_t i = 0; i < text.size(); ++i, ++c) {
+    if (l > line || (l == line && c >= column)) break;
+    const char ch = text[i];
+    if (ch == '\n') {
+      ++l;
+      c = 0;
+    } else if (ch == '#') {
+      while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
+    } else if (ch == '"' || ch == '\'') {
+      const bool multi = text.substr(i, 3) == std::string(3, ch);
+      const std::string_view close = multi ? text.substr(i, 3) : text.substr(i, 1);
+      std::size_t j = i + close.size();
+      while (j < text.size() && text.substr(j, close.size()) != close) {
+        if (ch == '"' && text[j] == '\\') ++j;  // an escape in a basic string
+        if (!multi && text[j] == '\n') break;   // unterminated: the parser says so
+        if (j < text.size() && text[j] == '\n') {
+          ++l;
+          c = 0;
+        }
+        ++j;
+        ++c;
+      }
+      c += static_cast<std::uint32_t>(close.size());
+      i = std::min(text.size() - 1, j + close.size() - 1);
+    } else if (ch == '[') {
+      open.emplace_back(l, c);
+    } else if (ch == ']' && !open.empty()) {
+      open.pop_back();
+    }
+  }
+  return open.empty() ? std::pair<std::uint32_t, std::uint32_t>{0, 0} : open.back();
+}
+
+}  // namespace
+
 std::optional<toml::table> parse_toml(std::string_view text, std::string_view file,
                                       Diagnostics& d) {
   try {
     return toml::parse(text, file);
   } catch (const toml::parse_error& e) {
-    d.error(locate(file, e.source()), fmt::format("syntax error: {}", e.description()));
+    Location at = locate(file, e.source());
+    // An array left open is found where the parser gives up, often lines
+    // later: name the line where it was opened.
+    const auto [ol, oc] = open_bracket_before(text, at.line, at.column);
+    if (ol != 0 && ol < at.line) {
+      d.error(Location{std::string(file), ol, oc},
+              fmt::format("syntax error: this array is not closed with ']' (the parser stopped at line {}: {})",
+                          at.line, e.description()));
+      return std::nullopt;
+    }
+    d.error(at, fmt::format("syntax error: {}", e.description()));
     return std::nullopt;
   }
 }

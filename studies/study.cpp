@@ -35,6 +35,14 @@ using detail::node_type_name;
 constexpr std::size_t kMaxPoints = 100'000;
 constexpr std::int64_t kMaxRangeCount = 10'000;
 
+// A study's name: non-empty letters, digits, '-', '_' or '.' (it names the
+// runs' study in the database and the report's files).
+bool valid_study_name(std::string_view name) {
+  return !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.';
+  });
+}
+
 constexpr std::array<std::string_view, 6> kStudyTables{"study",  "axes",    "linked",
                                                         "points", "exclude", "overrides"};
 constexpr std::array<std::string_view, 5> kStudyKeys{"name", "scene", "fidelity", "seeds",
@@ -144,6 +152,7 @@ class StudyReader {
   SceneSource scene_;
   bool have_scene_ = false;
   std::string scene_text_;  // keeps a scene file's text alive while parsing
+  bool name_given_ = false; // [study] name was set (else the file's stem names it)
   std::optional<toml::table> scene_root_;
   SceneLayer overrides_;
   std::vector<Axis> axes_;
@@ -280,10 +289,8 @@ void StudyReader::read_study_table(const toml::node& node, const Location& at, S
     if (key == "name") {
       auto name = want_string();
       if (!name) continue;
-      const bool ok = !name->empty() && std::all_of(name->begin(), name->end(), [](char c) {
-        return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.';
-      });
-      if (!ok) {
+      name_given_ = true;
+      if (!valid_study_name(*name)) {
         d_.error(vat, fmt::format("study name \"{}\" must be non-empty letters, digits, '-', '_' "
                                   "or '.'",
                                   *name));
@@ -800,6 +807,11 @@ Study StudyReader::read(const toml::table& root, std::string_view text) {
     d_.error(Location{file_, 1, 1}, "missing [study] table (with at least scene = ...)");
   } else {
     read_study_table(*study_node, locate(file_, study_node->source()), s);
+    if (!name_given_ && !valid_study_name(s.name)) {
+      d_.error(study_at_, fmt::format("the study takes its name from the file, \"{}\", which must be letters, "
+                                      "digits, '-', '_' or '.': rename the file or set name = \"...\" in [study]",
+                                      s.name));
+    }
     if (const toml::table* st = study_node->as_table()) {
       if (const toml::node* sn = st->get("seeds")) {
         seeds_at = locate(file_, sn->source());
@@ -916,6 +928,12 @@ Study load_study_text(std::string_view text, std::string_view file_name,
   }
   auto root = detail::parse_toml(text, file_name, d);
   d.throw_if_any();
+  if (root->empty()) {
+    d.error(Location{std::string(file_name), 1, 1},
+            "the file has no keys: a study needs a [study] table with scene = \"zhou2008-lab\" (or another "
+            "preset or scene file) and [axes]; a scene file needs a preset or scene keys");
+    d.throw_if_any();
+  }
   Study s;
   if (is_study(*root)) {
     StudyReader reader(file_name, base_dir, d, fidelity);
