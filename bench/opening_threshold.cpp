@@ -15,7 +15,8 @@
 //   theta=DEG]]]]: the slot ramps to f sigma_n (default f = 0.9, 1.1; beta 0:
 //   the band has the rock's apertures; seed of the packing, default 4; t=MM
 //   the band's width, default 2.5 mm; sx, sy the wall stresses, default 4
-//   and 2 MPa; theta=DEG one angle only) over
+//   and 2 MPa; theta=DEG one angle only; mu=F the contact friction once
+//   confined) over
 //   10 k steps and is held for 60 k while the fluid permeates the band; the
 //   reach and the band's pressure 9-11 mm from the centre are printed, each
 //   after a line on the pairs that bar the front (bonded or touching), and
@@ -56,6 +57,7 @@ struct Rig {
 
 std::uint64_t g_seed = 4;        // the packing's genesis seed
 double g_thickness = 2.5e-3;     // m, the band's width
+double g_friction = -1.0;        // -, contact friction once confined (< 0: the material's)
 
 bool make_rig(double theta, double viscosity, double beta, Rig& rig) {
   fe::SpecimenSpec s;
@@ -85,6 +87,7 @@ bool make_rig(double theta, double viscosity, double beta, Rig& rig) {
   w.invalidate();
   fe::run_to_equilibrium(w, 1e-3, 0.02, 200000, 100);
   if (!w.health.ok()) return false;
+  if (g_friction >= 0.0) w.material.friction = g_friction;  // unbonded pairs only: the rock's bonds hold
   rig.net = std::make_unique<fe::FluidNetwork>();
   fe::FluidNetwork& net = *rig.net;
   net.params.viscosity = viscosity;
@@ -222,6 +225,38 @@ double band_contact_force(const Rig& rig) {
   return n > 0 ? sum / n : 0.0;
 }
 
+// The band's two sides: the centroids of the disks with 0.5 L_t + 0.5 mm <
+// |across| < 0.5 L_t + 4 mm and |along| < 10 mm, above and below the band.
+// Their relative displacement from the dry state, along the band, is its slip
+// and, across it, its opening.
+struct Sides {
+  double ux = 0.0, uy = 0.0, lx = 0.0, ly = 0.0;
+};
+
+Sides band_sides(const Rig& rig) {
+  const fe::Particles& p = rig.w->particles;
+  Sides s;
+  int nu = 0, nl = 0;
+  const double inner = 0.5 * rig.band.thickness + 0.5e-3, outer = 0.5 * rig.band.thickness + 4e-3;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double rx = p.x[i] - rig.cx, ry = p.y[i] - rig.cy;
+    const double along_i = rx * rig.ux + ry * rig.uy, across = -rx * rig.uy + ry * rig.ux;
+    if (std::fabs(along_i) > 10e-3 || std::fabs(across) < inner || std::fabs(across) > outer) continue;
+    if (across > 0) {
+      s.ux += p.x[i];
+      s.uy += p.y[i];
+      ++nu;
+    } else {
+      s.lx += p.x[i];
+      s.ly += p.y[i];
+      ++nl;
+    }
+  }
+  if (nu > 0) s.ux /= nu, s.uy /= nu;
+  if (nl > 0) s.lx /= nl, s.ly /= nl;
+  return s;
+}
+
 double dry_opening_pressure(double theta, double source_half) {
   Rig rig;
   if (!make_rig(theta, 1e3, 0.0, rig)) return std::numeric_limits<double>::quiet_NaN();
@@ -241,6 +276,7 @@ struct WetReading {
   double far_pressure = 0.0;   // -, mean band pressure 9-11 mm out over the slot's
   double seconds = 0.0;        // s, simulated
   double force_ratio = 0.0;    // -, band contacts' mean normal force over the dry one
+  double slip = 0.0, opening = 0.0;  // m, the band's sides relative to dry (band_sides)
   bool ok = false;
 };
 
@@ -249,6 +285,7 @@ WetReading wet_reach(double theta, double f, double viscosity, double beta, doub
   Rig rig;
   if (!make_rig(theta, viscosity, beta, rig)) return r;
   const double f_dry = band_contact_force(rig);
+  const Sides dry = band_sides(rig);
   const double p_end = f * rig.sigma_n;
   const std::uint64_t ramp = 10000, held_steps = 60000;
   double reach = -1.0;
@@ -263,6 +300,10 @@ WetReading wet_reach(double theta, double f, double viscosity, double beta, doub
   r.reach = reach;
   print_front(rig, reach);
   r.force_ratio = f_dry > 0.0 ? band_contact_force(rig) / f_dry : 0.0;
+  const Sides wet = band_sides(rig);
+  const double dx = (wet.ux - wet.lx) - (dry.ux - dry.lx), dy = (wet.uy - wet.ly) - (dry.uy - dry.ly);
+  r.slip = dx * rig.ux + dy * rig.uy;
+  r.opening = -dx * rig.uy + dy * rig.ux;
   const fe::FluidNetwork& net = *rig.net;
   double sum = 0.0;
   int n = 0;
@@ -292,6 +333,8 @@ int main(int argc, char** argv) {
       g_sigma_x = 1e6 * std::atof(argv[k] + 3);
     } else if (std::strncmp(argv[k], "sy=", 3) == 0) {
       g_sigma_y = 1e6 * std::atof(argv[k] + 3);
+    } else if (std::strncmp(argv[k], "mu=", 3) == 0) {
+      g_friction = std::atof(argv[k] + 3);
     } else if (std::strncmp(argv[k], "theta=", 6) == 0) {
       only_theta = std::atof(argv[k] + 6);
     } else {
@@ -315,9 +358,10 @@ int main(int argc, char** argv) {
       const WetReading r = wet_reach(theta, f, viscosity, beta, 3e-3);
       std::printf(
           "wet_reach seed=%llu width_mm=%.1f theta=%.0f f=%.2f viscosity=%.3g beta=%.3g sigma_n_MPa=%.3f ok=%d t_s=%.4g "
-          "far_pressure_over_held=%.3f reach_mm=%.2f opened=%d band_force_over_dry=%.3f\n",
+          "far_pressure_over_held=%.3f reach_mm=%.2f opened=%d band_force_over_dry=%.3f slip_um=%.2f "
+          "opening_um=%.2f\n",
           static_cast<unsigned long long>(g_seed), 1e3 * g_thickness, theta_deg, f, viscosity, beta, sigma_n / 1e6, r.ok ? 1 : 0, r.seconds, r.far_pressure, 1e3 * r.reach,
-          r.reach >= 0.01 ? 1 : 0, r.force_ratio);
+          r.reach >= 0.01 ? 1 : 0, r.force_ratio, 1e6 * r.slip, 1e6 * r.opening);
       std::fflush(stdout);
     }
   }
