@@ -15,6 +15,7 @@
 #include <fmt/format.h>
 
 #include "cli/commands.h"
+#include "engine/field_metrics.h"
 #include "engine/simulation.h"
 #include "studies/scene_file.h"
 #include "studies/specimen_cache.h"
@@ -75,17 +76,11 @@ int run_scene(const SceneArgs& a) {
     (c.type == engine::CrackType::tensile ? tensile : shear) += 1;
     in_band += c.in_band;
   }
-  std::size_t ev_shear = 0, ev_exp = 0, ev_imp = 0;
-  double mw_min = std::numeric_limits<double>::infinity(), mw_max = -mw_min;
-  for (const engine::SeismicEvent& e : r.events) {
-    if (e.type == engine::SourceType::shear) ++ev_shear;
-    if (e.type == engine::SourceType::explosive) ++ev_exp;
-    if (e.type == engine::SourceType::implosive) ++ev_imp;
-    if (std::isfinite(e.mw)) {
-      mw_min = std::min(mw_min, e.mw);
-      mw_max = std::max(mw_max, e.mw);
-    }
-  }
+  const engine::FieldMetrics field = engine::field_metrics(
+      scene, r, 0.5 * (specimen->walls[engine::kLeft] + specimen->walls[engine::kRight]),
+      0.5 * (specimen->walls[engine::kBottom] + specimen->walls[engine::kTop]));
+  const std::size_t ev_shear = field.shear, ev_exp = field.explosive, ev_imp = field.implosive;
+  const double mw_min = field.mw_min, mw_max = field.mw_max;
   const engine::PrefractureOutcome* o = r.outcomes.empty() ? nullptr : &r.outcomes.front();
   std::string cls = o ? std::string(engine::to_string(o->cls)) : "none";
   std::string sub = o && o->subtype != engine::CrossSubtype::none ? std::string(engine::to_string(o->subtype)) : "";
@@ -136,6 +131,20 @@ int run_scene(const SceneArgs& a) {
           num(m.front_plus), num(m.front_minus), num(m.away_pressure), opt(m.band_fluid_fraction),
           m.band_shear_after_arrival, m.through_strands, m.tip_strands, opt(r.decided_at));
     }
+    const engine::GutenbergRichter& gr = field.gutenberg_richter;
+    out += fmt::format(
+        ",\"field\":{{\"shear_share\":{},\"b_value\":{},\"b_sigma\":{},\"b_mc\":{},\"b_events\":{},"
+        "\"half_length_cracks_m\":{},\"half_length_events_m\":{},\"half_length_fluid_m\":{},"
+        "\"events_beyond_fault\":{},\"magnitudes\":[",
+        num(field.shear_share), gr.valid ? num(gr.b) : "null", gr.valid ? num(gr.b_sigma) : "null",
+        gr.events > 0 ? num(gr.mc) : "null", gr.events, num(field.half_length_cracks),
+        num(field.half_length_events), num(field.half_length_fluid), field.events_beyond_fault);
+    for (std::size_t k = 0; k < field.magnitudes.size(); ++k) {
+      const engine::MagnitudeBin& b = field.magnitudes[k];
+      out += fmt::format("{}{{\"mw\":{},\"count\":{},\"cumulative\":{}}}", k ? "," : "", num(b.mw), b.count,
+                         b.cumulative);
+    }
+    out += "]}";
     if (a.profile) {
       out += ",\"profile_s\":{";
       for (std::size_t k = 0; k < r.stage_seconds.size(); ++k) {
@@ -164,6 +173,14 @@ int run_scene(const SceneArgs& a) {
                r.events.size(), ev_shear, ev_exp, ev_imp,
                r.events.empty() ? "-" : fmt::format("{:.2f}", mw_min),
                r.events.empty() ? "-" : fmt::format("{:.2f}", mw_max));
+    const engine::GutenbergRichter& gr = field.gutenberg_richter;
+    fmt::print("field: shear share {:.2f}; b-value {}; half-length {:.3g} m (cracks), {:.3g} m (events), "
+               "{:.3g} m (fluid above sigma_h); {} events beyond the pre-fracture\n",
+               field.shear_share,
+               gr.valid ? fmt::format("{:.2f} +- {:.2f} ({} events, Mc {:.1f})", gr.b, gr.b_sigma, gr.events, gr.mc)
+                        : fmt::format("- ({} events above Mc, 50 needed)", gr.events),
+               field.half_length_cracks, field.half_length_events, field.half_length_fluid,
+               field.events_beyond_fault);
     std::string when;
     if (o && o->metrics.decision_time) when = fmt::format(" at {:.3g} s", *o->metrics.decision_time);
     if (o && o->metrics.crossed_later) when += fmt::format(", crossed later at {:.3g} s", *o->metrics.breakout_time);

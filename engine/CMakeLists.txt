@@ -3,11 +3,13 @@ add_library(fracmap_engine
   bonds.cpp
   calibrate.cpp
   classify.cpp
+  field_metrics.cpp
   fluid_flow.cpp
   fluid_graph.cpp
   fluid_network.cpp
   genesis.cpp
   labtest.cpp
+  magnitudes.cpp
   materials.cpp
   neighbors.cpp
   particles.cpp

@@ -38,6 +38,7 @@ set_tests_properties(until_decided PROPERTIES TIMEOUT 600)
 set_tests_properties(scene_cli PROPERTIES TIMEOUT 300)
 add_test(NAME scene_cli_rate100 COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scenes/scene_cli.sh $<TARGET_FILE:fracmap> ${CMAKE_CURRENT_SOURCE_DIR}/scenes/tiny_rate100.toml)
 set_tests_properties(scene_cli_rate100 PROPERTIES TIMEOUT 300)
+add_test(NAME field_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scenes/field_cli.sh $<TARGET_FILE:fracmap> ${CMAKE_CURRENT_SOURCE_DIR}/scenes/field_small.toml)
 add_test(NAME scene_cli_water COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scenes/scene_cli.sh $<TARGET_FILE:fracmap> ${CMAKE_CURRENT_SOURCE_DIR}/scenes/tiny_water.toml)
 set_tests_properties(scene_cli_water PROPERTIES TIMEOUT 600)
 

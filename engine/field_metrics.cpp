@@ -1,0 +1,57 @@
+#include "engine/field_metrics.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace fracmap::engine {
+
+namespace {
+
+// Signed distance of (x, y) across the band's line (the band's own frame,
+// prefracture.h), m.
+double across(const PreFracture& pf, double ox, double oy, double x, double y) {
+  const double ux = std::cos(pf.theta), uy = std::sin(pf.theta);
+  const double rx = x - (ox + pf.distance), ry = y - oy;
+  return -rx * uy + ry * ux;
+}
+
+}  // namespace
+
+FieldMetrics field_metrics(const Scene& scene, const SimulationResult& r, double bx, double by) {
+  FieldMetrics m;
+  std::vector<double> mw;
+  const PreFracture* fault = scene.prefractures.empty() ? nullptr : &scene.prefractures.front();
+  const double borehole_side = fault ? across(*fault, bx, by, bx, by) : 0.0;
+  for (const SeismicEvent& e : r.events) {
+    ++m.events;
+    if (e.type == SourceType::shear) ++m.shear;
+    if (e.type == SourceType::explosive) ++m.explosive;
+    if (e.type == SourceType::implosive) ++m.implosive;
+    if (std::isfinite(e.mw)) mw.push_back(e.mw);
+    m.half_length_events = std::max(m.half_length_events, std::fabs(e.x - bx));
+    if (fault) {
+      const double a = across(*fault, bx, by, e.x, e.y);
+      if (a * borehole_side < 0.0 && std::fabs(a) > 0.5 * fault->thickness) ++m.events_beyond_fault;
+    }
+  }
+  if (m.events > 0) m.shear_share = static_cast<double>(m.shear) / m.events;
+  if (!mw.empty()) {
+    const auto [lo, hi] = std::minmax_element(mw.begin(), mw.end());
+    m.mw_min = *lo;
+    m.mw_max = *hi;
+  }
+  m.magnitudes = magnitude_table(mw, kMagnitudeBin);
+  m.gutenberg_richter = fit_gutenberg_richter(mw, kMagnitudeBin, std::nan(""));
+  for (const Crack& c : r.cracks) {
+    // Injection's cracks only: confinement may break bonds at the walls.
+    if (!c.in_band && c.time >= r.injection_start) {
+      m.half_length_cracks = std::max(m.half_length_cracks, std::fabs(c.x - bx));
+    }
+  }
+  for (const PressureSample& p : r.final_pressure) {
+    if (p.pressure > scene.sigma_h) m.half_length_fluid = std::max(m.half_length_fluid, std::fabs(p.x - bx));
+  }
+  return m;
+}
+
+}  // namespace fracmap::engine
