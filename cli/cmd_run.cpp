@@ -1,4 +1,5 @@
-// `fracmap run FILE [--db PATH] [-j J] [-t T] [--fidelity NAME] [--points LIST] [--no-report]`:
+// `fracmap run FILE [--db PATH] [-j J] [-t T] [--fidelity NAME] [--points LIST] [--seeds N]
+// [--add-seeds K] [--no-report]`:
 // runs what is missing of a study (studies/runner.h) with a live progress
 // line, then rewrites the study's report beside the database.
 //
@@ -14,6 +15,8 @@
 #include <cstdio>
 #include <memory>
 #include <mutex>
+#include <set>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -147,8 +150,16 @@ struct RunArgs {
   int threads = 1;
   std::string fidelity;
   std::vector<std::size_t> points;
+  std::size_t seeds = 0;
+  std::size_t add_seeds = 0;
   bool no_report = false;
 };
+
+std::size_t cell_count(const study::Study& s) {
+  std::set<std::size_t> cells;
+  for (const study::StudyPoint& p : s.points) cells.insert(p.cell);
+  return cells.size();
+}
 
 // Rewrites the study's report beside the database; a failure is reported and
 // leaves the run's exit code alone (the results are in the database).
@@ -168,16 +179,10 @@ int run_command(const RunArgs& a) {
   study::Study s = study::load_study(a.file, a.fidelity);
   if (!a.fidelity.empty()) s.name = study::registered_name(s, study::load_study(a.file).fidelity);
 
-  for (std::size_t i : a.points) {
-    if (i >= s.points.size()) {
-      throw UsageError(fmt::format("--points {}: {} has {} points, numbered 0 to {} (fracmap expand "
-                                   "lists them)",
-                                   i, a.file, s.points.size(), s.points.size() - 1));
-    }
-  }
-
   study::RunnerOptions options;
   options.points = a.points;
+  options.seeds_at_least = a.seeds;
+  options.add_seeds = a.add_seeds;
   options.db_path = a.db;
   options.jobs = a.jobs;
   options.threads = a.threads;
@@ -192,15 +197,25 @@ int run_command(const RunArgs& a) {
     printer.finished(e, p);
   };
 
-  fmt::print(stderr, "study {}: {} points, fidelity {}, database {}, {} x {} threads\n", s.name,
-             s.points.size(), s.fidelity, a.db, a.jobs, a.threads);
+  fmt::print(stderr, "study {}: {} points in {} cells, fidelity {}, database {}, {} x {} threads\n",
+             s.name, s.points.size(), cell_count(s), s.fidelity, a.db, a.jobs, a.threads);
   study::RunSummary r;
   {
     SigintGuard guard;
-    with_db_errors([&] { r = study::run_study(s, options, callbacks); });
+    with_db_errors([&] {
+      try {
+        r = study::run_study(s, options, callbacks);
+      } catch (const std::invalid_argument& e) {
+        throw UsageError(e.what());  // --points naming a point the study lacks
+      }
+    });
   }
   printer.end_line();
 
+  if (r.added_seeds > 0) {
+    fmt::print(stderr, "{} point(s) added by --seeds / --add-seeds (new numbers; existing points "
+               "keep theirs)\n", r.added_seeds);
+  }
   if (r.stale > 0) {
     fmt::print(stderr, "{} run(s) left 'running' by an earlier runner were redone\n", r.stale);
   }
@@ -244,9 +259,19 @@ void add_run(CLI::App& app, Outcome& outcome) {
                   "Fidelity instead of the study's (draft, fast, standard, paper); the study is then "
                   "recorded as NAME@FIDELITY");
   cmd->add_option("--points", args->points,
-                  "Run only these point indices (comma list, as `fracmap expand` numbers them); the "
-                  "others stay registered and pending")
+                  "Run only these points (comma list of point numbers: as the database numbers them, "
+                  "which the report and the interaction_map view show; for a study not yet in the "
+                  "database, as `fracmap expand` numbers them); the others stay registered and "
+                  "pending. With --seeds / --add-seeds: the cells of these points get the seeds")
       ->delimiter(',');
+  cmd->add_option("--seeds", args->seeds,
+                  "Every cell (a point without its seed; with --points, their cells) gets at least N "
+                  "seeds: the next integers above its largest. Added seeds stay in the study; "
+                  "existing points keep their numbers")
+      ->check(CLI::Range(1, 1000000));
+  cmd->add_option("--add-seeds", args->add_seeds,
+                  "Every cell (with --points, their cells) gets K more seeds, as --seeds does")
+      ->check(CLI::Range(1, 1000000));
   cmd->add_flag("--no-report", args->no_report,
                 "Do not rewrite the study's report (default: <db folder>/<db name>-report/<study>)");
   cmd->callback([args, &outcome] { outcome.exit_code = run_command(*args); });

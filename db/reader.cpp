@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "db/json_text.h"
+#include "db/scene_json.h"
 #include "db/schema.h"
 
 namespace fracmap::db {
@@ -88,6 +89,46 @@ std::optional<RunStatus> Reader::run_status(const std::string& run_id) {
   q.bind(1, run_id);
   if (!q.step()) return std::nullopt;
   return parse_run_status(q.column_text(0));
+}
+
+StudyNumbering Reader::numbering(const std::string& study) {
+  StudyNumbering n;
+  ReadTransaction tx(db_);
+  Statement pts(db_, fmt::format("SELECT p.idx, p.cell, CAST(json_extract(r.scene_json, '{}') AS "
+                                 "INTEGER), p.run_id FROM points p JOIN runs r ON r.run_id = p.run_id "
+                                 "WHERE p.study = ?1 ORDER BY p.idx",
+                                 scene_json::kSeed));
+  pts.bind(1, study);
+  while (pts.step()) {
+    n.points.push_back({pts.column_int(0), pts.column_int(1), pts.column_int(2), pts.column_text(3)});
+  }
+  Statement nums(db_, "SELECT run_id, point FROM point_numbers WHERE study = ?1");
+  nums.bind(1, study);
+  while (nums.step()) n.point_of_run[nums.column_text(0)] = nums.column_int(1);
+  Statement next(db_, "SELECT (SELECT COALESCE(max(point) + 1, 0) FROM point_numbers WHERE study = ?1), "
+                      "(SELECT COALESCE(max(cell) + 1, 0) FROM cells WHERE study = ?1)");
+  next.bind(1, study);
+  if (next.step()) {
+    n.next_point = next.column_int(0);
+    n.next_cell = next.column_int(1);
+  }
+  return n;
+}
+
+std::vector<std::optional<std::int64_t>> Reader::cells_of_scenes(
+    const std::string& study, const std::vector<std::string>& scenes) {
+  ReadTransaction tx(db_);
+  Statement s(db_, fmt::format("SELECT cell FROM cells WHERE study = ?1 AND "
+                               "cell_key = json_remove(?2, '{}')",
+                               scene_json::kSeed));
+  std::vector<std::optional<std::int64_t>> out;
+  out.reserve(scenes.size());
+  for (const std::string& scene : scenes) {
+    s.bind(1, study).bind(2, scene);
+    out.push_back(s.step() ? std::optional(s.column_int(0)) : std::nullopt);
+    s.reset();
+  }
+  return out;
 }
 
 }  // namespace fracmap::db

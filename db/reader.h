@@ -4,6 +4,7 @@
 // snapshot while the writer commits. Not shared between threads.
 #include <array>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -27,6 +28,17 @@ struct StatusReport {
   std::vector<StudyProgress> studies;  // by name
 };
 
+// A study's numbering as stored (docs/decisions/0019).
+struct StoredPoint {
+  std::int64_t point = 0, cell = 0, seed = 0;
+  std::string run_id;
+};
+struct StudyNumbering {
+  std::vector<StoredPoint> points;                   // the study's points now, by number
+  std::map<std::string, std::int64_t> point_of_run;  // every number it ever gave
+  std::int64_t next_point = 0, next_cell = 0;        // the first numbers never given
+};
+
 class Reader {
  public:
   // Throws NotFound when the file is missing (it is never created),
@@ -39,6 +51,13 @@ class Reader {
   // The subset of run_ids whose status is done, in the order given.
   std::vector<std::string> done_among(const std::vector<std::string>& run_ids);
   std::optional<RunStatus> run_status(const std::string& run_id);
+
+  // Empty for a study not in the database.
+  StudyNumbering numbering(const std::string& study);
+  // For each scene, the number of the study's cell it belongs to (the scene
+  // without its seed); nullopt where the cell is new.
+  std::vector<std::optional<std::int64_t>> cells_of_scenes(const std::string& study,
+                                                           const std::vector<std::string>& scenes);
 
   Connection& connection() { return db_; }
 

@@ -24,7 +24,8 @@ std::optional<RunStatus> parse_run_status(std::string_view s);
 
 // One point of an expanded study: its axis values and the run it needs.
 struct PointRecord {
-  std::int64_t index = 0;       // position in the run list
+  std::int64_t index = 0;       // point number, stable (docs/decisions/0019)
+  std::int64_t cell = 0;        // cell number: the point without its seed
   std::string axes_json;        // axis values as the study wrote them, e.g. {"theta_deg":30}
   std::string run_id;
   std::string scene_json;       // resolved scene, canonical JSON (see scene_json.h)

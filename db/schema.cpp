@@ -163,7 +163,8 @@ CREATE TABLE snapshots (
 // would be one name (the second silently renamed "sigma_h_MPa:1", and a
 // query for sigma_h_MPa would get sigma_H). Hence sigma_Hmax_MPa and
 // sigma_hmin_MPa; neither matches a lookup of the other.
-std::string migration2() {
+// with_cell: the cell column of version 5.
+std::string interaction_views(bool with_cell) {
   using namespace scene_json;
   // Scene value of the pre-fracture an outcome is about (0 for a run with
   // no outcome yet, so pending and failed cells still have coordinates).
@@ -179,7 +180,7 @@ std::string migration2() {
 CREATE VIEW interaction_map AS
 SELECT
   p.study AS study,
-  p.idx AS point,
+  p.idx AS point,{cell}
   round({theta} * 57.29577951308232, 9) AS theta_deg,
   round({sH} / 1e6, 9) AS sigma_Hmax_MPa,
   round({sh} / 1e6, 9) AS sigma_hmin_MPa,
@@ -205,8 +206,11 @@ GROUP BY p.study, r.status;
                      fmt::arg("theta", pf(kTheta)), fmt::arg("alpha", pf(kAlpha)),
                      fmt::arg("beta", pf(kBeta)), fmt::arg("sH", sc(kSigmaH)),
                      fmt::arg("sh", sc(kSigmaLowerH)), fmt::arg("seed", sc(kSeed)),
-                     fmt::arg("fidelity", sc(kFidelity)));
+                     fmt::arg("fidelity", sc(kFidelity)),
+                     fmt::arg("cell", with_cell ? "\n  p.cell AS cell," : ""));
 }
+
+std::string migration2() { return interaction_views(false); }
 
 struct Identity {
   std::int64_t application_id;
@@ -318,8 +322,112 @@ std::string migration4() {
          "ALTER TABLE outcomes_v4 RENAME TO outcomes;\n" + migration2();
 }
 
+// Version 5: cells and stable numbers (docs/decisions/0019). A cell is a
+// point of a study without its seed; its key is the resolved scene with the
+// seed removed (json_remove, so the C++ side asks SQLite for the same text:
+// db::cell_keys). `cells` and `point_numbers` remember every number a study
+// ever gave, so adding seeds or cells never renumbers a point, and a point
+// dropped from the file and put back gets its old number. `points` gains
+// the cell; existing files keep their point numbers, cells numbered in the
+// order of their first point. Views: interaction_map gains the cell;
+// point_axes (every axis, long form) and interaction_cells (class counts
+// and fractions over the seeds of each cell) are new.
+std::string migration5() {
+  using namespace scene_json;
+  const std::string cell_key = fmt::format("json_remove(r.scene_json, '{}')", kSeed);
+  auto cls = [](const char* c) { return fmt::format("sum(class IS '{}')", c); };
+  return fmt::format(R"sql(
+CREATE TABLE cells (
+  study TEXT NOT NULL REFERENCES studies(name) ON DELETE CASCADE,
+  cell INTEGER NOT NULL,                  -- never reused within the study
+  cell_key TEXT NOT NULL,                 -- the resolved scene without its seed
+  axes_json TEXT NOT NULL CHECK (json_valid(axes_json)),  -- axis values, study units
+  PRIMARY KEY (study, cell),
+  UNIQUE (study, cell_key)
+) STRICT;
+
+CREATE TABLE point_numbers (
+  study TEXT NOT NULL REFERENCES studies(name) ON DELETE CASCADE,
+  run_id TEXT NOT NULL,
+  point INTEGER NOT NULL,                 -- never reused within the study
+  cell INTEGER NOT NULL,
+  PRIMARY KEY (study, run_id),
+  UNIQUE (study, point)
+) STRICT;
+
+INSERT INTO cells(study, cell, cell_key, axes_json)
+SELECT f.study, row_number() OVER (PARTITION BY f.study ORDER BY f.first) - 1, f.cell_key,
+       q.axes_json
+FROM (SELECT p.study AS study, {key} AS cell_key, min(p.idx) AS first
+      FROM points p JOIN runs r ON r.run_id = p.run_id
+      GROUP BY p.study, {key}) f
+JOIN points q ON q.study = f.study AND q.idx = f.first;
+
+DROP VIEW interaction_map;
+DROP VIEW study_status;
+CREATE TABLE points_v5 (
+  study TEXT NOT NULL REFERENCES studies(name) ON DELETE CASCADE,
+  idx INTEGER NOT NULL,                   -- the point number (point_numbers)
+  cell INTEGER NOT NULL,                  -- its cell (cells)
+  axes_json TEXT NOT NULL CHECK (json_valid(axes_json)),  -- axis values, study units
+  run_id TEXT NOT NULL REFERENCES runs(run_id),
+  PRIMARY KEY (study, idx),
+  FOREIGN KEY (study, cell) REFERENCES cells(study, cell)
+) STRICT;
+INSERT INTO points_v5(study, idx, cell, axes_json, run_id)
+SELECT p.study, p.idx, c.cell, p.axes_json, p.run_id
+FROM points p JOIN runs r ON r.run_id = p.run_id
+JOIN cells c ON c.study = p.study AND c.cell_key = {key};
+DROP TABLE points;
+ALTER TABLE points_v5 RENAME TO points;
+CREATE INDEX points_run_id ON points(run_id);
+CREATE INDEX points_cell ON points(study, cell);
+INSERT OR IGNORE INTO point_numbers(study, run_id, point, cell)
+SELECT study, run_id, idx, cell FROM points;
+
+{views}
+CREATE VIEW point_axes AS
+SELECT p.study AS study, p.idx AS point, p.cell AS cell, a.key AS axis, a.value AS value
+FROM points p, json_each(p.axes_json) a;
+
+CREATE VIEW interaction_cells AS
+SELECT study, cell, prefracture, theta_deg, sigma_Hmax_MPa, sigma_hmin_MPa, dsigma_MPa, alpha,
+  beta, fidelity,
+  (SELECT c.axes_json FROM cells c WHERE c.study = g.study AND c.cell = g.cell) AS axes_json,
+  runs, n_classified, n_cross, n_dilate, n_arrest, n_undecided, n_not_reached, n_failed,
+  n_pending,
+  CAST(n_cross AS REAL) / NULLIF(n_classified, 0) AS p_cross,
+  CAST(n_dilate AS REAL) / NULLIF(n_classified, 0) AS p_dilate,
+  CAST(n_arrest AS REAL) / NULLIF(n_classified, 0) AS p_arrest,
+  CAST(n_undecided AS REAL) / NULLIF(n_classified, 0) AS p_undecided,
+  CAST(n_not_reached AS REAL) / NULLIF(n_classified, 0) AS p_not_reached,
+  -- NULL on a tie for the most runs or when no run has a class yet.
+  CASE WHEN top = 0 OR (n_cross = top) + (n_dilate = top) + (n_arrest = top) +
+                       (n_undecided = top) + (n_not_reached = top) > 1 THEN NULL
+       WHEN n_cross = top THEN 'cross' WHEN n_dilate = top THEN 'dilate'
+       WHEN n_arrest = top THEN 'arrest' WHEN n_undecided = top THEN 'undecided'
+       ELSE 'not_reached' END AS majority,
+  CAST(top AS REAL) / NULLIF(n_classified, 0) AS agreement
+FROM (SELECT study, cell, prefracture, min(theta_deg) AS theta_deg,
+        min(sigma_Hmax_MPa) AS sigma_Hmax_MPa, min(sigma_hmin_MPa) AS sigma_hmin_MPa,
+        min(dsigma_MPa) AS dsigma_MPa, min(alpha) AS alpha, min(beta) AS beta,
+        min(fidelity) AS fidelity, count(DISTINCT run_id) AS runs,
+        count(class) AS n_classified, {cross} AS n_cross, {dilate} AS n_dilate,
+        {arrest} AS n_arrest, {undecided} AS n_undecided, {not_reached} AS n_not_reached,
+        sum(class IS NULL AND status = 'failed') AS n_failed,
+        sum(class IS NULL AND status <> 'failed') AS n_pending,
+        max({cross}, {dilate}, {arrest}, {undecided}, {not_reached}) AS top
+      FROM interaction_map GROUP BY study, cell, prefracture) g;
+)sql",
+                     fmt::arg("key", cell_key), fmt::arg("views", interaction_views(true)),
+                     fmt::arg("cross", cls("cross")), fmt::arg("dilate", cls("dilate")),
+                     fmt::arg("arrest", cls("arrest")), fmt::arg("undecided", cls("undecided")),
+                     fmt::arg("not_reached", cls("not_reached")));
+}
+
 const std::vector<std::string>& migrations() {
-  static const std::vector<std::string> list = {kMigration1, migration2(), kMigration3, migration4()};
+  static const std::vector<std::string> list = {kMigration1, migration2(), kMigration3, migration4(),
+                                                migration5()};
   return list;
 }
 

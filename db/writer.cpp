@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 
 #include "db/json_text.h"
+#include "db/scene_json.h"
 #include "db/schema.h"
 #include "db/sqlite.h"
 
@@ -105,6 +106,7 @@ std::string libraries_json(const std::vector<std::pair<std::string, std::string>
 struct Statements {
   explicit Statements(const Connection& db);
   Statement insert_text, select_text, upsert_study, delete_points, insert_pending, insert_point;
+  Statement insert_cell, select_cell, insert_number, select_number;
   Statement mark_running, mark_stopped, run_state;
   Statement update_run, insert_result, insert_outcome, insert_crack, insert_event, insert_sample,
       insert_snapshot;
@@ -122,7 +124,16 @@ Statements::Statements(const Connection& db)
       insert_pending(db, fmt::format(
           "INSERT INTO runs(run_id, scene_json, status, created_utc) "
           "VALUES (?1, ?2, 'pending', {}) ON CONFLICT(run_id) DO NOTHING", kSqlNowUtc)),
-      insert_point(db, "INSERT INTO points(study, idx, axes_json, run_id) VALUES (?1, ?2, ?3, ?4)"),
+      insert_point(db, "INSERT INTO points(study, idx, cell, axes_json, run_id) "
+                       "VALUES (?1, ?2, ?3, ?4, ?5)"),
+      insert_cell(db, fmt::format("INSERT INTO cells(study, cell, cell_key, axes_json) "
+                                  "VALUES (?1, ?2, json_remove(?3, '{}'), ?4) ON CONFLICT DO NOTHING",
+                                  scene_json::kSeed)),
+      select_cell(db, fmt::format("SELECT cell FROM cells WHERE study = ?1 AND "
+                                  "cell_key = json_remove(?2, '{}')", scene_json::kSeed)),
+      insert_number(db, "INSERT INTO point_numbers(study, run_id, point, cell) "
+                        "VALUES (?1, ?2, ?3, ?4) ON CONFLICT DO NOTHING"),
+      select_number(db, "SELECT point, cell FROM point_numbers WHERE study = ?1 AND run_id = ?2"),
       mark_running(db, fmt::format(
           "UPDATE runs SET status = 'running', reason = NULL, attempts = attempts + 1, "
           "started_utc = {}, finished_utc = NULL, study = ?2, threads = ?3, "
@@ -228,8 +239,28 @@ void Handler::operator()(const StudyRecord& study) {
     st_.delete_points.bind(1, study.name).run();
     for (const PointRecord& p : study.points) {
       st_.insert_pending.bind(1, p.run_id).bind(2, p.scene_json).run();
-      st_.insert_point.bind(1, study.name).bind(2, p.index).bind(3, p.axes_json).bind(4, p.run_id)
+      // Numbers once given stay (docs/decisions/0019): a point or cell that
+      // already has another number is a caller's error, not a renumbering.
+      st_.insert_cell.bind(1, study.name).bind(2, p.cell).bind(3, p.scene_json).bind(4, p.axes_json)
           .run();
+      Statement& sc = st_.select_cell;
+      sc.bind(1, study.name).bind(2, p.scene_json);
+      const std::int64_t cell = sc.step() ? sc.column_int(0) : -1;
+      sc.reset();
+      st_.insert_number.bind(1, study.name).bind(2, p.run_id).bind(3, p.index).bind(4, p.cell).run();
+      Statement& sn = st_.select_number;
+      sn.bind(1, study.name).bind(2, p.run_id);
+      const bool known = sn.step();
+      const std::int64_t point = known ? sn.column_int(0) : -1;
+      const std::int64_t point_cell = known ? sn.column_int(1) : -1;
+      sn.reset();
+      if (cell != p.cell || point != p.index || point_cell != p.cell) {
+        throw Error(fmt::format(
+            "study {}: run {} is point {} of cell {} in the database, not point {} of cell {}",
+            study.name, p.run_id, point, cell, p.index, p.cell));
+      }
+      st_.insert_point.bind(1, study.name).bind(2, p.index).bind(3, p.cell).bind(4, p.axes_json)
+          .bind(5, p.run_id).run();
     }
   });
 }

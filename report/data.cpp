@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <map>
 
 #include <fmt/format.h>
 
@@ -55,9 +56,14 @@ std::vector<MapRow> ReportData::map(const std::string& study) {
       db_, fmt::format("SELECT point, theta_deg, sigma_Hmax_MPa, sigma_hmin_MPa, dsigma_MPa, alpha, "
                        "beta, seed, fidelity, prefracture, class, subtype, status, run_id, "
                        "(SELECT json_extract(o.metrics_json, '$.crossed_later') FROM outcomes o "
-                       "WHERE o.run_id = m.run_id AND o.prefracture = m.prefracture) "
+                       "WHERE o.run_id = m.run_id AND o.prefracture = m.prefracture), cell "
                        "FROM interaction_map m WHERE study = {} ORDER BY point, prefracture",
                        sql_quote(study)));
+  auto ax = db::run_query(db_, fmt::format("SELECT point, axis, value FROM point_axes WHERE "
+                                           "study = {} ORDER BY point",
+                                           sql_quote(study)));
+  std::map<std::int64_t, std::vector<std::pair<std::string, std::string>>> axes;
+  for (const auto& v : ax.rows) axes[value_int(v[0])].emplace_back(value_text(v[1]), value_text(v[2]));
   std::vector<MapRow> out;
   for (const auto& v : r.rows) {
     MapRow m;
@@ -76,6 +82,8 @@ std::vector<MapRow> ReportData::map(const std::string& study) {
     m.status = value_text(v[12]);
     m.run_id = value_text(v[13]);
     m.crossed_later = std::holds_alternative<std::int64_t>(v[14]) && value_int(v[14]) != 0;
+    m.cell = value_int(v[15]);
+    if (auto it = axes.find(m.point); it != axes.end()) m.axes = it->second;
     out.push_back(std::move(m));
   }
   return out;

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "db/query.h"
@@ -17,6 +18,7 @@ namespace fracmap::report {
 // One row of the interaction_map view.
 struct MapRow {
   std::int64_t point = 0;
+  std::int64_t cell = 0;  // the point without its seed (docs/decisions/0019)
   double theta_deg = 0.0, sigma_H_MPa = 0.0, sigma_h_MPa = 0.0, dsigma_MPa = 0.0;
   double alpha = 0.0, beta = 0.0;
   std::int64_t seed = 0;
@@ -27,6 +29,9 @@ struct MapRow {
   bool crossed_later = false;  // dilate or arrest, broken through later (rules 2)
   std::string status;
   std::string run_id;
+  // Every axis of the study at this point: name as written, value as stored
+  // (a number, or JSON text for a linked axis), from the point_axes view.
+  std::vector<std::pair<std::string, std::string>> axes;
 };
 
 struct PrefractureGeometry {

@@ -1,7 +1,9 @@
 #include "report/figures.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <map>
 #include <numbers>
@@ -9,6 +11,8 @@
 #include <tuple>
 
 #include <fmt/format.h>
+
+#include "studies/scene_schema.h"
 
 namespace fracmap::report {
 
@@ -26,6 +30,10 @@ constexpr Rgb kLightGrey{200, 200, 200};
 constexpr Rgb kDarkGrey{70, 70, 70};
 
 std::string mpa(double v) { return fmt::format("{:.3g}", v); }
+
+// Map glyph keys (CellStyle::key), in legend and pie order.
+constexpr std::array<const char*, 7> kMapKeys{"cross",       "dilate", "arrest", "undecided",
+                                              "not_reached", "failed", "pending"};
 
 // --- field figures --------------------------------------------------------
 
@@ -142,21 +150,127 @@ std::string subtype_letter(const std::string& subtype) {
   return subtype.empty() ? "" : subtype.substr(0, 1);
 }
 
+std::string axis_label(const std::string& axis, const std::string& value) {
+  std::string v = value;
+  if (!v.empty() && v.front() == '{') {  // a linked axis: {"sigma_H":13,"sigma_h":3}
+    std::string t;
+    for (char c : v) {
+      if (c == '{' || c == '}' || c == '"') continue;
+      t += c == ':' ? std::string("=") : c == ',' ? std::string(", ") : std::string(1, c);
+    }
+    v = t;
+  }
+  const study::UnitSpelling* best = nullptr;
+  for (const study::UnitSpelling& u : study::unit_spellings()) {
+    const std::string suffix = "_" + std::string(u.suffix);
+    if (axis.size() > suffix.size() && axis.ends_with(suffix) &&
+        (best == nullptr || u.suffix.size() > best->suffix.size())) {
+      best = &u;
+    }
+  }
+  if (best == nullptr) return fmt::format("{} = {}", axis, v);
+  std::string unit;
+  for (char c : best->text) unit += c == '*' ? std::string("·") : std::string(1, c);
+  return fmt::format("{} = {} {}", axis.substr(0, axis.size() - best->suffix.size() - 1), v, unit);
+}
+
+namespace {
+
+// The map's own coordinates of a row: what panel_axes compares within.
+std::string map_coordinates(const MapRow& r) {
+  return fmt::format("{:.9g}|{:.9g}|{:.9g}|{:.9g}|{:.9g}|{}|{}|{}", r.theta_deg, r.sigma_H_MPa,
+                     r.sigma_h_MPa, r.alpha, r.beta, r.fidelity, r.seed, r.prefracture);
+}
+
+// Numbers by value, anything else as text.
+bool value_less(const std::string& a, const std::string& b) {
+  char* ea = nullptr;
+  char* eb = nullptr;
+  const double x = std::strtod(a.c_str(), &ea), y = std::strtod(b.c_str(), &eb);
+  const bool na = !a.empty() && *ea == '\0', nb = !b.empty() && *eb == '\0';
+  if (na && nb && x != y) return x < y;
+  if (na != nb) return na;
+  return a < b;
+}
+
+}  // namespace
+
+std::vector<std::string> panel_axes(const std::vector<MapRow>& rows) {
+  std::vector<std::string> names;
+  std::map<std::string, std::map<std::string, std::set<std::string>>> values;
+  for (const MapRow& r : rows) {
+    const std::string at = map_coordinates(r);
+    for (const auto& [axis, value] : r.axes) {
+      if (axis.find("seed") != std::string::npos) continue;  // seeds make cells, not panels
+      if (!values.count(axis)) names.push_back(axis);
+      values[axis][at].insert(value);
+    }
+  }
+  std::vector<std::string> out;
+  for (const std::string& n : names) {
+    const auto& by_at = values[n];
+    if (std::any_of(by_at.begin(), by_at.end(), [](const auto& kv) { return kv.second.size() > 1; })) {
+      out.push_back(n);
+    }
+  }
+  return out;
+}
+
+std::string MapPanel::title() const {
+  std::string t = fmt::format("α = {:g}, β = {:g}, fidelity {}", alpha, beta,
+                              fidelity.empty() ? "?" : fidelity);
+  for (const auto& [axis, value] : axes) t += ", " + axis_label(axis, value);
+  return t;
+}
+
 std::vector<MapPanel> map_panels(const std::vector<MapRow>& rows) {
-  std::map<std::tuple<double, double, std::string>, MapPanel> by;
+  const std::vector<std::string> extra = panel_axes(rows);
+  std::map<std::string, MapPanel> by;
   for (const auto& r : rows) {
-    auto& p = by[{r.alpha, r.beta, r.fidelity}];
+    std::vector<std::pair<std::string, std::string>> axes;
+    for (const std::string& a : extra) {
+      auto it = std::find_if(r.axes.begin(), r.axes.end(), [&](const auto& kv) { return kv.first == a; });
+      axes.emplace_back(a, it == r.axes.end() ? std::string("?") : it->second);
+    }
+    std::string key = fmt::format("{:.9g}|{:.9g}|{}", r.alpha, r.beta, r.fidelity);
+    for (const auto& kv : axes) key += "|" + kv.second;
+    auto& p = by[key];
     p.alpha = r.alpha;
     p.beta = r.beta;
     p.fidelity = r.fidelity;
+    p.axes = std::move(axes);
     p.rows.push_back(r);
   }
   std::vector<MapPanel> out;
   for (auto& [k, p] : by) out.push_back(std::move(p));
+  std::sort(out.begin(), out.end(), [](const MapPanel& a, const MapPanel& b) {
+    if (a.alpha != b.alpha) return a.alpha < b.alpha;
+    if (a.beta != b.beta) return a.beta < b.beta;
+    if (a.fidelity != b.fidelity) return a.fidelity < b.fidelity;
+    for (std::size_t i = 0; i < a.axes.size() && i < b.axes.size(); ++i) {
+      if (a.axes[i].second != b.axes[i].second) return value_less(a.axes[i].second, b.axes[i].second);
+    }
+    return false;
+  });
   return out;
 }
 
-Drawing map_figure(const MapPanel& panel, const CriteriaInputs& in) {
+std::optional<std::string> lab_class(double theta_deg, double sigma_H_MPa, double sigma_h_MPa) {
+  auto near = [](double a, double b) { return std::fabs(a - b) < 1e-6; };
+  const bool on_theta = near(theta_deg, 30) || near(theta_deg, 60) || near(theta_deg, 90);
+  const bool on_pair = (near(sigma_H_MPa, 13) && near(sigma_h_MPa, 3)) ||
+                       (near(sigma_H_MPa, 10) && near(sigma_h_MPa, 3)) ||
+                       (near(sigma_H_MPa, 10) && near(sigma_h_MPa, 5)) ||
+                       (near(sigma_H_MPa, 8) && near(sigma_h_MPa, 5));
+  if (!on_theta || !on_pair) return std::nullopt;
+  // "High dsigma" read as the two largest of the four: 10 and 7 MPa.
+  const bool high = sigma_H_MPa - sigma_h_MPa > 6.0;
+  if (high && theta_deg >= 60.0 - 1e-6) return "cross";
+  if (high) return "arrest";
+  return "dilate";
+}
+
+Drawing map_figure(const MapPanel& panel, const CriteriaInputs& in, bool lab) {
   const double left = 72, top = 44, pw = 500, ph = 380;
   Drawing d(left + pw + 260, top + ph + 60);
   double xmin = 0.0, xmax = 90.0, ymax = 0.0;
@@ -175,9 +289,32 @@ Drawing map_figure(const MapPanel& panel, const CriteriaInputs& in) {
   double ylo = 0.0;
   nice_range(ylo, ymax, 6);
   Axes ax = Axes::make(left, top, pw, ph, xmin, xmax, 0.0, ymax);
-  draw_axes(d, ax, "approach angle θ (deg)", "Δσ = σH − σh (MPa)",
-            fmt::format("α = {:g}, β = {:g}, fidelity {}", panel.alpha, panel.beta,
-                        panel.fidelity.empty() ? "?" : panel.fidelity));
+  draw_axes(d, ax, "approach angle θ (deg)", "Δσ = σH − σh (MPa)", panel.title());
+  if (lab) {
+    // The laboratory's regions over its matrix (theta 30/60/90, dsigma 3/5/7/10),
+    // split halfway between the tested values: theta 45, dsigma 6 MPa.
+    d.begin_group({"lab-region", {}, "Laboratory outcomes, Zhou et al. 2008 (PHYSICS.md 5)"});
+    auto region = [&](double t0, double t1, double s0, double s1, Rgb c, const char* label) {
+      t0 = std::max(t0, xmin);
+      t1 = std::min(t1, xmax);
+      s1 = std::min(s1, ymax);
+      if (t1 <= t0 || s1 <= s0) return;
+      Style st;
+      st.stroke = true;
+      st.stroke_colour = c;
+      st.stroke_width = 1.0;
+      st.dash = {3.0, 3.0};
+      st.fill = true;
+      st.fill_colour = c;
+      st.opacity = 0.10;
+      d.rect(ax.x(t0), ax.y(s1), ax.x(t1) - ax.x(t0), ax.y(s0) - ax.y(s1), st);
+      d.text(Text{ax.x(t0) + 4, ax.y(s1) + 12, label, 10, Anchor::start, 0.0, false, c});
+    };
+    region(45.0, 97.5, 6.0, 11.5, kBlue, "lab: cross");
+    region(15.0, 45.0, 6.0, 11.5, kVermilion, "lab: arrest");
+    region(15.0, 97.5, 2.0, 6.0, kOrange, "lab: dilate");
+    d.end_group();
+  }
 
   // Criteria, clipped to the plot.
   auto curve = [&](auto fn, const Style& style) {
@@ -247,39 +384,133 @@ Drawing map_figure(const MapPanel& panel, const CriteriaInputs& in) {
   if (!pending_label.empty()) d.text(label_at.first, label_at.second, pending_label, 11, Anchor::end);
   d.end_group();
 
-  // Symbols; replicates at one (theta, dsigma) are spread sideways.
+  // One glyph per cell and pre-fracture; distinct cells at one (theta,
+  // dsigma) are spread sideways.
+  std::vector<std::vector<const MapRow*>> glyphs;
+  std::map<std::pair<std::int64_t, std::int64_t>, std::size_t> glyph_of;
+  for (const auto& r : panel.rows) {
+    auto [it, fresh] = glyph_of.emplace(std::pair{r.cell, r.prefracture}, glyphs.size());
+    if (fresh) glyphs.emplace_back();
+    glyphs[it->second].push_back(&r);
+  }
   std::map<std::pair<long, long>, int> at, seen;
   auto key = [](const MapRow& r) {
     return std::pair{std::lround(r.theta_deg * 1e3), std::lround(r.dsigma_MPa * 1e3)};
   };
-  for (const auto& r : panel.rows) ++at[key(r)];
-  for (const auto& r : panel.rows) {
-    CellStyle cs = cell_style(r);
+  for (const auto& g : glyphs) ++at[key(*g.front())];
+  bool any_pie = false, any_disagree = false;
+  for (const auto& g : glyphs) {
+    const MapRow& r = *g.front();
     int n = at[key(r)], k = seen[key(r)]++;
-    double x = ax.x(r.theta_deg) + (k - 0.5 * (n - 1)) * 13.0;
+    double x = ax.x(r.theta_deg) + (k - 0.5 * (n - 1)) * 20.0;
     double y = ax.y(r.dsigma_MPa);
-    std::string title = fmt::format(
-        "point {}: θ = {:g}°, σH = {:g} MPa, σh = {:g} MPa, Δσ = {:g} MPa, seed {}: {}{}{}{} [{}]",
-        r.point, r.theta_deg, r.sigma_H_MPa, r.sigma_h_MPa, r.dsigma_MPa, r.seed, cs.label,
-        r.subtype.empty() ? "" : " / ", r.subtype, r.crossed_later ? ", crossed later" : "", r.run_id);
-    d.begin_group({"map-symbol",
-                   {{"run", r.run_id}, {"class", cs.key}, {"point", std::to_string(r.point)},
-                    {"status", r.status}},
-                   title});
-    draw_marker(d, cs.marker, x, y, 11.0, cs.colour, cs.filled);
-    std::string letter = subtype_letter(r.subtype);
-    if (r.crossed_later) letter += "x";
-    if (!letter.empty()) {
-      d.text(Text{x + 7, y - 6, letter, 11, Anchor::start, 0.0, true, kBlack});
+    // Runs by class, in legend order.
+    std::map<std::string, std::vector<const MapRow*>> by_key;
+    for (const MapRow* m : g) by_key[cell_style(*m).key].push_back(m);
+    std::string split, majority;
+    std::size_t most = 0;
+    bool tie = false;
+    for (const char* c : kMapKeys) {
+      auto it = by_key.find(c);
+      if (it == by_key.end()) continue;
+      split += fmt::format("{}{}:{}", split.empty() ? "" : ",", c, it->second.size());
+      if (it->second.size() > most) {
+        most = it->second.size();
+        majority = c;
+        tie = false;
+      } else if (it->second.size() == most) {
+        tie = true;
+      }
     }
-    d.end_group();
+    if (tie) majority = "mixed";
+    const std::string cell_text = std::to_string(r.cell), runs_text = std::to_string(g.size());
+    if (g.size() == 1) {
+      CellStyle cs = cell_style(r);
+      std::string title = fmt::format(
+          "point {}: θ = {:g}°, σH = {:g} MPa, σh = {:g} MPa, Δσ = {:g} MPa, seed {}: {}{}{}{} [{}]",
+          r.point, r.theta_deg, r.sigma_H_MPa, r.sigma_h_MPa, r.dsigma_MPa, r.seed, cs.label,
+          r.subtype.empty() ? "" : " / ", r.subtype, r.crossed_later ? ", crossed later" : "",
+          r.run_id);
+      d.begin_group({"map-symbol",
+                     {{"run", r.run_id}, {"class", cs.key}, {"point", std::to_string(r.point)},
+                      {"status", r.status}, {"cell", cell_text}, {"runs", runs_text}, {"split", split}},
+                     title});
+      draw_marker(d, cs.marker, x, y, 11.0, cs.colour, cs.filled);
+      std::string letter = subtype_letter(r.subtype);
+      if (r.crossed_later) letter += "x";
+      if (!letter.empty()) {
+        d.text(Text{x + 7, y - 6, letter, 11, Anchor::start, 0.0, true, kBlack});
+      }
+      d.end_group();
+    } else {
+      any_pie = true;
+      std::string title = fmt::format(
+          "cell {}: θ = {:g}°, σH = {:g} MPa, σh = {:g} MPa, Δσ = {:g} MPa, {} runs:", r.cell,
+          r.theta_deg, r.sigma_H_MPa, r.sigma_h_MPa, r.dsigma_MPa, g.size());
+      for (const char* c : kMapKeys) {
+        auto it = by_key.find(c);
+        if (it == by_key.end()) continue;
+        std::vector<std::string> seeds;
+        for (const MapRow* m : it->second) seeds.push_back(std::to_string(m->seed));
+        title += fmt::format(" {} {} (seed{} {})", cell_style(*it->second.front()).label,
+                             it->second.size(), seeds.size() > 1 ? "s" : "", fmt::join(seeds, ", "));
+      }
+      d.begin_group({"map-symbol",
+                     {{"cell", cell_text}, {"runs", runs_text}, {"class", majority}, {"split", split},
+                      {"point", std::to_string(r.point)}},
+                     title});
+      // A pie: each class's share of the cell's runs, from twelve o'clock clockwise.
+      const double radius = 8.0;
+      double from = -0.5 * std::numbers::pi;
+      for (const char* c : kMapKeys) {
+        auto it = by_key.find(c);
+        if (it == by_key.end()) continue;
+        const CellStyle cs = cell_style(*it->second.front());
+        const double to = from + 2.0 * std::numbers::pi * static_cast<double>(it->second.size()) /
+                                     static_cast<double>(g.size());
+        Style fill;
+        fill.stroke = true;
+        fill.stroke_colour = kWhite;
+        fill.stroke_width = 0.8;
+        fill.fill = true;
+        fill.fill_colour = cs.key == "pending" ? kLightGrey : cs.colour;
+        if (it->second.size() == g.size()) {
+          d.circle(x, y, radius, fill);
+        } else {
+          std::vector<std::pair<double, double>> pts{{x, y}};
+          const int steps = std::max(2, static_cast<int>(std::ceil((to - from) / 0.15)));
+          for (int i = 0; i <= steps; ++i) {
+            const double a = from + (to - from) * i / steps;
+            pts.emplace_back(x + radius * std::cos(a), y + radius * std::sin(a));
+          }
+          d.polyline(std::move(pts), true, fill);
+        }
+        from = to;
+      }
+      d.circle(x, y, radius, stroke_style(kBlack, 1.0));
+      d.text(Text{x + radius + 2, y - 5, runs_text, 10, Anchor::start, 0.0, true, kBlack});
+      d.end_group();
+    }
+    if (lab) {
+      const std::optional<std::string> ref = lab_class(r.theta_deg, r.sigma_H_MPa, r.sigma_h_MPa);
+      const bool classified = majority == "cross" || majority == "dilate" || majority == "arrest" ||
+                              majority == "undecided" || majority == "not_reached" || majority == "mixed";
+      if (ref && classified && majority != *ref) {
+        any_disagree = true;
+        d.begin_group({"lab-disagree", {{"cell", cell_text}, {"lab", *ref}, {"model", majority}},
+                       fmt::format("the laboratory {} here; the model: {}", *ref == "cross" ? "crossed"
+                                   : *ref == "arrest" ? "arrested" : "dilated", majority)});
+        d.text(Text{x, y + 20, "≠", 13, Anchor::middle, 0.0, true, kVermilion});
+        d.end_group();
+      }
+    }
   }
 
   // Legend.
   double lx = left + pw + 24, ly = top + 6;
   d.text(Text{lx, ly, "outcome", 13, Anchor::start, 0.0, true, kBlack});
   ly += 20;
-  for (const char* k : {"cross", "dilate", "arrest", "undecided", "not_reached", "failed", "pending"}) {
+  for (const char* k : kMapKeys) {
     MapRow probe;
     probe.cls = k;
     if (std::string(k) == "failed" || std::string(k) == "pending") {
@@ -296,7 +527,25 @@ Drawing map_figure(const MapPanel& panel, const CriteriaInputs& in) {
   d.text(lx, ly, "s single, m multiple, o offset, t tip", 11);
   ly += 15;
   d.text(lx, ly, "x: dilated or arrested, crossed later", 11);
-  ly += 26;
+  ly += 15;
+  if (any_pie) {
+    d.text(lx, ly, "pie: a cell's runs (seeds) by class,", 11);
+    ly += 15;
+    d.text(lx, ly, "number: its runs", 11);
+    ly += 15;
+  }
+  if (lab) {
+    d.text(lx, ly, "shaded: laboratory outcome regions", 11);
+    ly += 15;
+    d.text(lx, ly, "(Zhou et al. 2008, PHYSICS.md 5)", 11);
+    ly += 15;
+    if (any_disagree) {
+      d.text(Text{lx, ly, "≠", 12, Anchor::start, 0.0, true, kVermilion});
+      d.text(lx + 12, ly, "model differs from the laboratory", 11);
+      ly += 15;
+    }
+  }
+  ly += 11;
   d.text(Text{lx, ly, "criteria (crossing above)", 13, Anchor::start, 0.0, true, kBlack});
   ly += 20;
   auto legend_line = [&](const Style& s, const std::string& label) {

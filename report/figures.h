@@ -2,6 +2,7 @@
 // The report's figures, each drawn once into a Drawing.
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "report/criteria.h"
@@ -23,17 +24,39 @@ CellStyle cell_style(const MapRow& row);
 // One-letter mark of a crossing subtype (single s, multiple m, offset o).
 std::string subtype_letter(const std::string& subtype);
 
+// "viscosity_mPa_s" and "10" -> "viscosity = 10 mPa·s": an axis named as
+// the study wrote it, its unit suffix read as a unit.
+std::string axis_label(const std::string& axis, const std::string& value);
+
+// Axes of the study that the map's coordinates (theta, the stresses, alpha,
+// beta, fidelity, seed) do not resolve: somewhere two points at the same
+// coordinates differ in them. Each value of these gets panels of its own.
+std::vector<std::string> panel_axes(const std::vector<MapRow>& rows);
+
 struct MapPanel {
   double alpha = 0.0, beta = 0.0;
   std::string fidelity;
+  std::vector<std::pair<std::string, std::string>> axes;  // panel_axes and their values here
   std::vector<MapRow> rows;
+  std::string title() const;  // "α = 0.5, β = 2, fidelity fast, viscosity = 10 mPa·s"
 };
-// Panels by (alpha, beta, fidelity), in sorted order.
+// Panels by (alpha, beta, fidelity, the panel_axes values), in sorted order
+// (numbers by value).
 std::vector<MapPanel> map_panels(const std::vector<MapRow>& rows);
 
-// dsigma against theta with one symbol (an SVG group of class "map-symbol"
-// with data-run, data-class, data-point) per row, and the analytic criteria.
-Drawing map_figure(const MapPanel& panel, const CriteriaInputs& in);
+// dsigma against theta with one glyph per cell and pre-fracture (an SVG group
+// of class "map-symbol" with data-cell, data-runs, data-class, data-split,
+// data-point), and the analytic criteria. A cell of one run is the class's
+// marker (data-run names it); a cell of several runs a pie of the class
+// split with the run count beside it (data-class: the majority, or "mixed").
+// `lab` adds the laboratory's outcomes (PHYSICS.md 5) as a reference layer.
+Drawing map_figure(const MapPanel& panel, const CriteriaInputs& in, bool lab = false);
+
+// The laboratory's class (Zhou et al. 2008 as PHYSICS.md 5 reports it) at
+// a cell of its matrix: cross at theta >= 60 and high dsigma (7 and 10
+// MPa), arrest at theta 30 and high dsigma, dilate elsewhere; nullopt off
+// the matrix (theta 30/60/90, the four stress pairs).
+std::optional<std::string> lab_class(double theta_deg, double sigma_H_MPa, double sigma_h_MPa);
 
 // Per-run figures; nullopt when the run has nothing to show for it.
 std::optional<Drawing> crack_field_figure(const RunInfo& run, const RunDetail& d);

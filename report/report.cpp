@@ -107,8 +107,10 @@ void study_section(Builder& b, ReportData& data, const std::string& study,
   const std::string sid = slug(study);
   std::string& h = b.html;
   h += fmt::format("<section id=\"study-{}\">\n<h2>Study {}</h2>\n", sid, esc(study));
-  h += fmt::format("<p>{} map cells over {} runs: {}.</p>\n", rows.size(), runs.size(),
-                   esc(status_line(runs)));
+  std::set<std::int64_t> cells;
+  for (const auto& r : rows) cells.insert(r.cell);
+  h += fmt::format("<p>{} cells (a cell: a point without its seed) over {} runs: {}.</p>\n",
+                   cells.size(), runs.size(), esc(status_line(runs)));
 
   // Interaction map panels.
   h += fmt::format("<h3 id=\"map-{}\">Interaction map</h3>\n", sid);
@@ -125,37 +127,70 @@ void study_section(Builder& b, ReportData& data, const std::string& study,
       }
     }
     CriteriaInputs in = criteria_inputs(scene, p.alpha, opt.criteria);
-    Drawing d = map_figure(p, in);
-    b.summary.map_symbols += p.rows.size();
+    // The laboratory's regions where the panel is on its matrix.
+    const bool lab = std::any_of(p.rows.begin(), p.rows.end(), [](const MapRow& r) {
+      return lab_class(r.theta_deg, r.sigma_H_MPa, r.sigma_h_MPa).has_value();
+    });
+    Drawing d = map_figure(p, in, lab);
+    std::set<std::pair<std::int64_t, std::int64_t>> glyphs;
+    for (const auto& r : p.rows) glyphs.emplace(r.cell, r.prefracture);
+    b.summary.map_symbols += glyphs.size();
     std::string caption = fmt::format(
-        "Outcome of every stored run for α = {:g}, β = {:g}, fidelity {}: Δσ against the approach "
-        "angle θ. Criteria for these inputs: T0 = {:.3g} MPa ({}), μf = {:.2f} (material "
+        "Outcome of every stored run for {}: Δσ against the approach angle θ, one glyph per cell "
+        "(a marker for one run, a pie of the classes with the run count for several seeds).{} "
+        "Criteria for these inputs: T0 = {:.3g} MPa ({}), μf = {:.2f} (material "
         "friction), cohesion c = {:.3g} MPa (α × shear/tensile bond-strength ratio × T0). "
         "Renshaw-Pollard: crossing at 90° when σH/(T0 + σh) &gt; (0.35 + 0.35/μf)/1.06, one mark "
         "per σh of the study. Blanton: crossing when Δσ &gt; −T0/(cos 2θ − b sin 2θ), b = {:.2f}. "
         "Warpinski-Teufel with fluid pressure p = σh + p_net (p_net = {:.3g} MPa) in the "
         "pre-fracture: it opens below WT-o (p &gt; σn) and slips above WT-s (|τ| &gt; c + "
         "μf(σn − p)).",
-        p.alpha, p.beta, esc(p.fidelity), in.T0, esc(in.T0_source), in.mu_f, in.cohesion,
-        in.blanton_b, in.net_pressure);
+        esc(p.title()),
+        lab ? " Shaded: the laboratory's outcome regions (Zhou et al. 2008 as PHYSICS.md 5 reports "
+              "them: crossing only at high Δσ, 7 and 10 MPa, and θ ≥ 60°; arrest only at high Δσ and "
+              "θ = 30°; dilation elsewhere); ≠ under a cell: its majority class differs from the "
+              "laboratory's."
+            : "",
+        in.T0, esc(in.T0_source), in.mu_f, in.cohesion, in.blanton_b, in.net_pressure);
     h += b.figure(d, fmt::format("{}-map-{}", sid, k),
                   fmt::format("Interaction map of {}, panel {}", study, k), caption);
   }
 
   // The map as a table.
+  // Every axis of the study, in the order the study lists them.
+  std::vector<std::string> axis_names;
+  for (const auto& r : rows) {
+    for (const auto& kv : r.axes) {
+      if (std::find(axis_names.begin(), axis_names.end(), kv.first) == axis_names.end()) {
+        axis_names.push_back(kv.first);
+      }
+    }
+  }
   h += "<h3>The map as a table</h3>\n<div class=\"scroll\"><table>\n<tr>";
-  for (const char* c : {"point", "θ (deg)", "σH (MPa)", "σh (MPa)", "Δσ (MPa)", "α", "β", "seed",
-                        "fidelity", "pre-fracture", "class", "subtype", "status", "run"}) {
+  for (const char* c : {"point", "cell", "θ (deg)", "σH (MPa)", "σh (MPa)", "Δσ (MPa)", "α", "β",
+                        "seed"}) {
+    h += fmt::format("<th>{}</th>", esc(c));
+  }
+  for (const auto& a : axis_names) h += fmt::format("<th>axis {}</th>", esc(a));
+  for (const char* c : {"fidelity", "pre-fracture", "class", "subtype", "status", "run"}) {
     h += fmt::format("<th>{}</th>", esc(c));
   }
   h += "</tr>\n";
   for (const auto& r : rows) {
     h += "<tr>";
+    h += cell(std::to_string(r.point), false);
+    h += cell(std::to_string(r.cell), false);
     for (const std::string& t :
-         {std::to_string(r.point), fmt::format("{:g}", r.theta_deg), fmt::format("{:g}", r.sigma_H_MPa),
+         {fmt::format("{:g}", r.theta_deg), fmt::format("{:g}", r.sigma_H_MPa),
           fmt::format("{:g}", r.sigma_h_MPa), fmt::format("{:g}", r.dsigma_MPa),
           fmt::format("{:g}", r.alpha), fmt::format("{:g}", r.beta), std::to_string(r.seed)}) {
       h += cell(t, false);
+    }
+    for (const auto& a : axis_names) {
+      auto it = std::find_if(r.axes.begin(), r.axes.end(), [&](const auto& kv) { return kv.first == a; });
+      const std::string v = it == r.axes.end() ? std::string() : axis_label(a, it->second);
+      // The value alone: the column names the axis.
+      h += cell(v.empty() ? "—" : v.substr(v.find(" = ") + 3), false);
     }
     h += cell(r.fidelity, true);
     h += cell(std::to_string(r.prefracture), false);
@@ -193,8 +228,24 @@ void study_section(Builder& b, ReportData& data, const std::string& study,
 
   // Per-run figures.
   h += "<h3>Runs</h3>\n";
-  std::map<std::string, std::string> classes;
+  std::map<std::string, std::string> classes, where;
   for (const auto& r : rows) {
+    if (!where.count(r.run_id)) {
+      // The run's cell as a reader names it: point, cell, theta, stresses, alpha, beta, every
+      // other axis, seed.
+      std::string w = fmt::format("point {}, cell {}: θ = {:g}°, σH = {:g} MPa, σh = {:g} MPa, "
+                                  "α = {:g}, β = {:g}",
+                                  r.point, r.cell, r.theta_deg, r.sigma_H_MPa, r.sigma_h_MPa,
+                                  r.alpha, r.beta);
+      for (const auto& kv : r.axes) {
+        if (kv.first.find("theta") != std::string::npos || kv.first.find("stress") != std::string::npos ||
+            kv.first.find("sigma") != std::string::npos || kv.first == "alpha" || kv.first == "beta") {
+          continue;
+        }
+        w += ", " + axis_label(kv.first, kv.second);
+      }
+      where[r.run_id] = w + fmt::format(", seed {}", r.seed);
+    }
     auto& c = classes[r.run_id];
     if (r.cls.empty()) continue;
     if (!c.empty()) c += ", ";
@@ -202,9 +253,12 @@ void study_section(Builder& b, ReportData& data, const std::string& study,
     if (!r.subtype.empty()) c += fmt::format("/{}", r.subtype);
   }
   for (const auto& run : runs) {
-    h += fmt::format("<details id=\"run-{}\"><summary>run <code>{}</code>: {}{}</summary>\n",
-                     slug(run.run_id), esc(run.run_id), esc(run.status),
-                     classes[run.run_id].empty() ? std::string() : fmt::format(" — {}", esc(classes[run.run_id])));
+    const std::string& c = classes[run.run_id];
+    h += fmt::format("<details id=\"run-{}\"><summary class=\"run-heading\">{} — <b>{}</b> "
+                     "<small>run <code>{}</code></small></summary>\n",
+                     slug(run.run_id), esc(where[run.run_id]),
+                     esc(c.empty() ? run.status : c + (run.status == "done" ? "" : " (" + run.status + ")")),
+                     esc(run.run_id));
     if (!run.reason.empty()) h += fmt::format("<p>Reason: {}</p>\n", esc(run.reason));
     RunDetail d = data.detail(run.run_id);
     h += fmt::format("<p>{} cracks, {} events, {} time samples, {} snapshots stored.</p>\n",

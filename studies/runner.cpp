@@ -26,6 +26,7 @@
 #include "db/band_trace.h"
 #include "db/reader.h"
 #include "db/run_queries.h"
+#include "studies/cells.h"
 #include "db/snapshot_payload.h"
 #include "db/sqlite_info.h"
 #include "db/writer.h"
@@ -200,7 +201,8 @@ class Runner {
   RunProgress progress_locked() const;
   void prepare_jobs(db::Reader& reader);
 
-  const Study& study_;
+  Study study_;                      // numbered by the database in run()
+  std::vector<std::size_t> selection_;  // point numbers to run; empty: all
   const RunnerOptions& options_;
   const RunnerCallbacks& callbacks_;
   const int jobs_count_;
@@ -250,7 +252,7 @@ void Runner::prepare_jobs(db::Reader& reader) {
   // Distinct runs in study order (validation forbids duplicates; be safe).
   std::vector<const StudyPoint*> distinct;
   std::set<std::string> seen;
-  const std::set<std::size_t> selected(options_.points.begin(), options_.points.end());
+  const std::set<std::size_t> selected(selection_.begin(), selection_.end());
   for (const StudyPoint& p : study_.points) {
     if (!seen.insert(p.run_id).second) continue;
     if (selected.empty() || selected.count(p.index)) {
@@ -631,12 +633,19 @@ RunSummary Runner::run() {
     for (const db::WriteResult& w : stale) w.get();
     summary_.stale = stale.size();
   }
+  {
+    db::Reader reader(options_.db_path);
+    const Numbered numbered = number_study(
+        study_, reader, {options_.seeds_at_least, options_.add_seeds, options_.points});
+    selection_ = numbered.selection;
+    summary_.added_seeds = numbered.added_seeds;
+  }
   db::StudyRecord record;
   record.name = study_.name;
   record.text = study_.source_text;
   for (const StudyPoint& p : study_.points) {
-    record.points.push_back({static_cast<std::int64_t>(p.index), axes_json(p), p.run_id,
-                             p.canonical_json});
+    record.points.push_back({static_cast<std::int64_t>(p.index), static_cast<std::int64_t>(p.cell),
+                             axes_json(p), p.run_id, p.canonical_json});
   }
   writer_->register_study(std::move(record)).get();
   {

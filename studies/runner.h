@@ -41,7 +41,10 @@ struct RunnerOptions {
   std::filesystem::path cache_dir;  // empty: SpecimenCache::dir_for_database(db_path)
   double progress_interval_s = 1.0; // cadence of callbacks.progress
   std::uint64_t poll_every = 500;   // steps between stop checks inside a run
-  std::vector<std::size_t> points;  // study point indices to run; empty: all
+  std::vector<std::size_t> points;  // point numbers to run (as the database numbers
+                                    // them, studies/cells.h); empty: all
+  std::size_t seeds_at_least = 0;   // `--seeds N`: the selected cells get at least N seeds
+  std::size_t add_seeds = 0;        // `--add-seeds K`: the selected cells get K more
 };
 
 // Counts over the distinct runs of the study.
@@ -83,6 +86,7 @@ struct RunSummary {
   std::size_t interrupted = 0;
   std::size_t not_started = 0;   // left pending by a stop
   std::size_t stale = 0;         // `running` rows of a dead runner, marked interrupted
+  std::size_t added_seeds = 0;   // points added by seeds_at_least / add_seeds
   double wall_s = 0.0;           // the whole invocation
   double runs_wall_s = 0.0;      // sum over runs of RunEvent::wall_s
   double engine_s = 0.0;         // sum over runs of the engine's own simulate() time
@@ -102,8 +106,10 @@ double estimated_particle_steps(const engine::Scene& scene);
 // `fidelity_override` changes the file's fidelity (so both run lists stay).
 std::string registered_name(const Study& study, std::string_view file_fidelity);
 
-// Runs what is missing of `study`. Throws db::Error / db::SchemaError when the
-// database cannot be used and std::runtime_error when another runner holds it.
+// Runs what is missing of `study`, numbered as the database numbers it
+// (studies/cells.h). Throws db::Error / db::SchemaError when the database
+// cannot be used, std::runtime_error when another runner holds it and
+// std::invalid_argument when options.points names a point the study lacks.
 RunSummary run_study(const Study& study, const RunnerOptions& options,
                      const RunnerCallbacks& callbacks = {});
 

@@ -697,6 +697,9 @@ void StudyReader::expand(Study& s, const std::vector<std::int64_t>& seeds,
   if (seed_layers.empty()) seed_layers.emplace_back(std::nullopt);
 
   bool resolve_failed = false;
+  // Cells by the run id of the scene at seed 0: points that differ only in
+  // the seed (the seeds list, or an axis or extra point moving it) share one.
+  std::map<std::string, std::size_t> cell_of;
   auto add_point = [&](std::vector<const SceneLayer*> layers, std::vector<AxisValue> values,
                        bool extra, bool check_exclusions) {
     for (const auto& seed_layer : seed_layers) {
@@ -724,6 +727,10 @@ void StudyReader::expand(Study& s, const std::vector<std::int64_t>& seeds,
       }
       StudyPoint p;
       p.index = s.points.size();
+      engine::Scene seedless = scene;
+      seedless.specimen.seed = 0;
+      p.cell = cell_of.emplace(run_id(canonical_json(seedless, s.fidelity)), cell_of.size())
+                   .first->second;
       p.values = values;
       p.extra = extra;
       p.seed = scene.specimen.seed;
@@ -903,6 +910,15 @@ Study scene_as_study(const toml::table& root, std::string_view text, std::string
 }
 
 }  // namespace
+
+StudyPoint with_seed(const StudyPoint& p, std::uint64_t seed, std::string_view fidelity) {
+  StudyPoint out = p;
+  out.scene.specimen.seed = seed;
+  out.seed = seed;
+  out.canonical_json = canonical_json(out.scene, fidelity);
+  out.run_id = run_id(out.canonical_json);
+  return out;
+}
 
 Study load_study_text(std::string_view text, std::string_view file_name,
                       const std::filesystem::path& base_dir, std::string_view fidelity) {

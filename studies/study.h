@@ -14,7 +14,8 @@
 //
 // Order: the product of the axes in file order, the last varying fastest,
 // minus exclusions; then the extra points in file order; each point is run
-// for every seed, the seed varying fastest.
+// for every seed, the seed varying fastest. A cell is a point without its
+// seed: the runs of one cell differ only in the packing.
 //
 // A file without any study table ([study], [axes], ...) is read as a scene
 // file and expands to one point.
@@ -38,7 +39,9 @@ struct AxisValue {
 };
 
 struct StudyPoint {
-  std::size_t index = 0;          // position in the run list
+  std::size_t index = 0;          // point number: position in the run list until the
+                                  // runner gives the database's (docs/decisions/0019)
+  std::size_t cell = 0;           // cell number: the point without its seed, likewise
   std::vector<AxisValue> values;  // product point: one per axis; extra point: its keys
   bool extra = false;             // from [[points]]
   std::uint64_t seed = 0;
@@ -61,6 +64,10 @@ struct Study {
   std::vector<StudyPoint> points;   // the run list
   std::string source_text;          // the file verbatim, for provenance
 };
+
+// The point of the same cell at another seed: the scene with only the seed
+// changed, its canonical JSON and run id (index and cell stay as in `p`).
+StudyPoint with_seed(const StudyPoint& p, std::uint64_t seed, std::string_view fidelity);
 
 // Loads, validates and expands a study (or scene) file; throws InputError
 // with every problem found. A non-empty `fidelity` replaces the file's

@@ -88,7 +88,8 @@ inline StudyRecord make_study(const std::string& name, std::int64_t n) {
   for (std::int64_t i = 0; i < n; ++i) {
     double theta = 30.0 * static_cast<double>(1 + i % 3);
     const double* p = pairs[(i / 3) % 4];
-    s.points.push_back({i, fmt::format(R"({{"theta_deg":{},"seed":{}}})", theta, i),
+    // Twelve cells (theta x pair), point i at seed i.
+    s.points.push_back({i, i % 12, fmt::format(R"({{"theta_deg":{},"seed":{}}})", theta, i),
                         run_id_for(name, i),
                         scene_json(theta, p[0], p[1], 0.5, 2.0, static_cast<int>(i))});
   }

@@ -282,10 +282,14 @@ TEST(DbQuery, InteractionMapViewOnHandInsertedRows) {
             R"("sigma_H":1.3e7,"sigma_h":3e6,"specimen":{"seed":2}})",
             "done");
     db.exec(R"sql(
-      INSERT INTO points VALUES ('zhou', 0, '{"theta_deg":30}', 'r30'),
-                                ('zhou', 1, '{"theta_deg":60}', 'r60'),
-                                ('zhou', 2, '{"theta_deg":90}', 'r90'),
-                                ('zhou', 3, '{}', 'two');
+      INSERT INTO cells VALUES ('zhou', 0, 'k30', '{"theta_deg":30}'),
+                               ('zhou', 1, 'k60', '{"theta_deg":60}'),
+                               ('zhou', 2, 'k90', '{"theta_deg":90}'),
+                               ('zhou', 3, 'ktwo', '{}');
+      INSERT INTO points VALUES ('zhou', 0, 0, '{"theta_deg":30}', 'r30'),
+                                ('zhou', 1, 1, '{"theta_deg":60}', 'r60'),
+                                ('zhou', 2, 2, '{"theta_deg":90}', 'r90'),
+                                ('zhou', 3, 3, '{}', 'two');
       INSERT INTO outcomes(run_id, prefracture, class, subtype, induced_cracks_beyond, reach_beyond_m,
           strands, pressurised_fraction, fluid_volume_m3, band_tensile_cracks, band_shear_cracks,
           slip_m, max_pressure_Pa, injected_volume_m3, cracks_tensile, cracks_shear)

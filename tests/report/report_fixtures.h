@@ -201,7 +201,7 @@ inline std::size_t write_study(const std::string& db_path, const std::string& na
   const std::string prefix = fidelity == "fast" ? "run" : fidelity;
   for (std::size_t i = 0; i < cs.size(); ++i) {
     double alpha = i == 7 ? 1.0 : 0.5;
-    st.points.push_back({static_cast<std::int64_t>(i),
+    st.points.push_back({static_cast<std::int64_t>(i), static_cast<std::int64_t>(i),
                          fmt::format(R"({{"theta_deg":{},"sigma_H":{}}})", cs[i].theta_deg,
                                      cs[i].sigma_H),
                          point_run_id(i, prefix),
@@ -217,6 +217,43 @@ inline std::size_t write_study(const std::string& db_path, const std::string& na
   }
   w.close();
   return cs.size();
+}
+
+// Two axes (viscosity x theta) at (13, 3) MPa, seeds 1-3: four cells of
+// three runs. Classes per cell (theta 30 / 90 at 135 mPa*s, then at 1):
+// arrest x3; cross, cross, dilate; dilate, dilate, pending; cross x2 and a failed run.
+// Returns the runs.
+inline std::size_t write_seeds_study(const std::string& db_path, const std::string& name = "seeds") {
+  db::StudyRecord st{name, "[study]\nname = \"seeds\"\nseeds = [1, 2, 3]\n", {}};
+  const std::vector<std::vector<const char*>> results = {{"arrest", "arrest", "arrest"},
+                                                         {"cross", "cross", "dilate"},
+                                                         {"dilate", "dilate", "pending"},
+                                                         {"cross", "failed", "cross"}};
+  std::vector<Cell> runs;
+  std::size_t i = 0;
+  for (double viscosity : {135.0, 1.0}) {
+    for (double theta : {30.0, 90.0}) {
+      const std::size_t cell = i / 3;
+      for (int seed = 1; seed <= 3; ++seed, ++i) {
+        std::string sc = scene(theta, 13, 3, 0.5, seed);
+        // The viscosity into the scene, so the cells differ in it as real ones do.
+        sc.insert(1, fmt::format(R"("fluid":{{"viscosity":{}}},)", viscosity * 1e-3));
+        st.points.push_back({static_cast<std::int64_t>(i), static_cast<std::int64_t>(cell),
+                             fmt::format(R"({{"viscosity_mPa_s":{},"theta_deg":{}}})", viscosity, theta),
+                             point_run_id(i, "seed"), sc});
+        runs.push_back({theta, 13, 3, results[cell][static_cast<std::size_t>(seed - 1)], ""});
+      }
+    }
+  }
+  db::Writer w(db_path);
+  w.register_study(st).get();
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    if (std::string(runs[k].result) == "pending") continue;
+    w.mark_running(point_run_id(k, "seed"), name, 2).get();
+    w.write_run(make_run_record(k, runs[k], "seed")).get();
+  }
+  w.close();
+  return runs.size();
 }
 
 }  // namespace fracmap::report::test

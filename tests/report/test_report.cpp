@@ -19,6 +19,7 @@
 #include <gtest/gtest.h>
 
 #include "report/criteria.h"
+#include "report/figures.h"
 #include "report/report.h"
 #include "report/vtk.h"
 #include "tests/report/report_fixtures.h"
@@ -294,6 +295,63 @@ TEST(Report, HtmlIsWellFormedWithEveryFigureAndOneSymbolPerRun) {
     EXPECT_EQ(run_shell(fmt::format("xmllint --noout '{}'", b.summary.index_html)), 0)
         << "xmllint (XML parser) rejects index.html";
   }
+}
+
+// Seeds and a second axis: one glyph per cell (a pie with its run count),
+// one panel per viscosity named with the axis and unit, the laboratory's
+// regions and the cells that differ from them, headings naming each run's cell.
+TEST(Report, CellsAreOneGlyphAndEveryAxisHasPanels) {
+  TempDir tmp;
+  const std::string db_path = tmp.file("seeds.db");
+  const std::size_t runs = write_seeds_study(db_path);
+  ReportOptions o;
+  o.db_path = db_path;
+  o.study = "seeds";
+  o.out_dir = tmp.file("out");
+  o.png_scale = 1.0;
+  const ReportSummary summary = build_report(o);
+  const std::string html = read_bytes(summary.index_html);
+  auto problems = markup_problems(html);
+  EXPECT_TRUE(problems.empty()) << fmt::format("{}", fmt::join(problems, "\n"));
+  EXPECT_EQ(runs, 12u);
+  EXPECT_EQ(summary.map_symbols, 4u);
+  EXPECT_EQ(count_of(html, "class=\"map-symbol\""), 4u);
+  EXPECT_EQ(count_of(html, "data-runs=\"3\""), 4u);
+  for (const char* s : {"data-class=\"arrest\" data-split=\"arrest:3\"",
+                        "data-class=\"cross\" data-split=\"cross:2,dilate:1\"",
+                        "data-class=\"dilate\" data-split=\"dilate:2,pending:1\"",
+                        "data-class=\"cross\" data-split=\"cross:2,failed:1\""}) {
+    EXPECT_EQ(count_of(html, s), 1u) << s;
+  }
+  // Two panels, each named by the axis with its unit.
+  EXPECT_EQ(count_of(html, "Interaction map of seeds, panel"), 2u);
+  EXPECT_NE(html.find("viscosity = 1 mPa·s"), std::string::npos);
+  EXPECT_NE(html.find("viscosity = 135 mPa·s"), std::string::npos);
+  EXPECT_NE(html.find("<th>axis viscosity_mPa_s</th>"), std::string::npos);
+  // Laboratory (13, 3) MPa: theta 30 arrests, theta 90 crosses. The model's
+  // cells that differ: theta 30 at 1 mPa*s (dilate).
+  EXPECT_EQ(count_of(html, "class=\"lab-region\""), 2u);
+  EXPECT_EQ(count_of(html, "class=\"lab-disagree\""), 1u);
+  EXPECT_NE(html.find("data-lab=\"arrest\" data-model=\"dilate\""), std::string::npos);
+  // Each run's heading names its cell and class.
+  EXPECT_EQ(count_of(html, "<summary class=\"run-heading\">"), runs);
+  EXPECT_NE(html.find("point 4, cell 1: θ = 90°, σH = 13 MPa, σh = 3 MPa, α = 0.5, β = 2, "
+                      "viscosity = 135 mPa·s, seed 2 — <b>cross</b>"),
+            std::string::npos);
+  EXPECT_NE(html.find("seed 3 — <b>pending</b>"), std::string::npos);
+}
+
+TEST(Report, AxisLabelsReadTheUnitSuffix) {
+  EXPECT_EQ(axis_label("viscosity_mPa_s", "10"), "viscosity = 10 mPa·s");
+  EXPECT_EQ(axis_label("injection.rate_mL_s", "2"), "injection.rate = 2 mL/s");
+  EXPECT_EQ(axis_label("duration_s", "3"), "duration = 3 s");
+  EXPECT_EQ(axis_label("pattern", "a"), "pattern = a");
+  EXPECT_EQ(axis_label("stress_MPa", R"({"sigma_H":13,"sigma_h":3})"),
+            "stress = sigma_H=13, sigma_h=3 MPa");
+  EXPECT_EQ(lab_class(30, 13, 3), "arrest");
+  EXPECT_EQ(lab_class(60, 10, 3), "cross");
+  EXPECT_EQ(lab_class(90, 10, 5), "dilate");
+  EXPECT_EQ(lab_class(45, 13, 3), std::nullopt);
 }
 
 // The same study at two fidelities: the "speed and accuracy" section compares

@@ -195,7 +195,7 @@ check "h: others pending" "$(q h.db "SELECT count(*) FROM runs WHERE status = 'p
 check "h: summary" "$(grep -c '2 runs: 0 already done, 2 done now.*(4 more not selected by --points)' h1.out)" 1
 "$fracmap" run six.toml --db h.db --points 6 > h2.out 2> h2.err
 check "h: bad index exit code" "$?" 2
-check "h: bad index message" "$(grep -c -- '--points 6: six.toml has 6 points, numbered 0 to 5' h2.err)" 1
+check "h: bad index message" "$(grep -c -- '--points 6: study six has no point 6; its points are 0-5' h2.err)" 1
 "$fracmap" run six.toml --db h.db --no-report > h3.out 2> h3.err
 check "h: the rest complete" "$(grep -c '6 runs: 2 already done, 4 done now' h3.out)" 1
 

@@ -3,8 +3,10 @@
 #include <atomic>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -255,6 +257,94 @@ TEST(Runner, SecondRunnerOnTheSameDatabaseIsRefused) {
   };
   run_study(study, o, cb);
   EXPECT_TRUE(inner_refused);
+}
+
+// Point number -> run id of the study, from the database.
+std::map<std::int64_t, std::string> stored_points(const std::string& db, const std::string& study) {
+  db::Reader reader(db);
+  std::map<std::int64_t, std::string> out;
+  for (const db::StoredPoint& p : reader.numbering(study).points) out[p.point] = p.run_id;
+  return out;
+}
+
+TEST(Runner, SeedsMakeCellsAndAddingSeedsKeepsEveryNumber) {
+  TempDir dir;
+  auto text = [](const std::string& seeds) {
+    std::string t = study_text("", "theta_deg = [30, 90]");
+    t.replace(t.find("seeds = [1]"), 11, "seeds = " + seeds);
+    return t;
+  };
+  RunnerOptions o;
+  o.db_path = dir.file("seeds.db");
+  const RunSummary first = run_study(load_study_text(text("[1, 2, 3]"), "unit.toml", "."), o);
+  EXPECT_EQ(first.done, 6u);
+  std::map<std::int64_t, std::string> before = stored_points(o.db_path, "unit");
+  ASSERT_EQ(before.size(), 6u);
+  {
+    db::Reader reader(o.db_path);
+    db::Statement q(reader.connection(),
+                    "SELECT cell, runs, n_classified, group_concat(seed) FROM interaction_cells "
+                    "JOIN (SELECT cell AS c, seed FROM interaction_map WHERE study = 'unit' "
+                    "ORDER BY seed) ON c = cell WHERE study = 'unit' GROUP BY cell ORDER BY cell");
+    for (int cell = 0; cell < 2; ++cell) {
+      ASSERT_TRUE(q.step());
+      EXPECT_EQ(q.column_int(0), cell);
+      EXPECT_EQ(q.column_int(1), 3);  // three runs per cell
+      EXPECT_EQ(q.column_int(2), 3);
+      EXPECT_EQ(q.column_text(3), "1,2,3");
+    }
+    EXPECT_FALSE(q.step());
+  }
+
+  // One more seed for the cell of point 4 (theta 90) only: a new number, the rest unchanged.
+  RunnerOptions add = o;
+  add.add_seeds = 1;
+  add.points = {4};
+  const RunSummary added = run_study(load_study_text(text("[1, 2, 3]"), "unit.toml", "."), add);
+  EXPECT_EQ(added.added_seeds, 1u);
+  EXPECT_EQ(added.done, 1u);
+  EXPECT_EQ(added.already_done, 1u);  // point 4 itself
+  std::map<std::int64_t, std::string> after = stored_points(o.db_path, "unit");
+  ASSERT_EQ(after.size(), 7u);
+  for (const auto& [point, run] : before) EXPECT_EQ(after.at(point), run) << point;
+  {
+    db::Reader reader(o.db_path);
+    EXPECT_EQ(reader.connection().query_int(
+                  "SELECT cell * 100 + seed FROM interaction_map WHERE study = 'unit' AND point = 6"),
+              104);
+  }
+
+  // The file now lists seed 4 too: theta 30 gets it as point 7; theta 90's stays point 6.
+  const RunSummary four = run_study(load_study_text(text("[1, 2, 3, 4]"), "unit.toml", "."), o);
+  EXPECT_EQ(four.done, 1u);
+  EXPECT_EQ(four.already_done, 7u);
+  // Back to the first file: the added seeds stay in the study, numbers and all.
+  const RunSummary again = run_study(load_study_text(text("[1, 2, 3]"), "unit.toml", "."), o);
+  EXPECT_EQ(again.total, 8u);
+  EXPECT_EQ(again.done, 0u);
+  std::map<std::int64_t, std::string> last = stored_points(o.db_path, "unit");
+  ASSERT_EQ(last.size(), 8u);
+  for (const auto& [point, run] : after) EXPECT_EQ(last.at(point), run) << point;
+  {
+    db::Reader reader(o.db_path);
+    EXPECT_EQ(reader.connection().query_int(
+                  "SELECT cell * 100 + seed FROM interaction_map WHERE study = 'unit' AND point = 7"),
+              4);
+    EXPECT_EQ(reader.connection().query_int(
+                  "SELECT count(*) FROM interaction_cells WHERE study = 'unit' AND runs = 4"),
+              2);
+  }
+  // A point the study lacks is refused before anything is registered.
+  RunnerOptions bad = o;
+  bad.points = {8};
+  EXPECT_THROW(run_study(load_study_text(text("[1, 2, 3]"), "unit.toml", "."), bad),
+               std::invalid_argument);
+  // --seeds N: every cell gets at least N.
+  RunnerOptions five = o;
+  five.seeds_at_least = 5;
+  const RunSummary at_least = run_study(load_study_text(text("[1, 2, 3]"), "unit.toml", "."), five);
+  EXPECT_EQ(at_least.added_seeds, 2u);
+  EXPECT_EQ(stored_points(o.db_path, "unit").size(), 10u);
 }
 
 }  // namespace
