@@ -1,4 +1,5 @@
-// `fracmap export [--db PATH] --csv DIR`: runs, run results, outcomes and events as CSV.
+// `fracmap export [--db PATH] --csv DIR`: runs, run results, outcomes, events, the map (every
+// axis a column) and the cells as CSV.
 // `fracmap export [--db PATH] --vtk DIR --run ID`: one run for ParaView (report/vtk.h).
 #include <memory>
 #include <string>
@@ -20,9 +21,9 @@ void add_export(CLI::App& app, Outcome& outcome) {
     std::string vtk_dir, run_id;  // --vtk DIR --run ID (report/vtk.h)
   };
   auto args = std::make_shared<Args>();
-  CLI::App* cmd = app.add_subcommand("export", "Export runs, run results, outcomes and events as CSV, or one run as VTK files");
+  CLI::App* cmd = app.add_subcommand("export", "Export runs, run results, outcomes, events, the map and its cells as CSV, or one run as VTK files");
   cmd->add_option("--db", args->db, "Database file")->capture_default_str();
-  cmd->add_option("--csv", args->csv_dir, "Directory for runs.csv, outcomes.csv, events.csv");
+  cmd->add_option("--csv", args->csv_dir, "Directory for runs.csv, run_results.csv, outcomes.csv, events.csv, map.csv (a column per study axis) and cells.csv (class counts per cell)");
   auto* vtk = cmd->add_option("--vtk", args->vtk_dir,
                               "Directory for one run's VTK files (particles, bonds, fluid, cracks)");
   cmd->add_option("--run", args->run_id, "Run id for --vtk")->needs(vtk);

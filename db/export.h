@@ -1,5 +1,7 @@
 #pragma once
-// `fracmap export --csv DIR`: runs.csv, outcomes.csv and events.csv (RFC 4180),
+// `fracmap export --csv DIR`: runs.csv, run_results.csv, outcomes.csv, events.csv,
+// map.csv (the interaction_map view with a column "axis NAME" per study axis) and
+// cells.csv (the interaction_cells view), RFC 4180,
 // read through a guarded read-only connection.
 #include <string>
 #include <vector>

@@ -459,7 +459,8 @@ Drawing map_figure(const MapPanel& panel, const CriteriaInputs& in, bool lab) {
                      {{"cell", cell_text}, {"runs", runs_text}, {"class", majority}, {"split", split},
                       {"point", std::to_string(r.point)}},
                      title});
-      // A pie: each class's share of the cell's runs, from twelve o'clock clockwise.
+      // A pie of each class's share of the cell's runs, from twelve o'clock clockwise;
+      // one class alone: its marker.
       const double radius = 8.0;
       double from = -0.5 * std::numbers::pi;
       for (const char* c : kMapKeys) {
@@ -475,7 +476,8 @@ Drawing map_figure(const MapPanel& panel, const CriteriaInputs& in, bool lab) {
         fill.fill = true;
         fill.fill_colour = cs.key == "pending" ? kLightGrey : cs.colour;
         if (it->second.size() == g.size()) {
-          d.circle(x, y, radius, fill);
+          // Every run agrees: the class's own marker, so shapes still tell classes apart.
+          draw_marker(d, cs.marker, x, y, 11.0, cs.colour, cs.filled);
         } else {
           std::vector<std::pair<double, double>> pts{{x, y}};
           const int steps = std::max(2, static_cast<int>(std::ceil((to - from) / 0.15)));
@@ -487,7 +489,7 @@ Drawing map_figure(const MapPanel& panel, const CriteriaInputs& in, bool lab) {
         }
         from = to;
       }
-      d.circle(x, y, radius, stroke_style(kBlack, 1.0));
+      if (by_key.size() > 1) d.circle(x, y, radius, stroke_style(kBlack, 1.0));
       d.text(Text{x + radius + 2, y - 5, runs_text, 10, Anchor::start, 0.0, true, kBlack});
       d.end_group();
     }
@@ -531,7 +533,7 @@ Drawing map_figure(const MapPanel& panel, const CriteriaInputs& in, bool lab) {
   if (any_pie) {
     d.text(lx, ly, "pie: a cell's runs (seeds) by class,", 11);
     ly += 15;
-    d.text(lx, ly, "number: its runs", 11);
+    d.text(lx, ly, "number: its runs (one: no number)", 11);
     ly += 15;
   }
   if (lab) {

@@ -185,15 +185,24 @@ TEST(DbCli, StatusAndQueryWorkWhileTheWriterCommits) {
   EXPECT_NE(ic.out.find("ok"), std::string::npos);
 }
 
-TEST(DbCli, ExportWritesFourFiles) {
+TEST(DbCli, ExportWritesSixFiles) {
   TempDir dir;
   make_db(dir);
   Result r = fracmap(dir, "export --csv out");
   EXPECT_EQ(r.rc, 0) << r.err;
-  EXPECT_EQ(lines(r.out), 4u) << r.out;
-  for (const char* f : {"runs.csv", "run_results.csv", "outcomes.csv", "events.csv"}) {
+  EXPECT_EQ(lines(r.out), 6u) << r.out;
+  for (const char* f : {"runs.csv", "run_results.csv", "outcomes.csv", "events.csv", "map.csv",
+                        "cells.csv"}) {
     EXPECT_TRUE(std::filesystem::exists(dir.file(std::string("out/") + f))) << f;
   }
+  // The map carries every axis as a column.
+  std::string map = read_bytes(dir.file("out/map.csv"));
+  const std::string header = map.substr(0, map.find('\n'));
+  EXPECT_NE(header.find("axis theta_deg"), std::string::npos) << header;
+  EXPECT_NE(header.find("axis seed"), std::string::npos) << header;
+  EXPECT_NE(header.find("cell"), std::string::npos) << header;
+  std::string cells = read_bytes(dir.file("out/cells.csv"));
+  EXPECT_NE(cells.find("p_cross"), std::string::npos);
   std::string events = read_bytes(dir.file("out/events.csv"));
   EXPECT_EQ(std::count(events.begin(), events.end(), '\n'), 1 + 2 * 2);  // header + 2 runs x 2
   Result missing_arg = fracmap(dir, "export");

@@ -409,12 +409,16 @@ TEST(Report, LeavesTheDatabaseBytesAlone) {
 
 // --- headless Chromium ----------------------------------------------------------
 
-TEST(ReportBrowser, RendersInHeadlessChromiumWithoutErrors) {
-  if (!have("chromium")) {
-    GTEST_SKIP() << "chromium is not installed (scripts/install_deps.sh --with-browser installs it)";
-  }
-  TempDir tmp;
-  Built b = build(tmp);
+// What a page shows in headless Chromium: a screenshot, then the DOM after
+// load with a probe that records script, resource and console errors.
+struct Probe {
+  std::size_t errors = 0, svgs = 0, symbols = 0, headings = 0;
+  std::size_t multi = 0;  // glyphs of cells with several runs
+  std::string messages;
+};
+
+Probe probe_in_chromium(const TempDir& tmp, const fs::path& index_html) {
+  Probe out;
   // A copy beside index.html with a probe that records script, resource and
   // console errors and writes them into the DOM once the page has loaded.
   const std::string probe = R"(<script>
@@ -430,29 +434,34 @@ window.addEventListener('load', function () {
   var p = document.createElement('pre'); p.id = 'fracmap-probe';
   p.textContent = 'loaded errors=' + window.__errors.length + ' svgs=' +
     document.querySelectorAll('svg').length + ' symbols=' +
-    document.querySelectorAll('g.map-symbol').length + ' ' + window.__errors.join(' | ');
+    document.querySelectorAll('g.map-symbol').length + ' multi=' +
+    document.querySelectorAll('g.map-symbol:not([data-runs="1"])').length + ' headings=' +
+    document.querySelectorAll('details > summary.run-heading').length + ' ' +
+    window.__errors.join(' | ');
   document.body.appendChild(p); });
 </script>
 )";
-  std::string html = b.html;
+  std::string html = read_bytes(index_html.string());
   auto at = html.find("<meta charset=\"utf-8\"/>\n");
-  ASSERT_NE(at, std::string::npos);
+  EXPECT_NE(at, std::string::npos);
+  if (at == std::string::npos) return out;
   html.insert(at + 24, probe);
-  fs::path probe_html = b.dir / "probe.html";
+  const fs::path dir = index_html.parent_path();
+  fs::path probe_html = dir / "probe.html";
   std::ofstream(probe_html) << html;
 
   const std::string flags = fmt::format(
       "--headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
       "--disable-background-networking --disable-component-update --disable-sync "
       "--enable-logging=stderr --v=0 --window-size=1280,1600");
-  fs::path shot = b.dir / "shot.png", dom = b.dir / "dom.html", err1 = b.dir / "shot.log",
-           err2 = b.dir / "dom.log";
+  fs::path shot = dir / "shot.png", dom = dir / "dom.html", err1 = dir / "shot.log",
+           err2 = dir / "dom.log";
   int rc = run_shell(fmt::format(
       "timeout 90 chromium {} --user-data-dir='{}' --screenshot='{}' 'file://{}' >/dev/null 2>'{}'",
-      flags, tmp.file("profile1"), shot.string(), fs::absolute(b.summary.index_html).string(),
+      flags, tmp.file("profile1"), shot.string(), fs::absolute(index_html).string(),
       err1.string()));
   EXPECT_EQ(rc, 0) << read_bytes(err1.string());
-  ASSERT_TRUE(fs::is_regular_file(shot)) << read_bytes(err1.string());
+  EXPECT_TRUE(fs::is_regular_file(shot)) << read_bytes(err1.string());
   std::string png = read_bytes(shot.string());
   EXPECT_EQ(png.substr(1, 3), "PNG");
   EXPECT_GT(png.size(), 20000u) << "screenshot suspiciously small";
@@ -463,14 +472,20 @@ window.addEventListener('load', function () {
       flags, tmp.file("profile2"), fs::absolute(probe_html).string(), dom.string(),
       err2.string()));
   EXPECT_EQ(rc, 0) << read_bytes(err2.string());
-  std::string out = read_bytes(dom.string());
+  std::string text = read_bytes(dom.string());
   std::smatch m;
-  std::regex result(R"(loaded errors=(\d+) svgs=(\d+) symbols=(\d+)([^<]*))");
-  ASSERT_TRUE(std::regex_search(out, m, result)) << "probe did not report; stderr:\n"
-                                                 << read_bytes(err2.string());
-  EXPECT_EQ(m[1].str(), "0") << "page errors:" << m[4].str();
-  EXPECT_EQ(std::stoul(m[2].str()), b.summary.figures);
-  EXPECT_EQ(std::stoul(m[3].str()), b.runs);
+  std::regex result(
+      R"(loaded errors=(\d+) svgs=(\d+) symbols=(\d+) multi=(\d+) headings=(\d+)([^<]*))");
+  const bool found = std::regex_search(text, m, result);
+  EXPECT_TRUE(found) << "probe did not report; stderr:\n" << read_bytes(err2.string());
+  if (found) {
+    out.errors = std::stoul(m[1].str());
+    out.svgs = std::stoul(m[2].str());
+    out.symbols = std::stoul(m[3].str());
+    out.multi = std::stoul(m[4].str());
+    out.headings = std::stoul(m[5].str());
+    out.messages = m[6].str();
+  }
   // Console messages from the page itself (not Chromium's own noise).
   for (const fs::path& log : {err1, err2}) {
     std::istringstream lines(read_bytes(log.string()));
@@ -480,6 +495,43 @@ window.addEventListener('load', function () {
       }
     }
   }
+  return out;
+}
+
+TEST(ReportBrowser, RendersInHeadlessChromiumWithoutErrors) {
+  if (!have("chromium")) {
+    GTEST_SKIP() << "chromium is not installed (scripts/install_deps.sh --with-browser installs it)";
+  }
+  TempDir tmp;
+  Built b = build(tmp);
+  const Probe p = probe_in_chromium(tmp, b.summary.index_html);
+  EXPECT_EQ(p.errors, 0u) << "page errors:" << p.messages;
+  EXPECT_EQ(p.svgs, b.summary.figures);
+  EXPECT_EQ(p.symbols, b.runs);  // one seed per cell: one marker per run, as before cells
+  EXPECT_EQ(p.multi, 0u);
+  EXPECT_EQ(p.headings, b.runs);
+}
+
+// Three seeds per cell and a viscosity axis: four cell glyphs of three runs
+// each over two panels, a heading per run.
+TEST(ReportBrowser, CellGlyphsAndRunHeadingsRender) {
+  if (!have("chromium")) {
+    GTEST_SKIP() << "chromium is not installed (scripts/install_deps.sh --with-browser installs it)";
+  }
+  TempDir tmp;
+  ReportOptions o;
+  o.db_path = tmp.file("seeds.db");
+  const std::size_t runs = write_seeds_study(o.db_path);
+  o.study = "seeds";
+  o.out_dir = tmp.file("out");
+  o.png_scale = 1.0;
+  const ReportSummary summary = build_report(o);
+  const Probe p = probe_in_chromium(tmp, summary.index_html);
+  EXPECT_EQ(p.errors, 0u) << "page errors:" << p.messages;
+  EXPECT_EQ(p.svgs, summary.figures);
+  EXPECT_EQ(p.symbols, 4u);
+  EXPECT_EQ(p.multi, 4u);
+  EXPECT_EQ(p.headings, runs);
 }
 
 // --- VTK ----------------------------------------------------------------------------
