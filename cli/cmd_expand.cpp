@@ -1,7 +1,8 @@
 // `fracmap expand FILE [--format table|json] [--db PATH]`: the run list of a
 // study, one point per line with its axis values, seed and run id; with --db,
-// each run's status in that database (pending when absent; a missing file
-// means all pending and is not created). Runs nothing.
+// the points numbered as that database numbers them (studies/cells.h: seeds
+// added there join the list) and each run's status (pending when absent; a
+// missing file means all pending and is not created). Runs nothing.
 #include <algorithm>
 #include <filesystem>
 #include <memory>
@@ -16,6 +17,7 @@
 #include "db/reader.h"
 #include "db/run_queries.h"
 #include "studies/canonical.h"
+#include "studies/cells.h"
 #include "studies/study.h"
 
 namespace fracmap::cli {
@@ -56,7 +58,7 @@ void print_table(const study::Study& s, std::span<const std::string> status) {
                                  p.run_id, std::to_string(p.seed)};
     for (const auto& a : s.axes) row.push_back(value_of(p, a));
     if (any_extra) row.push_back(p.extra ? extra_keys(s, p) : "");
-    if (!status.empty()) row.push_back(status[p.index]);
+    if (!status.empty()) row.push_back(status[rows.size()]);
     rows.push_back(std::move(row));
   }
   std::vector<std::size_t> width(header.size());
@@ -84,27 +86,33 @@ void print_json(const study::Study& s, std::span<const std::string> status) {
              s.kind == study::InputKind::study ? "study" : "scene", study::json_quote(s.fidelity),
              study::json_quote(study::model_version()), fmt::join(axes, ","),
              fmt::join(s.seeds, ","));
-  for (const auto& p : s.points) {
+  for (std::size_t i = 0; i < s.points.size(); ++i) {
+    const study::StudyPoint& p = s.points[i];
     std::vector<std::string> values;
     for (const auto& v : p.values) values.push_back(study::json_quote(v.axis) + ":" + v.json);
     fmt::print("{{\"index\":{},\"run_id\":\"{}\",\"seed\":{},\"extra\":{},\"values\":{{{}}},{}"
                "\"scene\":{}}}{}\n",
                p.index, p.run_id, p.seed, p.extra ? "true" : "false", fmt::join(values, ","),
-               status.empty() ? "" : "\"status\":" + study::json_quote(status[p.index]) + ",",
-               p.canonical_json, p.index + 1 == s.points.size() ? "" : ",");
+               status.empty() ? "" : "\"status\":" + study::json_quote(status[i]) + ",",
+               p.canonical_json, i + 1 == s.points.size() ? "" : ",");
   }
   fmt::print("]}}\n");
 }
 
-// One status per point from the database (read-only; never creates it).
-std::vector<std::string> statuses(const study::Study& s, const std::string& db_path) {
-  std::vector<std::string> out(s.points.size(), std::string(db::to_string(db::RunStatus::pending)));
+// The database's numbering and one status per point, in list order
+// (read-only; never creates the file).
+std::vector<std::string> statuses(study::Study& s, const std::string& db_path) {
   std::error_code ec;
-  if (!std::filesystem::exists(db_path, ec)) return out;
-  std::vector<std::string> ids;
-  for (const auto& p : s.points) ids.push_back(p.run_id);
+  if (!std::filesystem::exists(db_path, ec)) {
+    return std::vector<std::string>(s.points.size(), std::string(db::to_string(db::RunStatus::pending)));
+  }
+  std::vector<std::string> out;
   with_db_errors([&] {
     db::Reader reader(db_path);
+    study::number_study(s, reader, {});
+    out.assign(s.points.size(), std::string(db::to_string(db::RunStatus::pending)));
+    std::vector<std::string> ids;
+    for (const auto& p : s.points) ids.push_back(p.run_id);
     const auto st = db::statuses_of(reader, ids);
     for (std::size_t i = 0; i < st.size(); ++i) {
       if (st[i]) out[i] = std::string(db::to_string(*st[i]));
@@ -125,9 +133,9 @@ void add_expand(CLI::App& app, Outcome& outcome) {
       ->check(CLI::IsMember({"table", "json"}))
       ->capture_default_str();
   cmd->add_option("--db", *db_path,
-                  "Database whose run status to show per point (pending when absent)");
+                  "Database whose point numbers and run status to show (pending when absent)");
   cmd->callback([file, format, db_path, &outcome] {
-    const study::Study s = study::load_study(*file);
+    study::Study s = study::load_study(*file);
     // One status per point with --db; left empty, no column is printed.
     const std::vector<std::string> status =
         db_path->empty() ? std::vector<std::string>{} : statuses(s, *db_path);

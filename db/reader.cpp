@@ -91,9 +91,18 @@ std::optional<RunStatus> Reader::run_status(const std::string& run_id) {
   return parse_run_status(q.column_text(0));
 }
 
+namespace {
+// A file from before cells (schema 4) has no numbering to read; the writer
+// migrates it on first write.
+bool has_cells(Connection& db) {
+  return db.query_int("SELECT count(*) FROM sqlite_schema WHERE type = 'table' AND name = 'cells'") > 0;
+}
+}  // namespace
+
 StudyNumbering Reader::numbering(const std::string& study) {
   StudyNumbering n;
   ReadTransaction tx(db_);
+  if (!has_cells(db_)) return n;
   Statement pts(db_, fmt::format("SELECT p.idx, p.cell, CAST(json_extract(r.scene_json, '{}') AS "
                                  "INTEGER), p.run_id FROM points p JOIN runs r ON r.run_id = p.run_id "
                                  "WHERE p.study = ?1 ORDER BY p.idx",
@@ -118,6 +127,7 @@ StudyNumbering Reader::numbering(const std::string& study) {
 std::vector<std::optional<std::int64_t>> Reader::cells_of_scenes(
     const std::string& study, const std::vector<std::string>& scenes) {
   ReadTransaction tx(db_);
+  if (!has_cells(db_)) return std::vector<std::optional<std::int64_t>>(scenes.size());
   Statement s(db_, fmt::format("SELECT cell FROM cells WHERE study = ?1 AND "
                                "cell_key = json_remove(?2, '{}')",
                                scene_json::kSeed));
