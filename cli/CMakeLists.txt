@@ -6,6 +6,7 @@ add_executable(fracmap
   cmd_export.cpp
   cmd_report.cpp
   cmd_classify.cpp
+  cmd_compare.cpp
   cmd_validate.cpp
   cmd_expand.cpp
   cmd_run.cpp

@@ -34,6 +34,8 @@ void add_export(CLI::App& app, Outcome& outcome);
 void add_report(CLI::App& app, Outcome& outcome);
 // classify: a study's stored runs classified again from their stored fields.
 void add_classify(CLI::App& app, Outcome& outcome);
+// compare: the cells that changed class between two studies (report/compare.h).
+void add_compare(CLI::App& app, Outcome& outcome);
 
 // Study subcommands: validate FILE, expand FILE (run list with run ids).
 void add_validate(CLI::App& app, Outcome& outcome);

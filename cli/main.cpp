@@ -48,6 +48,7 @@ int main(int argc, char** argv) {
   add_export(app, outcome);
   add_report(app, outcome);
   add_classify(app, outcome);
+  add_compare(app, outcome);
   add_validate(app, outcome);
   add_expand(app, outcome);
   add_run(app, outcome);

@@ -1,5 +1,6 @@
 add_library(fracmap_report
   cairo_info.cpp
+  compare.cpp
   criteria.cpp
   data.cpp
   drawing.cpp

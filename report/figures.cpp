@@ -174,6 +174,13 @@ std::string axis_label(const std::string& axis, const std::string& value) {
   return fmt::format("{} = {} {}", axis.substr(0, axis.size() - best->suffix.size() - 1), v, unit);
 }
 
+bool map_coordinate_axis(const std::string& axis) {
+  for (const char* k : {"theta", "sigma", "stress", "alpha", "beta", "strength_ratio", "aperture_ratio"}) {
+    if (axis.find(k) != std::string::npos) return true;
+  }
+  return false;
+}
+
 namespace {
 
 // The map's own coordinates of a row: what panel_axes compares within.

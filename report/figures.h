@@ -28,6 +28,10 @@ std::string subtype_letter(const std::string& subtype);
 // the study wrote it, its unit suffix read as a unit.
 std::string axis_label(const std::string& axis, const std::string& value);
 
+// An axis that moves one of the map's own coordinates, by its name: theta,
+// a stress (sigma, stress), alpha or beta.
+bool map_coordinate_axis(const std::string& axis);
+
 // Axes of the study that the map's coordinates (theta, the stresses, alpha,
 // beta, fidelity, seed) do not resolve: somewhere two points at the same
 // coordinates differ in them. Each value of these gets panels of its own.

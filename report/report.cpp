@@ -238,11 +238,9 @@ void study_section(Builder& b, ReportData& data, const std::string& study,
                                   r.point, r.cell, r.theta_deg, r.sigma_H_MPa, r.sigma_h_MPa,
                                   r.alpha, r.beta);
       for (const auto& kv : r.axes) {
-        if (kv.first.find("theta") != std::string::npos || kv.first.find("stress") != std::string::npos ||
-            kv.first.find("sigma") != std::string::npos || kv.first == "alpha" || kv.first == "beta") {
-          continue;
+        if (!map_coordinate_axis(kv.first) && kv.first.find("seed") == std::string::npos) {
+          w += ", " + axis_label(kv.first, kv.second);
         }
-        w += ", " + axis_label(kv.first, kv.second);
       }
       where[r.run_id] = w + fmt::format(", seed {}", r.seed);
     }
