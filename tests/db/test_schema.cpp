@@ -40,6 +40,8 @@ TEST(DbSchema, MigratesFromEmpty) {
   }
   EXPECT_EQ(objects(db, "view", "interaction_map"), 1);
   EXPECT_EQ(objects(db, "view", "study_status"), 1);
+  for (const char* v : {"interaction_cells", "point_axes"}) EXPECT_EQ(objects(db, "view", v), 1) << v;
+  for (const char* t : {"cells", "point_numbers"}) EXPECT_EQ(objects(db, "table", t), 1) << t;
   EXPECT_EQ(objects(db, "index", "points_run_id"), 1);
   EXPECT_EQ(objects(db, "index", "runs_status"), 1);
   EXPECT_EQ(db.query_text("PRAGMA integrity_check"), "ok");
