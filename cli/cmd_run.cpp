@@ -115,12 +115,13 @@ class ProgressPrinter {
 
   void finished(const study::RunEvent& e, const study::RunProgress& p) {
     std::lock_guard lock(mutex_);
-    std::string line = fmt::format("run {} (point {}) {} in {:.2f} s", e.run_id, e.point,
-                                   db::to_string(e.status), e.wall_s);
+    std::string line = fmt::format("run {} (point {}, cell {}, seed {}) {}{} in {:.2f} s", e.run_id,
+                                   e.point, e.cell, e.seed, db::to_string(e.status),
+                                   e.classes.empty() ? std::string() : ": " + e.classes, e.wall_s);
     if (!e.reason.empty()) line += ": " + e.reason;
     if (tty_) {
-      // Only what needs attention scrolls; the line shows the rest.
-      if (e.status != db::RunStatus::done) fmt::print(stderr, "\r\033[K{}\n", line);
+      // Each finished run scrolls above the progress line.
+      fmt::print(stderr, "\r\033[K{}\n", line);
       fmt::print(stderr, "\r\033[K{}", progress_text(p));
       std::fflush(stderr);
       line_open_ = true;

@@ -457,6 +457,8 @@ RunEvent Runner::run_one(const Job& job, Slot& slot) {
   RunEvent ev;
   ev.run_id = p.run_id;
   ev.point = p.index;
+  ev.cell = p.cell;
+  ev.seed = p.seed;
   auto fail = [&](std::string reason) {
     ev.status = db::RunStatus::failed;
     ev.reason = std::move(reason);
@@ -536,6 +538,12 @@ RunEvent Runner::run_one(const Job& job, Slot& slot) {
     }
     ev.status = rec.status;
     ev.reason = rec.reason;
+    if (rec.status == db::RunStatus::done) {
+      for (const db::OutcomeRecord& o : rec.outcomes) {
+        if (!ev.classes.empty()) ev.classes += ", ";
+        ev.classes += std::string(db::to_string(o.cls)) + (o.subtype.empty() ? "" : "/" + o.subtype);
+      }
+    }
     rec.timings.wall_s = seconds_since(t0);
     try {
       writer_->write_run(std::move(rec)).get();

@@ -64,6 +64,9 @@ struct RunProgress {
 struct RunEvent {
   std::string run_id;
   std::size_t point = 0;        // its first point in the study
+  std::size_t cell = 0;         // that point's cell and seed
+  std::uint64_t seed = 0;
+  std::string classes;          // done: its outcome per pre-fracture, "cross/single"
   db::RunStatus status = db::RunStatus::done;
   std::string reason;           // failed / interrupted: why
   double wall_s = 0.0;          // the run as the runner saw it
