@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "report/compare.h"
 #include "report/data.h"
 #include "report/drawing.h"
 #include "report/figures.h"
@@ -334,6 +335,7 @@ void speed_accuracy_section(Builder& b, ReportData& data, const std::vector<std:
   for (const auto& [base, names] : groups) {
     // fidelity -> cell key -> result
     std::map<std::string, std::map<std::string, CellResult>> by_fid;
+    std::map<std::string, std::string> study_of;  // fidelity -> the study stored at it
     for (const auto& name : names) {
       db::QueryResult q = db::run_query(
           data.connection(),
@@ -355,6 +357,7 @@ void speed_accuracy_section(Builder& b, ReportData& data, const std::vector<std:
         if (!std::holds_alternative<std::monostate>(row[8])) c.mw_min = value_double(row[8]);
         if (!std::holds_alternative<std::monostate>(row[9])) c.mw_max = value_double(row[9]);
         by_fid[value_text(row[3])][key] = c;
+        study_of.emplace(value_text(row[3]), name);
       }
     }
     if (by_fid.size() < 2) continue;
@@ -404,6 +407,18 @@ void speed_accuracy_section(Builder& b, ReportData& data, const std::vector<std:
              cell(mag(dmax, nmax), false) + "</tr>\n";
     }
     out += "</table></div>\n";
+    // Which cells changed class against the reference (fracmap compare).
+    for (const auto& f : fids) {
+      if (f == ref || !study_of.count(f) || !study_of.count(ref)) continue;
+      const Comparison c = compare_studies(data, study_of[f], study_of[ref]);
+      out += b.figure(difference_figure(c), fmt::format("{}-vs-{}", slug(study_of[f]), slug(study_of[ref])),
+                      fmt::format("Difference map {} against {}", study_of[f], study_of[ref]),
+                      fmt::format("Cells of {} (left half) against {} (right half): each side's "
+                                  "majority class over its seeds; ringed where it changed ({} of {} "
+                                  "cells). Also <code>fracmap compare {} {}</code>.",
+                                  esc(study_of[f]), esc(study_of[ref]), c.changed(), c.compared(),
+                                  esc(study_of[f]), esc(study_of[ref])));
+    }
   }
   if (out.empty()) return;
   b.html += "<section id=\"speed-accuracy\">\n<h2>Speed and accuracy</h2>\n<p>Studies stored at "

@@ -377,6 +377,9 @@ TEST(Report, SpeedAndAccuracyComparesFidelities) {
   EXPECT_NE(sec.find("<td class=\"t\">draft</td><td>8</td>"), std::string::npos) << sec;
   EXPECT_NE(sec.find("<td>8</td><td>6 (75 %)</td>"), std::string::npos) << sec;
   EXPECT_NE(sec.find("<td>8</td><td>8 (100 %)</td>"), std::string::npos) << sec;  // fast itself
+  // The difference map: the two crossings that became arrests ringed.
+  EXPECT_NE(sec.find("Difference map mini@draft against mini"), std::string::npos);
+  EXPECT_EQ(count_of(sec, "data-changed=\"1\""), 2u);
 }
 
 TEST(Report, UnknownStudyIsAnInputError) {
