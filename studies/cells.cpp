@@ -94,10 +94,20 @@ Numbered number_study(Study& study, db::Reader& reader, const SeedRequest& reque
 
   Numbered out;
   out.selection = request.points;
+  auto wanted = [&](std::size_t c) {
+    if (!request.points.empty() && !selected_cells.count(c)) return cells[c].size();
+    return std::max(request.at_least, cells[c].size() + request.add);
+  };
+  std::size_t total = 0;
+  for (std::size_t c = 0; c < cells.size(); ++c) total += wanted(c);
+  if (total > kMaxStudyRuns) {
+    throw std::invalid_argument(fmt::format(
+        "--seeds / --add-seeds: study {} would have {} runs, more than the {} a study may have",
+        study.name, total, kMaxStudyRuns));
+  }
   for (std::size_t c = 0; c < cells.size(); ++c) {
-    if (!request.points.empty() && !selected_cells.count(c)) continue;
     auto& cell = cells[c];
-    const std::size_t want = std::max(request.at_least, cell.size() + request.add);
+    const std::size_t want = wanted(c);
     std::uint64_t seed = 0;
     for (const StudyPoint& p : cell) seed = std::max(seed, p.seed);
     while (cell.size() < want) {

@@ -32,7 +32,7 @@ using detail::node_json;
 using detail::node_label;
 using detail::node_type_name;
 
-constexpr std::size_t kMaxPoints = 100'000;
+constexpr std::size_t kMaxPoints = kMaxStudyRuns;
 constexpr std::int64_t kMaxRangeCount = 10'000;
 
 constexpr std::array<std::string_view, 6> kStudyTables{"study",  "axes",    "linked",

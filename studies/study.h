@@ -32,6 +32,9 @@
 namespace fracmap::study {
 
 // The value an axis (or an extra point's key) takes at a point, as written.
+// The most runs a study may have (its expansion, and seeds added later).
+inline constexpr std::size_t kMaxStudyRuns = 100'000;
+
 struct AxisValue {
   std::string axis;   // "theta_deg", "stress_MPa"
   std::string label;  // "30", "sigma_H=13 sigma_h=3"

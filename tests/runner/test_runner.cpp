@@ -345,6 +345,10 @@ TEST(Runner, SeedsMakeCellsAndAddingSeedsKeepsEveryNumber) {
   const RunSummary at_least = run_study(load_study_text(text("[1, 2, 3]"), "unit.toml", "."), five);
   EXPECT_EQ(at_least.added_seeds, 2u);
   EXPECT_EQ(stored_points(o.db_path, "unit").size(), 10u);
+  RunnerOptions huge = o;
+  huge.seeds_at_least = kMaxStudyRuns;
+  EXPECT_THROW(run_study(load_study_text(text("[1, 2, 3]"), "unit.toml", "."), huge),
+               std::invalid_argument);
 }
 
 }  // namespace
