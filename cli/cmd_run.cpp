@@ -1,5 +1,5 @@
 // `fracmap run FILE [--db PATH] [-j J] [-t T] [--fidelity NAME] [--points LIST] [--seeds N]
-// [--add-seeds K] [--no-report]`:
+// [--add-seeds K] [--cache DIR] [--no-report]`:
 // runs what is missing of a study (studies/runner.h) with a live progress
 // line, then rewrites the study's report beside the database.
 //
@@ -154,6 +154,7 @@ struct RunArgs {
   std::size_t seeds = 0;
   std::size_t add_seeds = 0;
   bool no_report = false;
+  std::string cache;
 };
 
 std::size_t cell_count(const study::Study& s) {
@@ -187,6 +188,7 @@ int run_command(const RunArgs& a) {
   options.db_path = a.db;
   options.jobs = a.jobs;
   options.threads = a.threads;
+  options.cache_dir = a.cache;
   const bool tty = ::isatty(STDERR_FILENO) == 1;
   options.progress_interval_s = tty ? 0.5 : 1.0;
 
@@ -273,6 +275,9 @@ void add_run(CLI::App& app, Outcome& outcome) {
   cmd->add_option("--add-seeds", args->add_seeds,
                   "Every cell (with --points, their cells) gets K more seeds, as --seeds does")
       ->check(CLI::Range(1, 1000000));
+  cmd->add_option("--cache", args->cache,
+                  "Specimen cache folder, may be shared by concurrent runs on other databases "
+                  "(default: <db>.cache/specimens)");
   cmd->add_flag("--no-report", args->no_report,
                 "Do not rewrite the study's report (default: <db folder>/<db name>-report/<study>)");
   cmd->callback([args, &outcome] { outcome.exit_code = run_command(*args); });

@@ -1,6 +1,7 @@
 #include "db/schema.h"
 
 #include <sqlite3.h>
+#include <unistd.h>
 
 #include <filesystem>
 
@@ -322,17 +323,57 @@ std::string migration4() {
          "ALTER TABLE outcomes_v4 RENAME TO outcomes;\n" + migration2();
 }
 
-// Version 5: cells and stable numbers (docs/decisions/0019). A cell is a
+// Version 5: SLURM submissions (`fracmap slurm`, docs/decisions/0018): what
+// each job array was asked to run, so that `slurm status` and `resubmit`
+// find each run's task, shard database and log. Tables of their own only.
+constexpr const char* kMigration5 = R"sql(
+CREATE TABLE slurm_submissions (
+  submission INTEGER PRIMARY KEY,
+  job_id TEXT NOT NULL,                   -- the array job id sbatch --parsable printed
+  study TEXT NOT NULL,                    -- the registered study name
+  study_file TEXT NOT NULL,               -- absolute path the tasks read
+  fidelity TEXT,                          -- run --fidelity; NULL: the study's own
+  partition TEXT,                         -- NULL: the cluster's default
+  time_limit TEXT,                        -- per task; NULL: the partition's default
+  cpus_per_task INTEGER NOT NULL,         -- threads per run
+  runs_per_task INTEGER NOT NULL,
+  tasks INTEGER NOT NULL,                 -- array size
+  shard_dir TEXT NOT NULL,                -- shards <job>_<task>.db, logs, exit codes
+  script TEXT NOT NULL,                   -- the job script, verbatim
+  resubmit_of INTEGER REFERENCES slurm_submissions(submission),
+  submitted_utc TEXT NOT NULL
+) STRICT;
+CREATE TABLE slurm_tasks (
+  submission INTEGER NOT NULL REFERENCES slurm_submissions(submission) ON DELETE CASCADE,
+  task INTEGER NOT NULL,                  -- SLURM_ARRAY_TASK_ID
+  shard TEXT NOT NULL,                    -- its shard database
+  log TEXT NOT NULL,                      -- its standard output and error
+  exit_file TEXT NOT NULL,                -- written with fracmap's exit code when it ends
+  command TEXT NOT NULL,                  -- the exact fracmap run command
+  PRIMARY KEY (submission, task)
+) STRICT;
+CREATE TABLE slurm_task_runs (
+  submission INTEGER NOT NULL,
+  task INTEGER NOT NULL,
+  point INTEGER NOT NULL,                 -- study point index (run --points)
+  run_id TEXT NOT NULL REFERENCES runs(run_id),
+  PRIMARY KEY (submission, task, point),
+  FOREIGN KEY (submission, task) REFERENCES slurm_tasks(submission, task) ON DELETE CASCADE
+) STRICT;
+CREATE INDEX slurm_task_runs_run_id ON slurm_task_runs(run_id);
+)sql";
+
+// Version 6: cells and stable numbers (docs/decisions/0019). A cell is a
 // point of a study without its seed; its key is the resolved scene with the
 // seed removed (json_remove, so the C++ side asks SQLite for the same text:
-// db::cell_keys). `cells` and `point_numbers` remember every number a study
+// Reader::cells_of_scenes, the writer). `cells` and `point_numbers` remember every number a study
 // ever gave, so adding seeds or cells never renumbers a point, and a point
 // dropped from the file and put back gets its old number. `points` gains
 // the cell; existing files keep their point numbers, cells numbered in the
 // order of their first point. Views: interaction_map gains the cell;
 // point_axes (every axis, long form) and interaction_cells (class counts
 // and fractions over the seeds of each cell) are new.
-std::string migration5() {
+std::string migration6() {
   using namespace scene_json;
   const std::string cell_key = fmt::format("json_remove(r.scene_json, '{}')", kSeed);
   auto cls = [](const char* c) { return fmt::format("sum(class IS '{}')", c); };
@@ -365,7 +406,7 @@ JOIN points q ON q.study = f.study AND q.idx = f.first;
 
 DROP VIEW interaction_map;
 DROP VIEW study_status;
-CREATE TABLE points_v5 (
+CREATE TABLE points_v6 (
   study TEXT NOT NULL REFERENCES studies(name) ON DELETE CASCADE,
   idx INTEGER NOT NULL,                   -- the point number (point_numbers)
   cell INTEGER NOT NULL,                  -- its cell (cells)
@@ -374,12 +415,12 @@ CREATE TABLE points_v5 (
   PRIMARY KEY (study, idx),
   FOREIGN KEY (study, cell) REFERENCES cells(study, cell)
 ) STRICT;
-INSERT INTO points_v5(study, idx, cell, axes_json, run_id)
+INSERT INTO points_v6(study, idx, cell, axes_json, run_id)
 SELECT p.study, p.idx, c.cell, p.axes_json, p.run_id
 FROM points p JOIN runs r ON r.run_id = p.run_id
 JOIN cells c ON c.study = p.study AND c.cell_key = {key};
 DROP TABLE points;
-ALTER TABLE points_v5 RENAME TO points;
+ALTER TABLE points_v6 RENAME TO points;
 CREATE INDEX points_run_id ON points(run_id);
 CREATE INDEX points_cell ON points(study, cell);
 INSERT OR IGNORE INTO point_numbers(study, run_id, point, cell)
@@ -427,7 +468,7 @@ FROM (SELECT study, cell, prefracture, min(theta_deg) AS theta_deg,
 
 const std::vector<std::string>& migrations() {
   static const std::vector<std::string> list = {kMigration1, migration2(), kMigration3, migration4(),
-                                                migration5()};
+                                                kMigration5, migration6()};
   return list;
 }
 
@@ -458,6 +499,24 @@ Connection open_read_only(const std::string& path, int busy_timeout_ms) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
     throw NotFound(fmt::format("database '{}' not found", path));
+  }
+  // A database in a folder this process cannot write: WAL mode keeps its
+  // -shm index beside the file, so a plain read-only open fails there. With
+  // no write-ahead log pending the file is whole and is opened immutable; a
+  // pending log cannot be read without a writable folder.
+  const std::filesystem::path file(path);
+  const std::filesystem::path folder = file.has_parent_path() ? file.parent_path() : std::filesystem::path(".");
+  if (::access(folder.c_str(), W_OK) != 0) {
+    const std::string wal = path + "-wal";
+    if (std::filesystem::is_regular_file(wal, ec) && std::filesystem::file_size(wal, ec) > 0) {
+      throw Error(fmt::format(
+          "database '{}' is in a folder this process cannot write and has a write-ahead log ({}) "
+          "that SQLite reads only from a writable folder: copy the database with its -wal file to one",
+          path, wal));
+    }
+    Connection db = Connection::open_immutable(path);
+    check_identity(path, read_identity(db), false);
+    return db;
   }
   Connection db(path, SQLITE_OPEN_READONLY);
   sqlite3_busy_timeout(db.handle(), busy_timeout_ms);

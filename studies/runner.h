@@ -10,8 +10,9 @@
 // Stopping: once callbacks.stop_requested() returns true, nothing new is
 // dispatched and running runs stop at their next poll and are recorded
 // `interrupted`. On start, `running` rows left by a runner that died (kill -9,
-// second Ctrl-C) are marked `interrupted` and redone. A lock file
-// (`<db>.cache/runner.lock`, flock) keeps two runners off one database.
+// second Ctrl-C) are marked `interrupted` and redone. A lock on the database
+// file itself (an open-file-description lock on one byte past SQLite's) keeps
+// two runners off one database, whatever path or link each uses.
 //
 // Outcomes: engine status ok -> `done`; interrupted -> `interrupted`; any
 // other status (or an exception) -> `failed` with the reason. Provenance per
@@ -108,6 +109,11 @@ double estimated_particle_steps(const engine::Scene& scene);
 // The name a study is registered under: its own, or `NAME@FIDELITY` when
 // `fidelity_override` changes the file's fidelity (so both run lists stay).
 std::string registered_name(const Study& study, std::string_view file_fidelity);
+
+// What registering `study` writes (its text, points with their numbers and
+// cells, run ids), as the runner registers it once number_study
+// (studies/cells.h) has given it the database's numbers.
+db::StudyRecord study_record(const Study& study);
 
 // Runs what is missing of `study`, numbered as the database numbers it
 // (studies/cells.h). Throws db::Error / db::SchemaError when the database

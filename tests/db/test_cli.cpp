@@ -2,11 +2,13 @@
 // errors, refusals that leave the file alone, and status/query while a
 // writer is committing.
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <thread>
 
@@ -36,14 +38,20 @@ std::string quote(const std::string& s) {
   return q + "'";
 }
 
-// Runs `fracmap ARGS` in dir; stdout and stderr captured.
-Result fracmap(const TempDir& dir, const std::string& args, const std::string& tag = "cmd") {
+// Runs `RUNNER fracmap ARGS` in dir (RUNNER: a command that runs fracmap,
+// e.g. as another user, or empty); stdout and stderr captured.
+Result fracmap_as(const TempDir& dir, const std::string& runner, const std::string& args,
+                  const std::string& tag = "cmd") {
   std::string out = dir.file(tag + ".out"), err = dir.file(tag + ".err");
-  std::string cmd = fmt::format("cd {} && {} {} >{} 2>{}", quote(dir.file("")), FRACMAP_EXE, args,
+  std::string cmd = fmt::format("cd {} && {}{} {} >{} 2>{}", quote(dir.file("")), runner, FRACMAP_EXE, args,
                                 quote(out), quote(err));
   int status = std::system(cmd.c_str());
   int rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return {rc, read_bytes(out), read_bytes(err)};
+}
+
+Result fracmap(const TempDir& dir, const std::string& args, const std::string& tag = "cmd") {
+  return fracmap_as(dir, "", args, tag);
 }
 
 std::size_t lines(const std::string& s) {
@@ -92,6 +100,82 @@ TEST(DbCli, QueryFormats) {
   Result syntax = fracmap(dir, "query " + quote("SELEC 1"));
   EXPECT_EQ(syntax.rc, 2);
   EXPECT_EQ(lines(syntax.err), 1u) << syntax.err;
+}
+
+// The issue-19 bounds: an endless CTE stops at --max-rows with a note on
+// stderr (the rows before it written), an endless count(*) at --timeout
+// (exit 1), a gigabyte blob at SQLite's length limit; SQL from -f and stdin.
+TEST(DbCli, QueryIsBoundedAndReadsSqlFromAFileOrStdin) {
+  TempDir dir;
+  make_db(dir);
+  const std::string endless = "WITH RECURSIVE n(i) AS (SELECT 1 UNION ALL SELECT i + 1 FROM n) ";
+  Result rows = fracmap(dir, "query --format csv --max-rows 3 " + quote(endless + "SELECT i FROM n"));
+  EXPECT_EQ(rows.rc, 0) << rows.err;
+  EXPECT_EQ(rows.out, "i\r\n1\r\n2\r\n3\r\n");
+  EXPECT_NE(rows.err.find("stopped at 3 rows (--max-rows)"), std::string::npos) << rows.err;
+  const auto t0 = std::chrono::steady_clock::now();
+  Result slow = fracmap(dir, "query --timeout 0.5 " + quote(endless + "SELECT count(*) FROM n"));
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(slow.rc, 1);
+  EXPECT_NE(slow.err.find("--timeout"), std::string::npos) << slow.err;
+  EXPECT_LT(wall, 30.0);  // interrupted, not run to the end (which never comes)
+  for (const char* big : {"SELECT length(randomblob(1000000000))", "SELECT zeroblob(1000000000)"}) {
+    Result b = fracmap(dir, std::string("query ") + quote(big));
+    EXPECT_EQ(b.rc, 1) << big;
+    EXPECT_NE(b.err.find("too big"), std::string::npos) << b.err;
+  }
+  {
+    std::ofstream(dir.file("q.sql")) << "-- counts\nSELECT count(*) AS n FROM runs;\n";
+  }
+  Result file = fracmap(dir, "query --format csv -f q.sql");
+  EXPECT_EQ(file.rc, 0) << file.err;
+  EXPECT_EQ(file.out, "n\r\n4\r\n");
+  Result in = fracmap(dir, "query --format csv - < q.sql");
+  EXPECT_EQ(in.rc, 0) << in.err;
+  EXPECT_EQ(in.out, "n\r\n4\r\n");
+  Result missing = fracmap(dir, "query -f nothing.sql");
+  EXPECT_EQ(missing.rc, 2);
+  EXPECT_NE(missing.err.find("nothing.sql"), std::string::npos) << missing.err;
+  Result none = fracmap(dir, "query");
+  EXPECT_EQ(none.rc, 2);
+  Result both = fracmap(dir, "query -f q.sql " + quote("SELECT 1"));
+  EXPECT_EQ(both.rc, 2);
+}
+
+// A database in a folder the reader cannot write (WAL mode keeps its -shm
+// beside the file): query and status open it immutable and say so on stderr;
+// with a pending write-ahead log they fail with a message, never with
+// "attempt to write a readonly database". Root ignores folder permissions,
+// so as root fracmap runs as nobody (setpriv, util-linux).
+TEST(DbCli, ReadsADatabaseInAReadOnlyFolder) {
+  TempDir dir;
+  std::filesystem::create_directory(dir.file("ro"));
+  make_db(dir, "ro/fracmap.db");
+  namespace fs = std::filesystem;
+  const auto open_perms = fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
+                          fs::perms::others_read | fs::perms::others_exec;
+  fs::permissions(dir.file(""), open_perms);
+  const std::string as_reader = ::geteuid() == 0 ? "setpriv --reuid=nobody --regid=nogroup --clear-groups " : "";
+  auto read_only = [&](bool on) {
+    fs::permissions(dir.file("ro"), on ? open_perms & ~fs::perms::owner_write : open_perms);
+  };
+  read_only(true);
+  auto run = [&](const std::string& args) { return fracmap_as(dir, as_reader, args); };
+  Result q = run("query --format csv --db ro/fracmap.db " + quote("SELECT count(*) AS n FROM runs"));
+  EXPECT_EQ(q.rc, 0) << q.err;
+  EXPECT_EQ(q.out, "n\r\n4\r\n");
+  EXPECT_NE(q.err.find("read-only"), std::string::npos) << q.err;
+  Result st = run("status --db ro/fracmap.db");
+  EXPECT_EQ(st.rc, 0) << st.err;
+  EXPECT_NE(st.out.find("runs: 4"), std::string::npos) << st.out;
+  read_only(false);
+  { std::ofstream(dir.file("ro/fracmap.db-wal")) << "not empty"; }
+  read_only(true);
+  Result wal = run("query --db ro/fracmap.db " + quote("SELECT 1"));
+  EXPECT_EQ(wal.rc, 1);
+  EXPECT_NE(wal.err.find("write-ahead log"), std::string::npos) << wal.err;
+  EXPECT_EQ(lines(wal.err), 1u) << wal.err;
+  read_only(false);
 }
 
 TEST(DbCli, QueryRefusesWritesWithExit2AndTheFileUnchanged) {

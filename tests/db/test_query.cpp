@@ -148,6 +148,9 @@ TEST(DbQuery, AllowsReads) {
       "WITH RECURSIVE n(i) AS (SELECT 1 UNION ALL SELECT i + 1 FROM n WHERE i < 5) SELECT * FROM n",
       "SELECT json_extract(scene_json, '$.sigma_H') FROM runs",
       "PRAGMA table_info(runs)",
+      "SELECT name FROM pragma_table_info('runs')",
+      "SELECT value FROM json_each('[1, 2, 3]')",
+      "SELECT r.run_id, j.key FROM runs r, json_each(r.scene_json) j LIMIT 3",
       "PRAGMA user_version",
       "PRAGMA application_id",
       "PRAGMA page_size",
@@ -169,6 +172,58 @@ TEST(DbQuery, AllowsReads) {
   EXPECT_EQ(std::get<std::int64_t>(r.rows[1][1]), 2);
   QueryResult ic = run_query(path, "PRAGMA integrity_check");
   EXPECT_EQ(std::get<std::string>(ic.rows.at(0).at(0)), "ok");
+}
+
+// Rows stream to the sink one at a time and stop at max_rows; a statement
+// past its wall time throws QueryTimeout; run_query collects everything.
+TEST(DbQuery, StreamsRowsWithinItsLimits) {
+  TempDir dir;
+  std::string path = make_db(dir);
+  Connection db = open_guarded(path);
+  struct Count : RowSink {
+    std::vector<std::string> names;
+    std::int64_t last = 0, calls = 0;
+    void columns(const std::vector<std::string>& n) override { names = n; }
+    void row(const std::vector<Value>& v) override {
+      last = std::get<std::int64_t>(v.at(0));
+      ++calls;
+    }
+  };
+  const std::string endless = "WITH RECURSIVE n(i) AS (SELECT 1 UNION ALL SELECT i + 1 FROM n) ";
+  Count c;
+  QueryLimits rows;
+  rows.max_rows = 1000;
+  QueryStats s = stream_query(db, endless + "SELECT i FROM n", rows, c);
+  EXPECT_TRUE(s.truncated);
+  EXPECT_EQ(s.rows, 1000u);
+  EXPECT_EQ(c.calls, 1000);
+  EXPECT_EQ(c.last, 1000);
+  EXPECT_EQ(c.names, std::vector<std::string>{"i"});
+  Count all;
+  QueryStats fits = stream_query(db, "SELECT run_id IS NOT NULL FROM runs", rows, all);
+  EXPECT_FALSE(fits.truncated);
+  EXPECT_EQ(fits.rows, 6u);
+  QueryLimits time;
+  time.timeout_s = 0.2;
+  Count none;
+  EXPECT_THROW(stream_query(db, endless + "SELECT count(*) FROM n", time, none), QueryTimeout);
+  // The connection stays usable after the interrupt.
+  EXPECT_EQ(std::get<std::int64_t>(run_query(db, "SELECT count(*) FROM runs").rows.at(0).at(0)), 6);
+  EXPECT_THROW(run_query(db, "SELECT randomblob(1000000000)"), Error);
+}
+
+// Functions that load code or hand out raw pointers are refused as input
+// errors (QueryError: exit 2), like every other refusal.
+TEST(DbQuery, RefusesCodeLoadingAndPointerFunctions) {
+  TempDir dir;
+  std::string path = make_db(dir);
+  for (const char* sql : {"SELECT load_extension('libm')", "SELECT fts3_tokenizer('simple')",
+                          "SELECT 1 WHERE load_extension('x') IS NULL"}) {
+    EXPECT_THROW(run_query(path, sql), QueryError) << sql;
+  }
+  // A real write to the schema stays refused although eponymous tables may
+  // ask about sqlite_master.
+  EXPECT_THROW(run_query(path, "UPDATE sqlite_master SET name = 'x' WHERE 0"), QueryError);
 }
 
 TEST(DbQuery, BadSqlIsAnInputError) {
@@ -232,7 +287,7 @@ TEST(DbQuery, ExportWritesQuotedCsv) {
   std::string out = dir.file("csv");
   std::vector<std::string> files = export_csv(path, out);
   EXPECT_EQ(state_of(path), before);
-  ASSERT_EQ(files.size(), 4u);
+  ASSERT_EQ(files.size(), 6u);  // and map.csv, cells.csv (DbCli.ExportWritesSixFiles)
   std::string runs = read_bytes(out + "/runs.csv");
   std::string results = read_bytes(out + "/run_results.csv");
   std::string outcomes = read_bytes(out + "/outcomes.csv");
