@@ -30,8 +30,7 @@ Side read_side(ReportData& data, const std::string& study) {
   db::Connection& db = data.connection();
   const std::string q = sql_quote(study);
   std::map<std::int64_t, std::string> axes;
-  // The axes of each cell's first point (its seeds share them), through the
-  // view: the guarded connection refuses json_each named directly.
+  // The axes of each cell's first point (its seeds share them).
   for (const auto& v :
        db::run_query(db, fmt::format("SELECT cell, axis, value FROM point_axes WHERE study = {0} AND "
                                      "point IN (SELECT min(idx) FROM points WHERE study = {0} "
