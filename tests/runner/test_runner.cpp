@@ -345,6 +345,28 @@ TEST(Runner, SeedsMakeCellsAndAddingSeedsKeepsEveryNumber) {
   const RunSummary at_least = run_study(load_study_text(text("[1, 2, 3]"), "unit.toml", "."), five);
   EXPECT_EQ(at_least.added_seeds, 2u);
   EXPECT_EQ(stored_points(o.db_path, "unit").size(), 10u);
+  // A new cell between the two (theta 60): new numbers, every stored one unchanged.
+  const std::map<std::int64_t, std::string> ten = stored_points(o.db_path, "unit");
+  auto wider = [&](const std::string& seeds) {
+    std::string t = text(seeds);
+    t.replace(t.find("theta_deg = [30, 90]"), 20, "theta_deg = [30, 60, 90]");
+    return t;
+  };
+  const RunSummary cell = run_study(load_study_text(wider("[1, 2, 3]"), "unit.toml", "."), o);
+  EXPECT_EQ(cell.done, 3u);
+  const std::map<std::int64_t, std::string> thirteen = stored_points(o.db_path, "unit");
+  ASSERT_EQ(thirteen.size(), 13u);
+  for (const auto& [point, run] : ten) EXPECT_EQ(thirteen.at(point), run) << point;
+  {
+    db::Reader reader(o.db_path);
+    EXPECT_EQ(reader.connection().query_text(
+                  "SELECT group_concat(point || ':' || seed) FROM (SELECT point, seed FROM "
+                  "interaction_map WHERE study = 'unit' AND cell = 2 ORDER BY point)"),
+              "10:1,11:2,12:3");
+    EXPECT_EQ(reader.connection().query_int(
+                  "SELECT count(*) FROM interaction_cells WHERE study = 'unit' AND theta_deg = 60"),
+              1);
+  }
   RunnerOptions huge = o;
   huge.seeds_at_least = kMaxStudyRuns;
   EXPECT_THROW(run_study(load_study_text(text("[1, 2, 3]"), "unit.toml", "."), huge),
