@@ -141,6 +141,11 @@ class ShardMerger {
                "WHERE r.run_id IN (SELECT run_id FROM shard.points WHERE study = ?1) "
                "ON CONFLICT(run_id) DO NOTHING",
                name);
+      // Its numbering first: points refer to their cells (docs/decisions/0019).
+      run_with(db_, "INSERT INTO main.cells SELECT * FROM shard.cells WHERE study = ?1", name);
+      run_with(db_,
+               "INSERT INTO main.point_numbers SELECT * FROM shard.point_numbers WHERE study = ?1",
+               name);
       run_with(db_,
                fmt::format("INSERT INTO main.points({0}) SELECT {0} FROM shard.points "
                            "WHERE study = ?1",

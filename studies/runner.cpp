@@ -25,6 +25,7 @@
 #include "db/band_trace.h"
 #include "db/reader.h"
 #include "db/run_queries.h"
+#include "studies/cells.h"
 #include "db/snapshot_payload.h"
 #include "db/sqlite_info.h"
 #include "db/writer.h"
@@ -206,7 +207,8 @@ class Runner {
   RunProgress progress_locked() const;
   void prepare_jobs(db::Reader& reader);
 
-  const Study& study_;
+  Study study_;                      // numbered by the database in run()
+  std::vector<std::size_t> selection_;  // point numbers to run; empty: all
   const RunnerOptions& options_;
   const RunnerCallbacks& callbacks_;
   const int jobs_count_;
@@ -256,7 +258,7 @@ void Runner::prepare_jobs(db::Reader& reader) {
   // Distinct runs in study order (validation forbids duplicates; be safe).
   std::vector<const StudyPoint*> distinct;
   std::set<std::string> seen;
-  const std::set<std::size_t> selected(options_.points.begin(), options_.points.end());
+  const std::set<std::size_t> selected(selection_.begin(), selection_.end());
   for (const StudyPoint& p : study_.points) {
     if (!seen.insert(p.run_id).second) continue;
     if (selected.empty() || selected.count(p.index)) {
@@ -461,6 +463,8 @@ RunEvent Runner::run_one(const Job& job, Slot& slot) {
   RunEvent ev;
   ev.run_id = p.run_id;
   ev.point = p.index;
+  ev.cell = p.cell;
+  ev.seed = p.seed;
   auto fail = [&](std::string reason) {
     ev.status = db::RunStatus::failed;
     ev.reason = std::move(reason);
@@ -540,6 +544,12 @@ RunEvent Runner::run_one(const Job& job, Slot& slot) {
     }
     ev.status = rec.status;
     ev.reason = rec.reason;
+    if (rec.status == db::RunStatus::done) {
+      for (const db::OutcomeRecord& o : rec.outcomes) {
+        if (!ev.classes.empty()) ev.classes += ", ";
+        ev.classes += std::string(db::to_string(o.cls)) + (o.subtype.empty() ? "" : "/" + o.subtype);
+      }
+    }
     rec.timings.wall_s = seconds_since(t0);
     try {
       writer_->write_run(std::move(rec)).get();
@@ -637,6 +647,13 @@ RunSummary Runner::run() {
     for (const db::WriteResult& w : stale) w.get();
     summary_.stale = stale.size();
   }
+  {
+    db::Reader reader(options_.db_path);
+    const Numbered numbered = number_study(
+        study_, reader, {options_.seeds_at_least, options_.add_seeds, options_.points});
+    selection_ = numbered.selection;
+    summary_.added_seeds = numbered.added_seeds;
+  }
   writer_->register_study(study_record(study_)).get();
   {
     db::Reader reader(options_.db_path);
@@ -718,8 +735,8 @@ db::StudyRecord study_record(const Study& study) {
   record.name = study.name;
   record.text = study.source_text;
   for (const StudyPoint& p : study.points) {
-    record.points.push_back({static_cast<std::int64_t>(p.index), axes_json(p), p.run_id,
-                             p.canonical_json});
+    record.points.push_back({static_cast<std::int64_t>(p.index), static_cast<std::int64_t>(p.cell),
+                             axes_json(p), p.run_id, p.canonical_json});
   }
   return record;
 }
