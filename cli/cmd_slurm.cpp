@@ -25,6 +25,7 @@
 #include "db/run_queries.h"
 #include "db/submissions.h"
 #include "db/writer.h"
+#include "studies/cells.h"
 #include "studies/runner.h"
 #include "studies/slurm.h"
 #include "studies/specimen_cache.h"
@@ -155,6 +156,28 @@ int submit_command(const SlurmArgs& a) {
   o.time_limit = a.time_limit;
   o.cpus_per_task = a.cpus_per_task;
 
+  // Each task's shard starts empty and numbers the study in file order, and
+  // its --points are those numbers; MAIN must give the file's points the same
+  // numbers. It does unless the file changed since MAIN numbered it (cells
+  // inserted or removed); points MAIN has beyond the file (seeds added with
+  // run --seeds) are not submitted.
+  std::error_code exists_ec;
+  if (fs::is_regular_file(main_db, exists_ec)) {
+    study::Study numbered = s;
+    db::Reader reader(main_db);
+    study::number_study(numbered, reader, {});
+    for (const study::StudyPoint& p : numbered.points) {
+      const auto in_file = std::find_if(s.points.begin(), s.points.end(),
+                                        [&](const study::StudyPoint& q) { return q.run_id == p.run_id; });
+      if (in_file != s.points.end() && in_file->index != p.index) {
+        throw UsageError(fmt::format(
+            "study {}: run {} is point {} in {} but point {} for the tasks, which number the study in file "
+            "order (the file changed since that database numbered it); submit to a new main database, or run "
+            "the study with fracmap run",
+            s.name, p.run_id, p.index, main_db, in_file->index));
+      }
+    }
+  }
   if (!a.dry_run) {
     // Registered first, so MAIN has the points and the pending runs the tasks fill.
     db::Writer writer(main_db);

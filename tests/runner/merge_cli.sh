@@ -8,7 +8,8 @@
 #   d) a shard whose results differ for a run id already merged is refused
 #      whole: its new runs are not merged either
 #   e) a missing file and a file that is not a fracmap database are refused
-#   f) `slurm submit --dry-run` and `slurm status` without a cluster
+#   f) `slurm submit --dry-run` and `slurm status` without a cluster, and a
+#      main database that numbers the study otherwise than its file
 set -u
 fracmap="${1:?usage: merge_cli.sh FRACMAP TINY_SCENE}"
 scene="${2:?usage: merge_cli.sh FRACMAP TINY_SCENE}"
@@ -120,6 +121,15 @@ check "f: all done: nothing to submit" "$(grep -c '^nothing to submit' f2.out)" 
 "$fracmap" slurm status --db missing.db > /dev/null 2>&1
 check "f: status of a missing database is an input error" "$?" 2
 check "f: no submissions" "$("$fracmap" slurm status --db merged.db)" "no SLURM submissions recorded in $work/merged.db"
+# A main database that numbered the study otherwise (its file had only theta
+# 90, so those points are 0-1 there and 2-3 in tiny.toml): refused, nothing
+# recorded.
+sed 's/^theta_deg = \[60, 90\]/theta_deg = [90]/' tiny.toml > tiny90.toml
+"$fracmap" run tiny90.toml --db renum.db --no-report > renum.out 2>&1
+check "f: the renumbered main database" "$?" 0
+"$fracmap" slurm submit tiny.toml --db renum.db --dry-run > f3.out 2> f3.err
+check "f: numbered otherwise: input error" "$?" 2
+check "f: says which run and numbers" "$(grep -c 'is point 0 in .*renum.db but point 2 for the tasks' f3.err)" 1
 "$fracmap" merge s1.db --db merged.db --help | grep -q "idempotent\|twice changes nothing"
 check "help text" "$?" 0
 exit "$fail"
