@@ -14,6 +14,7 @@ option(FRACMAP_ASAN "Build with AddressSanitizer + UndefinedBehaviorSanitizer" O
 option(FRACMAP_TSAN "Build with ThreadSanitizer" OFF)
 option(FRACMAP_BUILD_TESTS "Build the test suite" ON)
 option(FRACMAP_BUILD_BENCH "Build the benchmarks" ON)
+option(FRACMAP_FUZZ "Build the libFuzzer targets of the readers (clang; tests/fuzz/run_fuzz.sh)" OFF)
 
 # Model version: bump when the results of a scene change (physics, or the
 # numbering genesis gives, or how outcomes are classified); it is part of
@@ -31,6 +32,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+include(cmake/fuzz.cmake)
 
 add_subdirectory(engine)
 add_subdirectory(studies)
@@ -45,4 +47,7 @@ if(FRACMAP_BUILD_TESTS)
 endif()
 if(FRACMAP_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(FRACMAP_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -7,6 +7,7 @@ pkgs=(cmake ninja-build g++ pkg-config git
       libeigen3-dev libsqlite3-dev libtbb-dev libfmt-dev libtomlplusplus-dev
       libgtest-dev libgmock-dev libcli11-dev libcairo2-dev fonts-dejavu-core libxml2-utils
       python3 sqlite3
+      clang libclang-rt-dev  # the libFuzzer build of the readers (tests/fuzz/run_fuzz.sh)
       slurm-wlm munge)  # the single-node SLURM cluster of tests/runner/slurm_cluster.sh
 if [[ "${1:-}" == "--with-browser" ]]; then
   pkgs+=(chromium)

@@ -14,6 +14,7 @@ add_library(fracmap_study
   scene_schema.cpp
   specimen_cache.cpp
   study.cpp
+  toml_scan.cpp
 )
 add_library(fracmap::study ALIAS fracmap_study)
 add_dependencies(fracmap_study fracmap_git_commit)

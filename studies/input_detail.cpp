@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "studies/canonical.h"
+#include "studies/toml_scan.h"
 
 namespace fracmap::study {
 
@@ -409,37 +410,13 @@ namespace {
 std::pair<std::uint32_t, std::uint32_t> open_bracket_before(std::string_view text, std::uint32_t line,
                                                             std::uint32_t column) {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> open;
-  std::uint32_t l = 1, c = 1;
-  for (std::size_t i = 0; i < text.size(); ++i, ++c) {
-    if (l > line || (l == line && c >= column)) break;
-    const char ch = text[i];
-    if (ch == '\n') {
-      ++l;
-      c = 0;
-    } else if (ch == '#') {
-      while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
-    } else if (ch == '"' || ch == '\'') {
-      const bool multi = text.substr(i, 3) == std::string(3, ch);
-      const std::string_view close = multi ? text.substr(i, 3) : text.substr(i, 1);
-      std::size_t j = i + close.size();
-      while (j < text.size() && text.substr(j, close.size()) != close) {
-        if (ch == '"' && text[j] == '\\') ++j;  // an escape in a basic string
-        if (!multi && text[j] == '\n') break;   // unterminated: the parser says so
-        if (j < text.size() && text[j] == '\n') {
-          ++l;
-          c = 0;
-        }
-        ++j;
-        ++c;
-      }
-      c += static_cast<std::uint32_t>(close.size());
-      i = std::min(text.size() - 1, j + close.size() - 1);
-    } else if (ch == '[') {
-      open.emplace_back(l, c);
-    } else if (ch == ']' && !open.empty()) {
-      open.pop_back();
-    }
-  }
+  scan_toml(text, [&](const TomlChar& c) {
+    if (c.line > line || (c.line == line && c.column >= column)) return false;
+    if (c.context != TomlContext::code) return true;
+    if (text[c.index] == '[') open.emplace_back(c.line, c.column);
+    if (text[c.index] == ']' && !open.empty()) open.pop_back();
+    return true;
+  });
   return open.empty() ? std::pair<std::uint32_t, std::uint32_t>{0, 0} : open.back();
 }
 
@@ -447,6 +424,22 @@ std::pair<std::uint32_t, std::uint32_t> open_bracket_before(std::string_view tex
 
 std::optional<toml::table> parse_toml(std::string_view text, std::string_view file,
                                       Diagnostics& d) {
+  TomlChar hazard;
+  char32_t cp = 0;
+  if (find_non_ascii_hazard(text, hazard, cp)) {
+    const std::string what = fmt::format("character U+{:04X}", static_cast<std::uint32_t>(cp));
+    d.error(Location{std::string(file), hazard.line, hazard.column},
+            hazard.context == TomlContext::code
+                ? fmt::format("syntax error: {} outside a string or comment (keys and values are ASCII; "
+                              "write it inside quotes)", what)
+            : hazard.escaped
+                ? fmt::format("syntax error: {} after a backslash is not an escape (valid: \\ \\\" \\n "
+                              "\\t \\uXXXX ...)", what)
+                : fmt::format("{} first on a line continued by a line-ending backslash: toml++ 3.3.0 "
+                              "mishandles it; put it on the line of the backslash or drop the backslash",
+                              what));
+    return std::nullopt;
+  }
   try {
     return toml::parse(text, file);
   } catch (const toml::parse_error& e) {

@@ -74,7 +74,6 @@ void set_pf(Scene& s, std::size_t i, const Value& v) {
   assign(s.prefractures.at(i).*M, v);
 }
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr std::array<std::string_view, 2> kInjectionModes{"rate", "pressure"};
 constexpr std::array<std::string_view, 2> kInjectionUntil{"duration", "decided"};
 

@@ -279,12 +279,13 @@ void StudyReader::read_study_table(const toml::node& node, const Location& at, S
     const std::string_view key = k->str();
     const Location kat = locate(file_, k->source());
     const Location vat = locate(file_, v->source());
+    const toml::node* value = v;  // clang 14 cannot capture a structured binding
     auto want_string = [&]() -> std::optional<std::string> {
-      if (!v->is_string()) {
-        d_.error(vat, fmt::format("'{}' expects a string, got {}", key, node_type_name(*v)));
+      if (!value->is_string()) {
+        d_.error(vat, fmt::format("'{}' expects a string, got {}", key, node_type_name(*value)));
         return std::nullopt;
       }
-      return v->as_string()->get();
+      return value->as_string()->get();
     };
     if (key == "name") {
       auto name = want_string();

@@ -27,6 +27,11 @@ set_tests_properties(labtest_cli PROPERTIES TIMEOUT 300)
 add_test(NAME loaded_permeability COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/loaded_permeability.sh $<TARGET_FILE:fracmap>)
 set_tests_properties(loaded_permeability PROPERTIES TIMEOUT 600)
 
+# The study and scene readers under libFuzzer + ASan + UBSan (clang, a build
+# folder of its own; tests/fuzz/run_fuzz.sh), 30 s per reader.
+add_test(NAME fuzz_readers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/fuzz 30)
+set_tests_properties(fuzz_readers PROPERTIES TIMEOUT 1500 LABELS fuzz)
+
 add_subdirectory(engine)
 add_subdirectory(db)
 add_subdirectory(report)
