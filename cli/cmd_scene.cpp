@@ -31,6 +31,7 @@ struct SceneArgs {
   bool json = false;
   bool profile = false;
   std::string timeseries;  // CSV path, empty: none
+  std::uint64_t max_steps = engine::kDefaultStepBudget;
 };
 
 // The time series as CSV (SI units, injected time).
@@ -59,6 +60,7 @@ int run_scene(const SceneArgs& a) {
   auto specimen = cache.get(scene.material, scene.specimen, a.threads);
   // A live progress line on a terminal; nothing when stderr is a file or pipe.
   engine::SimulationControl control;
+  control.max_steps = a.max_steps;
   const bool tty = isatty(fileno(stderr)) != 0;
   if (tty) {
     control.progress = [](double f) {
@@ -195,6 +197,9 @@ void add_scene(CLI::App& app, Outcome& outcome) {
   sub->add_flag("--json", a.json, "Print one JSON object");
   sub->add_flag("--profile", a.profile, "Print the time spent per step stage");
   sub->add_option("--timeseries", a.timeseries, "Write the time series to this CSV file");
+  sub->add_option("--max-steps", a.max_steps,
+                  "Step budget: past it the run ends with status step_budget_exceeded (0: none)")
+      ->capture_default_str();
   sub->callback([&outcome] { outcome.exit_code = run_scene(a); });
 }
 

@@ -14,7 +14,19 @@ enum class RunStatus : std::uint8_t {
   energy_drift,             // energy balance error above its limit
   fluid_unstable,           // pressure update diverged (fluid issue)
   interrupted,              // stopped from outside
+  // Physically absurd runs (docs/decisions/0022): the numbers stay finite
+  // but no longer describe a rock; appended, so stored values keep meaning.
+  overpressure,             // borehole pressure > kOverpressureFactor x (max confining stress + bond tensile mean)
+  specimen_disintegrated,   // more than kDisintegratedFraction of the bonds broken
+  step_budget_exceeded,     // more steps than SimulationControl::max_steps
 };
+
+// The bounds of the absurd-run checks. Breakdown is at most about
+// 3 sigma_max + T (Hubbert-Willis), and a hydraulic fracture breaks a few
+// percent of the bonds.
+inline constexpr double kOverpressureFactor = 20.0;
+inline constexpr double kDisintegratedFraction = 0.9;
+inline constexpr std::uint64_t kDefaultStepBudget = 200'000'000;
 
 inline std::string_view to_string(RunStatus s) {
   switch (s) {
@@ -25,6 +37,9 @@ inline std::string_view to_string(RunStatus s) {
     case RunStatus::energy_drift: return "energy_drift";
     case RunStatus::fluid_unstable: return "fluid_unstable";
     case RunStatus::interrupted: return "interrupted";
+    case RunStatus::overpressure: return "overpressure";
+    case RunStatus::specimen_disintegrated: return "specimen_disintegrated";
+    case RunStatus::step_budget_exceeded: return "step_budget_exceeded";
   }
   return "unknown";
 }

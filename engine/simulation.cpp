@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 
 namespace fracmap::engine {
 
@@ -23,13 +24,35 @@ WorldSettings settings_for(const Scene& scene) {
   return s;
 }
 
-std::string describe(const Health& h) {
+// Borehole pressure above which a run is absurd (health.h), Pa; 0: none.
+double overpressure_bound(const Scene& scene) {
+  const double confining = std::max(std::abs(scene.sigma_H), std::abs(scene.sigma_h));
+  return kOverpressureFactor * (confining + std::max(0.0, scene.material.bond_tensile_mean));
+}
+
+std::string fixed1(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.1f", v);
+  return buf;
+}
+
+std::string describe(const Health& h, const Scene& scene, std::uint64_t max_steps) {
   std::string s(to_string(h.status));
   s += " at step " + std::to_string(h.failed_step);
   if (h.status == RunStatus::timestep_above_critical) {
     s += " (dt is " + std::to_string(h.failed_value) + " x critical)";
   } else if (h.status == RunStatus::energy_drift) {
     s += " (relative balance error " + std::to_string(h.failed_value) + ")";
+  } else if (h.status == RunStatus::overpressure) {
+    s += " (borehole pressure " + fixed1(h.failed_value / 1e6) + " MPa > " +
+         fixed1(overpressure_bound(scene) / 1e6) + " MPa = " +
+         std::to_string(static_cast<int>(kOverpressureFactor)) +
+         " x (largest confining stress + bond tensile mean))";
+  } else if (h.status == RunStatus::specimen_disintegrated) {
+    s += " (" + fixed1(100.0 * h.failed_value) + "% of the bonds broken; the bound is " +
+         std::to_string(static_cast<int>(100.0 * kDisintegratedFraction)) + "%)";
+  } else if (h.status == RunStatus::step_budget_exceeded) {
+    s += " (budget " + std::to_string(max_steps) + " steps)";
   }
   return s;
 }
@@ -261,12 +284,15 @@ SimulationResult simulate(const Scene& scene, const Specimen& specimen,
     bool broke_down = false;
     auto injected_time = [&] { return (w->time - t0) * scale; };
     auto going = [&] { return injected_time() < duration && w->health.ok() && !decided; };
+    const double p_bound = overpressure_bound(scene);
+    const std::size_t bonds_made = w->bonds.size();
     while (going()) {
       for (std::uint64_t k = 0; k < control.poll_every && going(); ++k) {
         w->step();
         if (seismic) tracker.observe(*w);
         double pb = borehole_pressure();
         r.max_pressure = std::max(r.max_pressure, pb);
+        if (p_bound > 0.0 && pb > p_bound) w->health.fail(RunStatus::overpressure, w->steps, pb);
         if (!broke_down) {
           if (pb > running_max) {
             running_max = pb;
@@ -288,6 +314,13 @@ SimulationResult simulate(const Scene& scene, const Specimen& specimen,
           r.snapshots.push_back(make_snapshot(*w, net, scene, cx, cy, now));
           ++next_snapshot;
         }
+      }
+      // Absurd runs (health.h), once a poll: the bonds left and the step budget.
+      const double broken =
+          bonds_made ? 1.0 - static_cast<double>(w->bonds.intact_count()) / static_cast<double>(bonds_made) : 0.0;
+      if (broken > kDisintegratedFraction) w->health.fail(RunStatus::specimen_disintegrated, w->steps, broken);
+      if (control.max_steps > 0 && w->steps > control.max_steps) {
+        w->health.fail(RunStatus::step_budget_exceeded, w->steps, static_cast<double>(w->steps));
       }
       if (control.should_stop && control.should_stop()) {
         stopped = true;
@@ -314,7 +347,7 @@ SimulationResult simulate(const Scene& scene, const Specimen& specimen,
   if (stopped) w->health.fail(RunStatus::interrupted, w->steps, 0.0);
   r.status = w->health.status;
   if (r.status != RunStatus::ok) {
-    r.reason = describe(w->health);
+    r.reason = describe(w->health, scene, control.max_steps);
     r.failed_step = w->health.failed_step;
   }
   r.particles = w->particles.size();

@@ -27,6 +27,9 @@ struct SimulationControl {
   // Called with the fraction done (0..1) at the same cadence.
   std::function<void(double)> progress;
   std::uint64_t poll_every = 500;
+  // All steps, confinement included, before the run ends with status
+  // step_budget_exceeded (checked every poll); 0: no budget.
+  std::uint64_t max_steps = kDefaultStepBudget;
 };
 
 // One row of the time series (SI units; energies in J per metre of thickness).

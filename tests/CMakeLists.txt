@@ -45,6 +45,9 @@ add_test(NAME scene_cli_rate100 COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scenes/
 set_tests_properties(scene_cli_rate100 PROPERTIES TIMEOUT 300)
 add_test(NAME scene_cli_water COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scenes/scene_cli.sh $<TARGET_FILE:fracmap> ${CMAKE_CURRENT_SOURCE_DIR}/scenes/tiny_water.toml)
 set_tests_properties(scene_cli_water PROPERTIES TIMEOUT 600)
+# Absurd runs end with a named status, also in the database (issue 19).
+add_test(NAME absurd_runs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scenes/absurd_runs.sh $<TARGET_FILE:fracmap> ${CMAKE_CURRENT_SOURCE_DIR}/scenes)
+set_tests_properties(absurd_runs PROPERTIES TIMEOUT 300)
 
 # End-to-end runs of the laboratory scene (issue 5): theta 90 at (13, 3)
 # MPa crosses, a very weak pre-fracture is not crossed, a very permeable
