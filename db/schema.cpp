@@ -261,7 +261,16 @@ void migrate(Connection& db, int target) {
       }
       if (is_fresh(id)) db.exec(fmt::format("PRAGMA application_id = {}", kApplicationId));
       auto v = static_cast<std::size_t>(id.user_version);
-      db.exec(migrations()[v]);
+      try {
+        db.exec(migrations()[v]);
+      } catch (const Error& e) {
+        // The file's tables are not those of the version it states (its
+        // user_version was set by hand, or it was not made by fracmap).
+        throw SchemaError(fmt::format(
+            "'{}' says schema version {} (of {} this fracmap knows), but its tables do not match that "
+            "version: upgrading it to version {} failed ({}); was its user_version changed by hand?",
+            db.path(), v, schema_version(), v + 1, e.what()));
+      }
       db.exec(fmt::format("PRAGMA user_version = {}", v + 1));
       db.exec("COMMIT");
     } catch (...) {

@@ -33,7 +33,8 @@ struct WriteOptions {
 
 // Opens (creating if absent) the write connection: checks identity, refuses
 // newer files, switches to WAL, applies pending migrations, enables foreign
-// keys. Throws SchemaError for foreign or newer files, Error otherwise.
+// keys. Throws SchemaError for foreign or newer files and for files whose
+// tables do not match the version they state, Error otherwise.
 Connection open_for_write(const std::string& path, const WriteOptions& options = {});
 
 // Opens a read-only connection (SQLITE_OPEN_READONLY; never creates the

@@ -100,6 +100,28 @@ TEST(DbSchema, ReopeningChangesNothing) {
   EXPECT_EQ(r.query_int("PRAGMA user_version"), schema_version());
 }
 
+// A file whose user_version says older than its tables (issue 19: "view
+// interaction_map already exists" from `run`) is refused naming the version.
+TEST(DbSchema, OlderVersionThanItsTablesIsNamed) {
+  TempDir dir;
+  std::string path = dir.file("relabelled.db");
+  {
+    Connection db = open_for_write(path);
+    db.exec("PRAGMA user_version = 1");
+  }
+  try {
+    Connection db = open_for_write(path);
+    FAIL() << "a file relabelled as version 1 was migrated";
+  } catch (const SchemaError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("says schema version 1"), std::string::npos) << m;
+    EXPECT_NE(m.find("upgrading it to version 2 failed"), std::string::npos) << m;
+    EXPECT_NE(m.find("interaction_map"), std::string::npos) << m;
+  }
+  Connection r = open_read_only(path);  // nothing half-done: the migration rolled back
+  EXPECT_EQ(r.query_int("PRAGMA user_version"), 1);
+}
+
 TEST(DbSchema, RefusesNewerSchema) {
   TempDir dir;
   std::string path = dir.file("future.db");
