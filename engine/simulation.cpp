@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
+#include <charconv>
 
 namespace fracmap::engine {
 
@@ -31,9 +31,9 @@ double overpressure_bound(const Scene& scene) {
 }
 
 std::string fixed1(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.1f", v);
-  return buf;
+  char buf[512];  // any double in fixed notation fits
+  const auto end = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, 1).ptr;
+  return std::string(buf, end);
 }
 
 std::string describe(const Health& h, const Scene& scene, std::uint64_t max_steps) {
