@@ -430,8 +430,8 @@ std::optional<toml::table> parse_toml(std::string_view text, std::string_view fi
     const std::string what = fmt::format("character U+{:04X}", static_cast<std::uint32_t>(cp));
     d.error(Location{std::string(file), hazard.line, hazard.column},
             hazard.context == TomlContext::code
-                ? fmt::format("syntax error: {} outside a string or comment (keys and values are ASCII; "
-                              "write it inside quotes)", what)
+                ? fmt::format("syntax error: {} outside a string or comment (keys and bare values are "
+                              "ASCII; a string opens with a quote after a blank, '=', '[', '{{' or ',')", what)
             : hazard.escaped
                 ? fmt::format("syntax error: {} after a backslash is not an escape (valid: \\ \\\" \\n "
                               "\\t \\uXXXX ...)", what)

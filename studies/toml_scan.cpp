@@ -36,6 +36,20 @@ char32_t decode_utf8(std::string_view text, std::size_t i) {
   return cp;
 }
 
+// Whether a quote at text[i] starts a string. toml++ reads a value that does
+// not start with a quote as one word up to a blank, ',', ']', '}' or '#',
+// quotes included (`0x1"é"`), and tests each of its characters for
+// whitespace; so a quote glued to a preceding character is taken as part of
+// such a word. A quoted dotted-key segment (a."b") is read so too: harmless,
+// fracmap's keys are ASCII.
+bool opens_string(std::string_view text, std::size_t i) {
+  if (i == 0) return true;
+  switch (text[i - 1]) {
+    case ' ': case '\t': case '\r': case '\n': case '=': case '[': case '{': case ',': return true;
+    default: return false;
+  }
+}
+
 }  // namespace
 
 void scan_toml(std::string_view text, const std::function<bool(const TomlChar&)>& visit) {
@@ -59,7 +73,7 @@ void scan_toml(std::string_view text, const std::function<bool(const TomlChar&)>
         if (ch == '#') {
           state = State::comment;
           at.context = TomlContext::comment;
-        } else if (ch == '"' || ch == '\'') {
+        } else if ((ch == '"' || ch == '\'') && opens_string(text, i)) {
           const bool multi = text.substr(i, 3) == std::string(3, ch);
           state = ch == '"' ? (multi ? State::ml_basic : State::basic)
                             : (multi ? State::ml_literal : State::literal);

@@ -1,6 +1,6 @@
 #pragma once
 // A lexical walk over TOML text that knows only comments and the four kinds
-// of string: enough to locate things the parser reports badly or not at all
+// of string (a quote opens one after a blank, '=', '[', '{' or ','): enough to locate things the parser reports badly or not at all
 // (an array left open, characters toml++ 3.3.0 mishandles). It never judges
 // validity; toml++ does.
 #include <cstddef>
