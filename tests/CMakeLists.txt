@@ -27,6 +27,11 @@ set_tests_properties(labtest_cli PROPERTIES TIMEOUT 300)
 add_test(NAME loaded_permeability COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/loaded_permeability.sh $<TARGET_FILE:fracmap>)
 set_tests_properties(loaded_permeability PROPERTIES TIMEOUT 600)
 
+# The study and scene readers under libFuzzer + ASan + UBSan (clang, a build
+# folder of its own; tests/fuzz/run_fuzz.sh), 30 s per reader.
+add_test(NAME fuzz_readers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/fuzz 30)
+set_tests_properties(fuzz_readers PROPERTIES TIMEOUT 1500 LABELS fuzz)
+
 add_subdirectory(engine)
 add_subdirectory(db)
 add_subdirectory(report)
@@ -41,6 +46,9 @@ set_tests_properties(scene_cli_rate100 PROPERTIES TIMEOUT 300)
 add_test(NAME field_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scenes/field_cli.sh $<TARGET_FILE:fracmap> ${CMAKE_CURRENT_SOURCE_DIR}/scenes/field_small.toml)
 add_test(NAME scene_cli_water COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scenes/scene_cli.sh $<TARGET_FILE:fracmap> ${CMAKE_CURRENT_SOURCE_DIR}/scenes/tiny_water.toml)
 set_tests_properties(scene_cli_water PROPERTIES TIMEOUT 600)
+# Absurd runs end with a named status, also in the database (issue 19).
+add_test(NAME absurd_runs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scenes/absurd_runs.sh $<TARGET_FILE:fracmap> ${CMAKE_CURRENT_SOURCE_DIR}/scenes)
+set_tests_properties(absurd_runs PROPERTIES TIMEOUT 300)
 
 # End-to-end runs of the laboratory scene (issue 5): theta 90 at (13, 3)
 # MPa crosses, a very weak pre-fracture is not crossed, a very permeable
