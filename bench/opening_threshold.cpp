@@ -112,7 +112,7 @@ bool make_rig(double theta, double viscosity, double beta, Rig& rig) {
 
 // Distance of domain d from the band's centre along the band, m.
 double along(const Rig& rig, std::size_t d) {
-  return std::fabs((rig.net->cx[d] - rig.cx) * rig.ux + (rig.net->cy[d] - rig.cy) * rig.uy);
+  return std::fabs(fe::band_point(rig.band, rig.cx, rig.cy, rig.net->cx[d], rig.net->cy[d]).along);
 }
 
 // The source: the pore nearest the band's centre and the band's pores
@@ -176,7 +176,7 @@ void print_front(const Rig& rig, double reach) {
     const std::uint32_t p = net.pipe_p[k], q = net.pipe_q[k];
     const double mx = 0.5 * (w.particles.x[p] + w.particles.x[q]), my = 0.5 * (w.particles.y[p] + w.particles.y[q]);
     if (!fe::in_band(rig.band, rig.cx, rig.cy, mx, my, 1e-3)) continue;
-    const double along_m = std::fabs((mx - rig.cx) * rig.ux + (my - rig.cy) * rig.uy);
+    const double along_m = std::fabs(fe::band_point(rig.band, rig.cx, rig.cy, mx, my).along);
     if (along_m < reach - 2e-3) continue;
     const std::int64_t bond = net.pipe_bond[k];
     if (bond >= 0 && w.bonds.intact[static_cast<std::size_t>(bond)]) {
@@ -217,7 +217,7 @@ double band_contact_force(const Rig& rig) {
       continue;
     }
     const double mx = 0.5 * (p.x[a] + p.x[b]), my = 0.5 * (p.y[a] + p.y[b]);
-    const double s_along = std::fabs((mx - rig.cx) * rig.ux + (my - rig.cy) * rig.uy);
+    const double s_along = std::fabs(fe::band_point(rig.band, rig.cx, rig.cy, mx, my).along);
     if (s_along < 2e-3 || s_along > 8e-3) continue;
     sum += w.contacts.fn[c];
     ++n;
@@ -239,10 +239,9 @@ Sides band_sides(const Rig& rig) {
   int nu = 0, nl = 0;
   const double inner = 0.5 * rig.band.thickness + 0.5e-3, outer = 0.5 * rig.band.thickness + 4e-3;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    const double rx = p.x[i] - rig.cx, ry = p.y[i] - rig.cy;
-    const double along_i = rx * rig.ux + ry * rig.uy, across = -rx * rig.uy + ry * rig.ux;
-    if (std::fabs(along_i) > 10e-3 || std::fabs(across) < inner || std::fabs(across) > outer) continue;
-    if (across > 0) {
+    const fe::BandPoint b = fe::band_point(rig.band, rig.cx, rig.cy, p.x[i], p.y[i]);
+    if (std::fabs(b.along) > 10e-3 || std::fabs(b.across) < inner || std::fabs(b.across) > outer) continue;
+    if (b.across > 0) {
       s.ux += p.x[i];
       s.uy += p.y[i];
       ++nu;

@@ -27,8 +27,6 @@ namespace {
 // recursive CTE that needs more fails with "out of memory", not bad_alloc.
 constexpr sqlite3_int64 kQueryHeapBytes = sqlite3_int64{1} << 30;
 
-void write_stdout(void*, std::string_view text) { std::fwrite(text.data(), 1, text.size(), stdout); }
-
 std::string read_sql(const std::string& sql, const std::string& file) {
   if (!file.empty() && !sql.empty()) throw UsageError("give the SQL either as an argument or with -f, not both");
   if (file.empty() && sql.empty()) throw UsageError("no SQL: give a statement, -f FILE, or - to read standard input");
@@ -77,7 +75,8 @@ void add_query(CLI::App& app, Outcome& outcome) {
       sqlite3_hard_heap_limit64(kQueryHeapBytes);
       db::Connection db = db::open_guarded(args->db);
       if (db.immutable()) note_immutable(args->db);
-      db::FormattedSink sink(args->format, write_stdout, nullptr);
+      db::FormattedSink sink(args->format,
+                             [](std::string_view text) { std::fwrite(text.data(), 1, text.size(), stdout); });
       db::QueryLimits limits;
       limits.max_rows = args->max_rows;
       limits.timeout_s = args->timeout_s;

@@ -166,15 +166,16 @@ int submit_command(const SlurmArgs& a) {
     study::Study numbered = s;
     db::Reader reader(main_db);
     study::number_study(numbered, reader, {});
+    std::map<std::string, std::size_t> file_number;  // run id -> point in file order
+    for (const study::StudyPoint& p : s.points) file_number.emplace(p.run_id, p.index);
     for (const study::StudyPoint& p : numbered.points) {
-      const auto in_file = std::find_if(s.points.begin(), s.points.end(),
-                                        [&](const study::StudyPoint& q) { return q.run_id == p.run_id; });
-      if (in_file != s.points.end() && in_file->index != p.index) {
+      const auto in_file = file_number.find(p.run_id);
+      if (in_file != file_number.end() && in_file->second != p.index) {
         throw UsageError(fmt::format(
             "study {}: run {} is point {} in {} but point {} for the tasks, which number the study in file "
             "order (the file changed since that database numbered it); submit to a new main database, or run "
             "the study with fracmap run",
-            s.name, p.run_id, p.index, main_db, in_file->index));
+            s.name, p.run_id, p.index, main_db, in_file->second));
       }
     }
   }

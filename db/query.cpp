@@ -450,22 +450,22 @@ std::string format_result(const QueryResult& r, Format f) {
 
 void FormattedSink::columns(const std::vector<std::string>& names) {
   table_.columns = names;
-  if (format_ == Format::csv) write_(context_, csv_header(names));
-  if (format_ == Format::json) write_(context_, "[");
+  if (format_ == Format::csv) write_(csv_header(names));
+  if (format_ == Format::json) write_("[");
 }
 
 void FormattedSink::row(const std::vector<Value>& values) {
   switch (format_) {
     case Format::table: table_.rows.push_back(values); break;
-    case Format::csv: write_(context_, csv_row(values)); break;
-    case Format::json: write_(context_, (rows_ ? ",\n " : "\n ") + json_row(table_.columns, values)); break;
+    case Format::csv: write_(csv_row(values)); break;
+    case Format::json: write_((rows_ ? ",\n " : "\n ") + json_row(table_.columns, values)); break;
   }
   ++rows_;
 }
 
 void FormattedSink::finish() {
-  if (format_ == Format::table) write_(context_, format_table(table_));
-  if (format_ == Format::json) write_(context_, rows_ == 0 ? "]\n" : "\n]\n");
+  if (format_ == Format::table) write_(format_table(table_));
+  if (format_ == Format::json) write_(rows_ == 0 ? "]\n" : "\n]\n");
 }
 
 }  // namespace fracmap::db

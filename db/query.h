@@ -5,8 +5,10 @@
 // ATTACH/DETACH, transactions and any PRAGMA that is not a pure read; each
 // statement must also pass sqlite3_stmt_readonly(). One statement per query.
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -85,8 +87,8 @@ std::string format_result(const QueryResult& r, Format f);
 // piece of text in order.
 class FormattedSink : public RowSink {
  public:
-  using Write = void (*)(void* context, std::string_view text);
-  FormattedSink(Format format, Write write, void* context) : format_(format), write_(write), context_(context) {}
+  using Write = std::function<void(std::string_view text)>;
+  FormattedSink(Format format, Write write) : format_(format), write_(std::move(write)) {}
   void columns(const std::vector<std::string>& names) override;
   void row(const std::vector<Value>& values) override;
   void finish();
@@ -94,7 +96,6 @@ class FormattedSink : public RowSink {
  private:
   Format format_;
   Write write_;
-  void* context_;
   QueryResult table_;  // table format: the rows so far
   std::uint64_t rows_ = 0;
 };

@@ -3,25 +3,15 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/prefracture.h"
+
 namespace fracmap::engine {
-
-namespace {
-
-// Signed distance of (x, y) across the band's line (the band's own frame,
-// prefracture.h), m.
-double across(const PreFracture& pf, double ox, double oy, double x, double y) {
-  const double ux = std::cos(pf.theta), uy = std::sin(pf.theta);
-  const double rx = x - (ox + pf.distance), ry = y - oy;
-  return -rx * uy + ry * ux;
-}
-
-}  // namespace
 
 FieldMetrics field_metrics(const Scene& scene, const SimulationResult& r, double bx, double by) {
   FieldMetrics m;
   std::vector<double> mw;
   const PreFracture* fault = scene.prefractures.empty() ? nullptr : &scene.prefractures.front();
-  const double borehole_side = fault ? across(*fault, bx, by, bx, by) : 0.0;
+  const double borehole_side = fault ? band_point(*fault, bx, by, bx, by).across : 0.0;
   for (const SeismicEvent& e : r.events) {
     ++m.events;
     if (e.type == SourceType::shear) ++m.shear;
@@ -30,7 +20,7 @@ FieldMetrics field_metrics(const Scene& scene, const SimulationResult& r, double
     if (std::isfinite(e.mw)) mw.push_back(e.mw);
     m.half_length_events = std::max(m.half_length_events, std::fabs(e.x - bx));
     if (fault) {
-      const double a = across(*fault, bx, by, e.x, e.y);
+      const double a = band_point(*fault, bx, by, e.x, e.y).across;
       if (a * borehole_side < 0.0 && std::fabs(a) > 0.5 * fault->thickness) ++m.events_beyond_fault;
     }
   }

@@ -10,13 +10,23 @@
 
 namespace fracmap::engine {
 
+// (x, y) in the band's own frame, m: along its length and across it (signed)
+// from its centre.
+struct BandPoint {
+  double along = 0.0, across = 0.0;
+};
+
+inline BandPoint band_point(const PreFracture& pf, double ox, double oy, double x, double y) {
+  const double ux = std::cos(pf.theta), uy = std::sin(pf.theta);
+  const double rx = x - (ox + pf.distance), ry = y - oy;
+  return {rx * ux + ry * uy, -rx * uy + ry * ux};
+}
+
 // True when (x, y) lies in the band, its thickness widened by `margin` on each side.
 inline bool in_band(const PreFracture& pf, double ox, double oy, double x, double y,
                     double margin = 0.0) {
-  double ux = std::cos(pf.theta), uy = std::sin(pf.theta);
-  double rx = x - (ox + pf.distance), ry = y - oy;
-  double along = rx * ux + ry * uy, across = -rx * uy + ry * ux;
-  return std::fabs(along) <= pf.half_length && std::fabs(across) <= 0.5 * pf.thickness + margin;
+  const BandPoint b = band_point(pf, ox, oy, x, y);
+  return std::fabs(b.along) <= pf.half_length && std::fabs(b.across) <= 0.5 * pf.thickness + margin;
 }
 
 // Index of the first band holding (x, y), or -1.
