@@ -203,12 +203,14 @@ void print(const std::vector<Row>& rows, bool json) {
                            "\"band_tensile\":{},\"band_shear\":{},\"reach_time_s\":{},"
                            "\"dilation_time_s\":{},\"breakout_time_s\":{},\"arrest_time_s\":{},"
                            "\"crossed_later\":{},\"front_plus_m\":{},\"front_minus_m\":{},"
-                           "\"away_pressure_Pa\":{}}}",
+                           "\"away_pressure_Pa\":{},\"front_needed_plus_m\":{},"
+                           "\"front_needed_minus_m\":{},\"band_reading\":\"{}\"}}",
                            engine::to_string(r.now->cls), json_or_null(sub), m.far_reach, m.tip_cracks,
                            m.strands, m.pressurised_fraction, opt(m.pressurised_time), m.band_tensile,
                            m.band_shear, opt(m.time_reached), opt(m.dilation_time), opt(m.breakout_time),
                            opt(m.arrest_time), m.crossed_later ? "true" : "false", m.front_plus,
-                           m.front_minus, m.away_pressure);
+                           m.front_minus, m.away_pressure, m.front_needed_plus, m.front_needed_minus,
+                           m.read_per_pore ? "pore" : "bin_mean");
       } else {
         out += ",\"class\":null}";
       }
@@ -219,7 +221,7 @@ void print(const std::vector<Row>& rows, bool json) {
   fmt::print("rules now: {}\n", engine::kClassifyRules);
   fmt::print("{:<18} {:>3}  {:<19} {:<19} {:<19} {:>11} {:>6}\n", "run", "pf", "stored", "stored rules",
              "now", "pressurised", "reach");
-  std::size_t changed = 0, missing = 0;
+  std::size_t changed = 0, missing = 0, by_mean = 0;
   for (const Row& r : rows) {
     std::string stored = r.stored_cls + (r.stored_subtype.empty() ? "" : "/" + r.stored_subtype);
     if (!r.now) {
@@ -231,6 +233,7 @@ void print(const std::vector<Row>& rows, bool json) {
     std::string now(engine::to_string(r.now->cls));
     if (r.now->subtype != engine::CrossSubtype::none) now += "/" + std::string(engine::to_string(r.now->subtype));
     if (now != stored) ++changed;  // before the crossed-later note
+    if (!r.now->metrics.read_per_pore) ++by_mean;
     if (r.now->metrics.crossed_later) now += " (crossed later)";
     fmt::print("{:<18} {:>3}  {:<19} {:<19} {:<19} {:>11.2f} {:>4.1f}mm\n", r.run_id, r.prefracture,
                stored, r.stored_rules, now, r.now->metrics.pressurised_fraction,
@@ -238,6 +241,11 @@ void print(const std::vector<Row>& rows, bool json) {
   }
   fmt::print("{} outcomes, {} changed, {} without a stored field (run before fracmap-model-4)\n",
              rows.size(), changed, missing);
+  if (by_mean > 0) {
+    fmt::print("{} outcomes read the band's bin means, not its pores: their band traces predate "
+               "{} (model 7 or older); run them again for the per-pore reading\n",
+               by_mean, engine::kClassifyRules);
+  }
 }
 
 }  // namespace

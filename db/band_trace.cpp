@@ -12,14 +12,16 @@ namespace fracmap::db {
 std::string band_trace_json(std::size_t prefracture, const std::vector<engine::BandSample>& trace) {
   const std::size_t bins = trace.empty() ? 0 : trace.front().pressure.size();
   const bool fluid = !trace.empty() && trace.front().fluid.size() == bins;
-  std::string t, v, p, vol, fl, bh;
+  const bool peak = !trace.empty() && trace.front().peak.size() == bins;
+  std::string t, v, p, vol, fl, bh, pk;
   auto add = [](std::string& out, double x) {
     if (!std::isfinite(x)) throw Error("band_trace: a value is not finite");
     if (!out.empty()) out += ',';
     out += fmt::format("{}", x);
   };
   for (const engine::BandSample& s : trace) {
-    if (s.pressure.size() != bins || s.volume.size() != bins || (fluid && s.fluid.size() != bins)) {
+    if (s.pressure.size() != bins || s.volume.size() != bins || (fluid && s.fluid.size() != bins) ||
+        (peak && s.peak.size() != bins)) {
       throw Error("band_trace: samples have different bin counts");
     }
     add(t, s.time);
@@ -29,12 +31,13 @@ std::string band_trace_json(std::size_t prefracture, const std::vector<engine::B
       add(p, s.pressure[b]);
       add(vol, s.volume[b]);
       if (fluid) add(fl, s.fluid[b]);
+      if (peak) add(pk, s.peak[b]);
     }
   }
   return fmt::format(
       "{{\"prefracture\":{},\"bins\":{},\"samples\":{},\"t_s\":[{}],\"injected_m3\":[{}],"
-      "\"borehole_Pa\":[{}],\"pressure_Pa\":[{}],\"volume_m3\":[{}],\"fluid_m3\":[{}]}}",
-      prefracture, bins, trace.size(), t, v, bh, p, vol, fl);
+      "\"borehole_Pa\":[{}],\"pressure_Pa\":[{}],\"volume_m3\":[{}],\"fluid_m3\":[{}],\"peak_Pa\":[{}]}}",
+      prefracture, bins, trace.size(), t, v, bh, p, vol, fl, pk);
 }
 
 std::vector<engine::BandSample> read_band_trace(Connection& guarded, const std::string& run_id,
@@ -52,11 +55,12 @@ std::vector<engine::BandSample> read_band_trace(Connection& guarded, const std::
   auto bad = [&](const char* what) {
     return Error(fmt::format("band_trace of run {} pre-fracture {}: {}", run_id, prefracture, what));
   };
-  auto array = [&](std::string_view key) {
+  auto array = [&](std::string_view key, bool optional = false) {
     const std::string tag = fmt::format("\"{}\":[", key);
     const auto at = json.find(tag);
-    if (at == std::string_view::npos) throw bad("an array is missing");
     std::vector<double> v;
+    if (at == std::string_view::npos && optional) return v;
+    if (at == std::string_view::npos) throw bad("an array is missing");
     const char* p = json.data() + at + tag.size();
     const char* end = json.data() + json.size();
     while (p < end && *p != ']') {
@@ -72,10 +76,12 @@ std::vector<engine::BandSample> read_band_trace(Connection& guarded, const std::
   const std::vector<double> head = array("t_s");
   const std::vector<double> inj = array("injected_m3"), bh = array("borehole_Pa");
   const std::vector<double> p = array("pressure_Pa"), vol = array("volume_m3"), fl = array("fluid_m3");
+  const std::vector<double> pk = array("peak_Pa", true);  // rules 3 on (model 8)
   const std::size_t samples = head.size();
   const std::size_t bins = samples > 0 ? p.size() / samples : 0;
   if (inj.size() != samples || bh.size() != samples || p.size() != samples * bins ||
-      vol.size() != samples * bins || (!fl.empty() && fl.size() != samples * bins)) {
+      vol.size() != samples * bins || (!fl.empty() && fl.size() != samples * bins) ||
+      (!pk.empty() && pk.size() != samples * bins)) {
     throw bad("array sizes do not match");
   }
   out.resize(samples);
@@ -88,6 +94,7 @@ std::vector<engine::BandSample> read_band_trace(Connection& guarded, const std::
     b.pressure.assign(p.begin() + from, p.begin() + to);
     b.volume.assign(vol.begin() + from, vol.begin() + to);
     if (!fl.empty()) b.fluid.assign(fl.begin() + from, fl.begin() + to);
+    if (!pk.empty()) b.peak.assign(pk.begin() + from, pk.begin() + to);
   }
   return out;
 }

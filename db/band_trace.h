@@ -5,8 +5,10 @@
 // them with json_each:
 //   {"prefracture": k, "bins": B, "samples": S,
 //    "t_s": [S], "injected_m3": [S], "borehole_Pa": [S],
-//    "pressure_Pa": [S*B], "volume_m3": [S*B], "fluid_m3": [S*B]}
-// sample-major (sample s, bin b at s*B + b); fluid_m3 may be empty.
+//    "pressure_Pa": [S*B], "volume_m3": [S*B], "fluid_m3": [S*B], "peak_Pa": [S*B]}
+// sample-major (sample s, bin b at s*B + b); fluid_m3 may be empty, and
+// peak_Pa (the highest pore pressure per bin, rules 3) is empty or absent
+// in traces of model 7.
 #include <cstddef>
 #include <string>
 #include <vector>

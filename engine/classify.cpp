@@ -284,12 +284,14 @@ BandSample band_sample(const std::vector<PressureSample>& field, const PreFractu
   out.pressure.assign(bins, 0.0);
   out.volume.assign(bins, 0.0);
   out.fluid.assign(bins, 0.0);
+  out.peak.assign(bins, 0.0);
   const double reach_across = 0.5 * pf.thickness + th.band_margin_diameters * d;
   for (const PressureSample& s : field) {
     double al = (s.x - px) * ct + (s.y - py) * st, ac = -(s.x - px) * st + (s.y - py) * ct;
     if (std::fabs(al) > lh || std::fabs(ac) > reach_across) continue;
     double f = (al + lh) / (2.0 * lh) * static_cast<double>(bins);
     std::size_t b = std::min(bins - 1, static_cast<std::size_t>(std::max(0.0, f)));
+    out.peak[b] = out.volume[b] > 0.0 ? std::max(out.peak[b], s.pressure) : s.pressure;
     out.pressure[b] += s.pressure * s.volume;
     out.volume[b] += s.volume;
     out.fluid[b] += s.fluid;
@@ -300,11 +302,15 @@ BandSample band_sample(const std::vector<PressureSample>& field, const PreFractu
   return out;
 }
 
+double bin_reading(const BandSample& s, std::size_t b) {
+  return s.peak.size() == s.pressure.size() ? s.peak[b] : s.pressure[b];
+}
+
 double pressurised_fraction(const BandSample& s, double normal_stress) {
   if (s.pressure.empty()) return 0.0;
   std::size_t above = 0;
   for (std::size_t b = 0; b < s.pressure.size(); ++b) {
-    if (s.volume[b] > 0.0 && s.pressure[b] > normal_stress) above += 1;
+    if (s.volume[b] > 0.0 && bin_reading(s, b) > normal_stress) above += 1;
   }
   return static_cast<double>(above) / static_cast<double>(s.pressure.size());
 }
@@ -314,6 +320,9 @@ PrefractureOutcome classify(const ClassifyInput& in, const ClassifyThresholds& t
   PrefractureMetrics& m = out.metrics;
   const PreFracture& pf = in.prefracture;
   m.slip = in.slip;
+  m.read_per_pore = !in.trace.empty() && std::all_of(in.trace.begin(), in.trace.end(), [](const BandSample& s) {
+    return s.peak.size() == s.pressure.size();
+  });
 
   // Length unit: the mean particle diameter; without it the mean crack
   // size (a bond diameter, about one grain).
@@ -407,6 +416,12 @@ PrefractureOutcome classify(const ClassifyInput& in, const ClassifyThresholds& t
     m.reached = true;
     m.time_reached = c.t[k - 1];
     m.arrival_along = c.along[arrival];
+    // The arrival crack is within link of the band's edge, maybe outside
+    // its outline: the intersection is where its line along x (the
+    // fracture's direction) meets the mid-line, as the offset reads a
+    // straight path (0028). Near-parallel bands keep the arrival point.
+    const double raw = f.side * c.across[arrival];
+    m.intersection_along = std::fabs(f.st) >= 0.1 ? c.along[arrival] + raw * f.ct / f.st : c.along[arrival];
   }
   if (all.crossing()) {
     const std::size_t k = first_prefix(1, n, [&](std::size_t p) { return geometry(p).crossing(); });
@@ -430,7 +445,7 @@ PrefractureOutcome classify(const ClassifyInput& in, const ClassifyThresholds& t
   const double bin_len = bins > 0 ? 2.0 * f.lh / static_cast<double>(bins) : 0.0;
   for (const BandSample& s : trace) {
     for (std::size_t b = 0; b < s.pressure.size(); ++b) {
-      if (s.volume[b] > 0.0) m.max_band_pressure = std::max(m.max_band_pressure, s.pressure[b]);
+      if (s.volume[b] > 0.0) m.max_band_pressure = std::max(m.max_band_pressure, bin_reading(s, b));
     }
     // Strictly higher wins: the earliest sample on a tie, and no time while 0.
     const double fr = pressurised_fraction(s, sigma_n);
@@ -456,52 +471,68 @@ PrefractureOutcome classify(const ClassifyInput& in, const ClassifyThresholds& t
     m.arrival_volume = volume_at(trace, ta);
     m.time_after_arrival = std::max(0.0, end_time - ta);
     m.volume_after_arrival = std::max(0.0, end_volume - m.arrival_volume);
-    const auto ab = static_cast<std::size_t>(
-        std::clamp(std::floor((aa + f.lh) / bin_len), 0.0, static_cast<double>(bins - 1)));
-    const double front_needed = std::max(th.dilate_front_diameters * d, th.dilate_front_fraction * f.lh);
+    const double ai = m.intersection_along.value_or(aa);
+    // The fracture's straight passage through the band's outline (half-width
+    // h) spans h |cot theta| along it on each side of the intersection: its
+    // own open pores there are no front (0028).
+    const double front_base = std::max(th.dilate_front_diameters * d, th.dilate_front_fraction * f.lh);
+    const double h = 0.5 * pf.thickness + th.band_margin_diameters * d;
+    const double passage = h * (std::fabs(f.st) >= 0.1 ? std::fabs(f.ct / f.st) : std::fabs(f.ct) / 0.1);
+    m.front_needed_plus = m.front_needed_minus = front_base + passage;
+    // The bins the intersection zone touches (the passage and one bin more
+    // on each side): the front starts from a pressurised one of them.
+    auto bin_of = [&](double al) {
+      return static_cast<std::size_t>(
+          std::clamp(std::floor((al + f.lh) / bin_len), 0.0, static_cast<double>(bins - 1)));
+    };
+    const std::size_t zone_lo = bin_of(ai - passage - bin_len), zone_hi = bin_of(ai + passage + bin_len);
     const double away = f.link + bin_len;
     double away_max = 0.0;
     for (const BandSample& s : trace) {
       if (s.time < ta) continue;
-      // The pressure front from the arrival bin (bins without a pore are passed over).
-      auto above = [&](std::size_t b) { return s.volume[b] > 0.0 && s.pressure[b] > sigma_n; };
+      // The pressure front: the pressurised stretch through the zone's
+      // pressurised bins (bins without a pore are passed over), measured
+      // from the intersection.
+      auto above = [&](std::size_t b) { return s.volume[b] > 0.0 && bin_reading(s, b) > sigma_n; };
       double plus = 0.0, minus = 0.0;
-      if (above(ab)) {
-        std::size_t last = ab;
-        for (std::size_t b = ab + 1; b < bins; ++b) {
+      std::size_t lo = bins, hi = 0;
+      for (std::size_t b = zone_lo; b <= zone_hi; ++b) {
+        if (!above(b)) continue;
+        lo = std::min(lo, b);
+        hi = std::max(hi, b);
+      }
+      if (lo < bins) {
+        for (std::size_t b = hi + 1; b < bins; ++b) {
           if (s.volume[b] <= 0.0) continue;
           if (!above(b)) break;
-          last = b;
+          hi = b;
         }
-        plus = std::max(0.0, static_cast<double>(last + 1) * bin_len - f.lh - aa);
-        last = ab;
-        for (std::size_t b = ab; b-- > 0;) {
+        plus = std::max(0.0, static_cast<double>(hi + 1) * bin_len - f.lh - ai);
+        for (std::size_t b = lo; b-- > 0;) {
           if (s.volume[b] <= 0.0) continue;
           if (!above(b)) break;
-          last = b;
+          lo = b;
         }
-        minus = std::max(0.0, aa - (static_cast<double>(last) * bin_len - f.lh));
+        minus = std::max(0.0, ai - (static_cast<double>(lo) * bin_len - f.lh));
       }
       m.front_plus = std::max(m.front_plus, plus);
       m.front_minus = std::max(m.front_minus, minus);
-      if (!m.dilation_time && std::max(plus, minus) >= front_needed &&
+      if (!m.dilation_time && (plus >= m.front_needed_plus || minus >= m.front_needed_minus) &&
           count_in(band_tensile_t, -kInf, s.time) >= th.dilate_min_tensile) {
         m.dilation_time = s.time;
       }
-      // The band away from the intersection.
-      double pv = 0.0, v = 0.0;
+      // The band away from the intersection: its most pressurised pore.
+      double away_now = 0.0;
       for (std::size_t b = 0; b < bins; ++b) {
         const double centre = (static_cast<double>(b) + 0.5) * bin_len - f.lh;
-        if (std::fabs(centre - aa) <= away || s.volume[b] <= 0.0) continue;
-        pv += s.pressure[b] * s.volume[b];
-        v += s.volume[b];
+        if (std::fabs(centre - ai) <= away || s.volume[b] <= 0.0) continue;
+        away_now = std::max(away_now, bin_reading(s, b));
       }
-      const double away_mean = v > 0.0 ? pv / v : 0.0;
-      away_max = std::max(away_max, away_mean);
+      away_max = std::max(away_max, away_now);
       if (!m.arrest_time && s.time > ta &&
           s.injected_volume - m.arrival_volume >= th.arrest_volume_ratio * m.arrival_volume &&
           count_in(band_shear_t, ta, s.time) >= th.arrest_min_shear &&
-          away_max <= th.arrest_pressure_ratio * sigma_n && s.borehole_pressure > away_mean) {
+          away_max <= th.arrest_pressure_ratio * sigma_n && s.borehole_pressure > away_now) {
         m.arrest_time = s.time;
       }
     }

@@ -34,9 +34,9 @@ enum class InteractionClass : std::uint8_t {
 };
 enum class CrossSubtype : std::uint8_t { none = 0, single = 1, multiple = 2, offset = 3, tip = 4 };
 
-// The rules these functions implement (docs/decisions/0016), stored with
+// The rules these functions implement (docs/decisions/0016, 0028), stored with
 // every outcome.
-inline constexpr std::string_view kClassifyRules = "fracmap-classify-2";
+inline constexpr std::string_view kClassifyRules = "fracmap-classify-3";
 
 std::string_view to_string(InteractionClass c);
 std::string_view to_string(CrossSubtype s);
@@ -63,6 +63,10 @@ struct BandSample {
   double injected_volume = 0.0;    // m^3 per metre, injected up to `time`
   double borehole_pressure = 0.0;  // Pa
   std::vector<double> pressure;    // Pa per bin, volume-weighted (0 where the bin has no pore)
+  // Pa per bin, the highest pore pressure in the bin (0 where it has no
+  // pore; empty: not recorded, traces before rules 3). The rules read this:
+  // a bin is open where one of its pores exceeds sigma_n (0028).
+  std::vector<double> peak;
   std::vector<double> volume;      // m^3 per metre per bin, pore volume (0: no pore)
   std::vector<double> fluid;       // m^3 per metre per bin, fluid content (empty: unknown)
 };
@@ -73,7 +77,11 @@ BandSample band_sample(const std::vector<PressureSample>& field, const PreFractu
                        double borehole_x, double borehole_y, double particle_diameter,
                        const ClassifyThresholds& thresholds);
 
-// Fraction of all bins whose pressure exceeds sigma_n (bins with a pore).
+// Pa, the pressure the rules read for bin b: its peak pore pressure where
+// the sample has peaks, else the bin mean (rules 2).
+double bin_reading(const BandSample& s, std::size_t b);
+
+// Fraction of all bins whose reading exceeds sigma_n (bins with a pore).
 double pressurised_fraction(const BandSample& s, double normal_stress);
 
 // sigma_n = sigma_h + dsigma*sin^2(theta) on a pre-fracture at theta.
@@ -107,6 +115,9 @@ struct PrefractureMetrics {
   std::size_t tip_strands = 0;       // band ends with a strand leaving through the tip
   std::optional<double> offset;      // m, see ClassifyThresholds (crossings only)
   std::optional<double> arrival_along;       // m, where the fracture reached the band
+  // m, where the arrival crack's line along x meets the band's mid-line:
+  // the intersection the pressure front is measured from (0028).
+  std::optional<double> intersection_along;
   std::optional<double> reinitiation_along;  // m, root of the first crossing strand
   // Hydraulic-fracture cracks past either end of the band (|along| > L_h)
   // on its far side.
@@ -129,17 +140,24 @@ struct PrefractureMetrics {
   // Fluid.
   double normal_stress = 0.0;        // Pa, sigma_n = sigma_h + dsigma*sin^2(theta)
   double shear_stress = 0.0;         // Pa, (dsigma/2)*sin(2 theta)
-  // m, farthest the pressure front (above sigma_n, from the arrival bin)
+  // m, farthest the pressure front (above sigma_n, from the intersection)
   // reached along +along and -along over the samples from arrival on.
   double front_plus = 0.0, front_minus = 0.0;
+  // m, the reach the front needs on each side: D plus the along-band
+  // half-length of the fracture's own straight passage through the band's
+  // outline, h |cot theta| (0028).
+  double front_needed_plus = 0.0, front_needed_minus = 0.0;
+  // The bins carried their peak pore pressure (rules 3); false: the trace
+  // predates it and the bin means were read.
+  bool read_per_pore = false;
   // Of all bins, those with pressure > sigma_n: the highest over the trace
   // (the earliest on a tie) and in the last sample.
   double pressurised_fraction = 0.0; // -
   std::optional<double> pressurised_time;  // s since injection start, of that sample
   double final_pressurised_fraction = 0.0; // -
   double fluid_volume = 0.0;         // m^3 per metre, pore volume of the band, last sample
-  double max_band_pressure = 0.0;    // Pa, highest bin pressure in any sample
-  // Pa, highest volume-weighted mean pressure of the band's pores away from
+  double max_band_pressure = 0.0;    // Pa, highest bin reading in any sample
+  // Pa, highest bin reading (pore pressure, 0028) of the band away from
   // the intersection (beyond link + one bin from it), from arrival on.
   double away_pressure = 0.0;
   double borehole_pressure = 0.0;    // Pa, at the last sample

@@ -70,6 +70,34 @@ std::vector<fe::PressureSample> pores(const fe::ClassifyInput& in, double a0, do
   return out;
 }
 
+// Pores every 1 mm along a line `across` mm off the band's mid-line.
+std::vector<fe::PressureSample> pores_off(const fe::ClassifyInput& in, double a0, double a1, double across,
+                                          double p, double volume) {
+  std::vector<fe::PressureSample> out;
+  const double c = std::cos(in.prefracture.theta), s = std::sin(in.prefracture.theta);
+  for (double a = a0 + 0.5; a < a1; a += 1.0) {
+    out.push_back({(40.0 + a * c - across * s) * kMm, (a * s + across * c) * kMm, p, volume, volume});
+  }
+  return out;
+}
+
+// The band's closed rock: four rows of matrix pores (1e-7 m^2 each) at
+// across -2, -1, 1, 2 mm, pressure p.
+std::vector<fe::PressureSample> matrix(const fe::ClassifyInput& in, double p) {
+  std::vector<fe::PressureSample> out;
+  for (double ac : {-2.0, -1.0, 1.0, 2.0}) {
+    std::vector<fe::PressureSample> row = pores_off(in, -40, 40, ac, p, 1e-7);
+    out.insert(out.end(), row.begin(), row.end());
+  }
+  return out;
+}
+
+// The same trace read as rules 2 did: bin means, no peaks.
+fe::ClassifyInput by_bin_mean(fe::ClassifyInput in) {
+  for (fe::BandSample& s : in.trace) s.peak.clear();
+  return in;
+}
+
 std::vector<fe::PressureSample> operator+(std::vector<fe::PressureSample> a,
                                           const std::vector<fe::PressureSample>& b) {
   a.insert(a.end(), b.begin(), b.end());
@@ -206,6 +234,7 @@ TEST(Classify, DilateWhenThePressureFrontSpreadsAlongTheBand) {
   // without slip no arrest.
   for (fe::BandSample& s : in.trace) {
     for (double& p : s.pressure) p = std::min(p, 12e6);
+    for (double& p : s.peak) p = std::min(p, 12e6);
   }
   EXPECT_EQ(fe::classify(in).cls, fe::InteractionClass::undecided);
 }
@@ -456,4 +485,107 @@ TEST(Classify, ReclassifiedWithOtherThresholds) {
   // And with more tensile cracks in the band required than there are: undecided.
   th.dilate_min_tensile = 1000;
   EXPECT_EQ(fe::classify(in, th).cls, fe::InteractionClass::undecided);
+}
+
+// Rules 3 (docs/decisions/0028): the band read pore by pore.
+
+TEST(Classify, FractureRunningAlongTheBandIsADilationReadPoreByPore) {
+  // theta 30: the fracture turns into the band, runs along it and leaves
+  // through its tip (the cracks of FractureLeavingThroughTheBandsTipCrosses).
+  // Its open pores (1e-8 m^2) on the mid-line hold 8 MPa > sigma_n = 5.5
+  // MPa among the band's closed matrix pores at 0.2 MPa: every bin's mean
+  // is below sigma_n, its most pressurised pore above.
+  const double theta = kPi / 6.0;
+  const double c = std::cos(theta), s = std::sin(theta);
+  auto x_of = [&](double al, double ac) { return 40.0 + al * c - ac * s; };
+  auto y_of = [&](double al, double ac) { return al * s + ac * c; };
+  fe::ClassifyInput in = base(theta);
+  hydraulic(in, 34.0);
+  line(in, x_of(0, 0), y_of(0, 0), x_of(38, 0), y_of(38, 0), 0.04, fe::CrackType::tensile, true);
+  line(in, x_of(25, -3.5), y_of(25, -3.5), x_of(39.5, -3.5), y_of(39.5, -3.5), 0.08);
+  line(in, 77.5, 17.0, 107.5, 17.0, 0.1);
+  sample(in, 0.0, matrix(in, 0.2e6));
+  sample(in, 0.05, matrix(in, 0.2e6) + pores_off(in, -12, 38, 0.0, 8e6, 1e-8));
+  sample(in, 0.2, matrix(in, 0.2e6) + pores_off(in, -12, 38, 0.0, 8e6, 1e-8));
+  for (const fe::BandSample& b : in.trace) {
+    for (std::size_t k = 0; k < b.pressure.size(); ++k) EXPECT_LT(b.pressure[k], 5.5e6);
+  }
+  fe::PrefractureOutcome o = fe::classify(in);
+  EXPECT_TRUE(o.metrics.read_per_pore);
+  EXPECT_EQ(o.cls, fe::InteractionClass::dilate);
+  ASSERT_TRUE(o.metrics.dilation_time.has_value());
+  EXPECT_DOUBLE_EQ(*o.metrics.dilation_time, 0.05);
+  EXPECT_TRUE(o.metrics.crossed_later);
+  EXPECT_GE(o.metrics.front_plus, o.metrics.front_needed_plus);
+  EXPECT_DOUBLE_EQ(o.metrics.max_band_pressure, 8e6);
+  // Read by the bins' means (rules 2) the band shows no front: cross/tip.
+  o = fe::classify(by_bin_mean(in));
+  EXPECT_FALSE(o.metrics.read_per_pore);
+  EXPECT_EQ(o.cls, fe::InteractionClass::cross);
+  EXPECT_EQ(o.subtype, fe::CrossSubtype::tip);
+  EXPECT_EQ(o.metrics.front_plus, 0.0);
+}
+
+TEST(Classify, AnObliqueFractureOwnPassageThroughTheBandIsNoFront) {
+  // theta 30, the straight crossing of ObliqueStraightCrossingIsNotAnOffset;
+  // its open pores on y = 0 hold 8 MPa > sigma_n wherever the path lies in
+  // the band's outline (h = 2.5 + 0.5 d = 3.5 mm: along -6.1..6.1 mm).
+  // Measured from the arrival crack's own bin (along -14 mm, outside the
+  // outline), as rules 2 did, no front could ever start here.
+  const double theta = kPi / 6.0;
+  fe::ClassifyInput in = base(theta);
+  hydraulic(in, 34.0);
+  line(in, 36.0, 0.0, 44.0, 0.0, 0.04, fe::CrackType::tensile, true);
+  line(in, 46.0, 0.0, 85.0, 0.0, 0.05);
+  std::vector<fe::PressureSample> path;
+  for (double x = 30.25; x < 50.0; x += 0.5) path.push_back({x * kMm, 0.0, 8e6, 1e-8, 1e-8});
+  sample(in, 0.0, matrix(in, 0.2e6));
+  sample(in, 0.045, matrix(in, 0.2e6) + path);
+  sample(in, 0.2, matrix(in, 0.2e6) + path);
+  fe::PrefractureOutcome o = fe::classify(in);
+  // The intersection: where y = 0 meets the mid-line, along 0 (the
+  // arrival crack, within link of the edge, projects to along -14 mm).
+  ASSERT_TRUE(o.metrics.intersection_along.has_value());
+  EXPECT_NEAR(*o.metrics.intersection_along, 0.0, 1e-9);
+  EXPECT_LT(*o.metrics.arrival_along, -10 * kMm);
+  const double passage = 3.5 / std::tan(theta) * kMm;  // 6.1 mm each side
+  EXPECT_NEAR(o.metrics.front_needed_plus, 10 * kMm + passage, 1e-12);
+  EXPECT_NEAR(o.metrics.front_needed_minus, 10 * kMm + passage, 1e-12);
+  // The passage's pressurised bins reach 8 mm each side (bins 4 mm), short
+  // of D plus the passage: no dilation, the crossing decides.
+  EXPECT_NEAR(o.metrics.front_plus, 8 * kMm, 1e-9);
+  EXPECT_NEAR(o.metrics.front_minus, 8 * kMm, 1e-9);
+  EXPECT_FALSE(o.metrics.dilation_time.has_value());
+  EXPECT_EQ(o.cls, fe::InteractionClass::cross);
+  EXPECT_EQ(o.subtype, fe::CrossSubtype::single);
+  // Fluid above sigma_n spreading along the band from the passage to along
+  // 30 mm before the breakout: a dilation, crossed later.
+  fe::ClassifyInput wet = in;
+  wet.trace.clear();
+  sample(wet, 0.0, matrix(wet, 0.2e6));
+  sample(wet, 0.045, matrix(wet, 0.2e6) + path + pores_off(wet, 0, 30, 0.0, 8e6, 1e-8));
+  o = fe::classify(wet);
+  EXPECT_GE(o.metrics.front_plus, o.metrics.front_needed_plus);
+  EXPECT_EQ(o.cls, fe::InteractionClass::dilate);
+  EXPECT_TRUE(o.metrics.crossed_later);
+}
+
+TEST(Classify, OnePressurisedPoreAwayFromTheIntersectionIsFluidAlongTheBand) {
+  // The arrest of ArrestNeedsSlipLowBandPressureAndTime, with one small
+  // pore 20 mm along the band at 10 MPa (above 0.5 sigma_n = 6.5 MPa)
+  // among the 1 MPa pores: fluid has reached along the band, no arrest.
+  fe::ClassifyInput in = base();
+  hydraulic(in, 37.0);
+  line(in, 40.0, -6.0, 40.0, 6.0, 0.04, fe::CrackType::shear, true);
+  const std::vector<fe::PressureSample> far = {{40 * kMm, 20.5 * kMm, 10e6, 1e-9, 1e-9}};
+  for (double t : {0.0, 0.02, 0.04, 0.06, 0.08}) {
+    sample(in, t, pores(in, -4, 4, t > 0.03 ? 14e6 : 1e6) + pores(in, -40, -4, 1e6) + pores(in, 4, 40, 1e6) + far);
+  }
+  fe::PrefractureOutcome o = fe::classify(in);
+  EXPECT_DOUBLE_EQ(o.metrics.away_pressure, 10e6);
+  EXPECT_EQ(o.cls, fe::InteractionClass::undecided);
+  // By the bins' means that bin reads about 1 MPa: arrest.
+  o = fe::classify(by_bin_mean(in));
+  EXPECT_EQ(o.cls, fe::InteractionClass::arrest);
+  EXPECT_LT(o.metrics.away_pressure, 1.1e6);
 }
