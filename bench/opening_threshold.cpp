@@ -32,110 +32,23 @@
 #include <memory>
 #include <vector>
 
-#include "engine/fluid.h"
-#include "engine/genesis.h"
-#include "engine/materials.h"
-#include "engine/prefracture.h"
-#include "engine/vec.h"
-#include "engine/world.h"
+#include "bench/band_rig.h"
 
 namespace fe = fracmap::engine;
 
 namespace {
 
-double g_sigma_x = 4e6, g_sigma_y = 2e6;  // Pa, wall stresses: left/right (sigma_H), top/bottom
+using band_rig::along;
+using band_rig::band_contact_force;
+using band_rig::band_sides;
+using band_rig::hold;
+using band_rig::Rig;
+using band_rig::Sides;
 
-// The confined block with its band, the fluid network on it.
-struct Rig {
-  std::unique_ptr<fe::World> w;
-  std::unique_ptr<fe::FluidNetwork> net;
-  fe::PreFracture band;
-  double cx = 0.0, cy = 0.0;  // m, band centre
-  double ux = 0.0, uy = 0.0;  // band direction
-  double sigma_n = 0.0;       // Pa
-};
-
-std::uint64_t g_seed = 4;        // the packing's genesis seed
-double g_thickness = 2.5e-3;     // m, the band's width
-double g_friction = -1.0;        // -, contact friction once confined (< 0: the material's)
+band_rig::Settings g_set;  // the rig: walls, seed, band width, friction (key=value arguments)
 
 bool make_rig(double theta, double viscosity, double beta, Rig& rig) {
-  fe::SpecimenSpec s;
-  s.width = s.height = 0.05;
-  s.radius_min = 0.5e-3;
-  s.seed = g_seed;
-  static const fe::Specimen sp = fe::make_specimen(fe::find_calibrated("lab", "fast")->micro, s);
-  fe::WorldSettings ws;
-  rig.w = fe::make_world(sp, ws);
-  fe::World& w = *rig.w;
-  rig.cx = 0.5 * (sp.walls[fe::kLeft] + sp.walls[fe::kRight]);
-  rig.cy = 0.5 * (sp.walls[fe::kBottom] + sp.walls[fe::kTop]);
-  rig.band.theta = theta;
-  rig.band.distance = 0.0;
-  rig.band.half_length = 0.02;
-  rig.band.thickness = g_thickness;
-  for (std::size_t k = 0; k < w.bonds.size(); ++k) {
-    const std::uint32_t a = w.bonds.a[k], b = w.bonds.b[k];
-    double mx = 0.5 * (w.particles.x[a] + w.particles.x[b]);
-    double my = 0.5 * (w.particles.y[a] + w.particles.y[b]);
-    if (fe::in_band(rig.band, rig.cx, rig.cy, mx, my)) w.bonds.intact[k] = 0;
-  }
-  for (std::size_t k = 0; k < 4; ++k) {
-    w.walls.mode[k] = fe::WallMode::servo;
-    w.walls.target[k] = k < 2 ? g_sigma_x : g_sigma_y;
-  }
-  w.invalidate();
-  fe::run_to_equilibrium(w, 1e-3, 0.02, 200000, 100);
-  if (!w.health.ok()) return false;
-  if (g_friction >= 0.0) w.material.friction = g_friction;  // unbonded pairs only: the rock's bonds hold
-  rig.net = std::make_unique<fe::FluidNetwork>();
-  fe::FluidNetwork& net = *rig.net;
-  net.params.viscosity = viscosity;
-  net.params.bulk_modulus = 2e9;
-  net.params.borehole_x = 10.0;  // no borehole
-  net.params.borehole_y = 10.0;
-  if (beta > 0.0) {  // the band's pipes get residual aperture times beta
-    rig.band.aperture_ratio = beta;
-    net.params.bands = {rig.band};
-    net.params.band_origin_x = rig.cx;
-    net.params.band_origin_y = rig.cy;
-  }
-  fe::build_fluid_network(w, 1e-15, net);
-  w.fluid = &net;
-  w.clear_topology_changed();
-  w.compute_timestep();
-  rig.ux = std::cos(theta);
-  rig.uy = std::sin(theta);
-  rig.sigma_n = g_sigma_y + (g_sigma_x - g_sigma_y) * std::sin(theta) * std::sin(theta);
-  return true;
-}
-
-// Distance of domain d from the band's centre along the band, m.
-double along(const Rig& rig, std::size_t d) {
-  return std::fabs(fe::band_point(rig.band, rig.cx, rig.cy, rig.net->cx[d], rig.net->cy[d]).along);
-}
-
-// The source: the pore nearest the band's centre and the band's pores
-// within source_half of it along the band. Again each step: a rebuild
-// renumbers the pores and clears `held`.
-void hold(Rig& rig, double source_half, double p) {
-  fe::FluidNetwork& net = *rig.net;
-  if (net.held.size() != net.domain_count()) {
-    net.held.assign(net.domain_count(), std::numeric_limits<double>::quiet_NaN());
-  }
-  std::size_t nearest = 0;
-  double best = 1e300;
-  for (std::size_t d = 0; d < net.domain_count(); ++d) {
-    double dist = fe::length(net.cx[d] - rig.cx, net.cy[d] - rig.cy);
-    if (dist < best) {
-      best = dist;
-      nearest = d;
-    }
-    if (along(rig, d) < source_half && fe::in_band(rig.band, rig.cx, rig.cy, net.cx[d], net.cy[d])) {
-      net.held[d] = p;
-    }
-  }
-  net.held[nearest] = p;
+  return band_rig::make_rig(g_set, theta, viscosity, beta, rig);
 }
 
 // Reach of the held pores' clusters along the band, m; -1 while the
@@ -203,59 +116,6 @@ void print_front(const Rig& rig, double reach) {
               touching ? stress / touching : 0.0, apart);
 }
 
-// Mean normal force of the touching pairs with both disks in the band and
-// their midpoint 2-8 mm from its centre along it, N.
-double band_contact_force(const Rig& rig) {
-  const fe::World& w = *rig.w;
-  const fe::Particles& p = w.particles;
-  double sum = 0.0;
-  int n = 0;
-  for (std::size_t c = 0; c < w.contacts.size(); ++c) {
-    if (!w.contacts.touching[c]) continue;
-    const std::uint32_t a = w.contacts.a[c], b = w.contacts.b[c];
-    if (!fe::in_band(rig.band, rig.cx, rig.cy, p.x[a], p.y[a]) || !fe::in_band(rig.band, rig.cx, rig.cy, p.x[b], p.y[b])) {
-      continue;
-    }
-    const double mx = 0.5 * (p.x[a] + p.x[b]), my = 0.5 * (p.y[a] + p.y[b]);
-    const double s_along = std::fabs(fe::band_point(rig.band, rig.cx, rig.cy, mx, my).along);
-    if (s_along < 2e-3 || s_along > 8e-3) continue;
-    sum += w.contacts.fn[c];
-    ++n;
-  }
-  return n > 0 ? sum / n : 0.0;
-}
-
-// The band's two sides: the centroids of the disks with 0.5 L_t + 0.5 mm <
-// |across| < 0.5 L_t + 4 mm and |along| < 10 mm, above and below the band.
-// Their relative displacement from the dry state, along the band, is its slip
-// and, across it, its opening.
-struct Sides {
-  double ux = 0.0, uy = 0.0, lx = 0.0, ly = 0.0;
-};
-
-Sides band_sides(const Rig& rig) {
-  const fe::Particles& p = rig.w->particles;
-  Sides s;
-  int nu = 0, nl = 0;
-  const double inner = 0.5 * rig.band.thickness + 0.5e-3, outer = 0.5 * rig.band.thickness + 4e-3;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const fe::BandPoint b = fe::band_point(rig.band, rig.cx, rig.cy, p.x[i], p.y[i]);
-    if (std::fabs(b.along) > 10e-3 || std::fabs(b.across) < inner || std::fabs(b.across) > outer) continue;
-    if (b.across > 0) {
-      s.ux += p.x[i];
-      s.uy += p.y[i];
-      ++nu;
-    } else {
-      s.lx += p.x[i];
-      s.ly += p.y[i];
-      ++nl;
-    }
-  }
-  if (nu > 0) s.ux /= nu, s.uy /= nu;
-  if (nl > 0) s.lx /= nl, s.ly /= nl;
-  return s;
-}
-
 double dry_opening_pressure(double theta, double source_half) {
   Rig rig;
   if (!make_rig(theta, 1e3, 0.0, rig)) return std::numeric_limits<double>::quiet_NaN();
@@ -299,10 +159,9 @@ WetReading wet_reach(double theta, double f, double viscosity, double beta, doub
   r.reach = reach;
   print_front(rig, reach);
   r.force_ratio = f_dry > 0.0 ? band_contact_force(rig) / f_dry : 0.0;
-  const Sides wet = band_sides(rig);
-  const double dx = (wet.ux - wet.lx) - (dry.ux - dry.lx), dy = (wet.uy - wet.ly) - (dry.uy - dry.ly);
-  r.slip = dx * rig.ux + dy * rig.uy;
-  r.opening = -dx * rig.uy + dy * rig.ux;
+  const band_rig::Motion m = band_rig::motion(rig, dry, band_sides(rig));
+  r.slip = m.slip;
+  r.opening = m.opening;
   const fe::FluidNetwork& net = *rig.net;
   double sum = 0.0;
   int n = 0;
@@ -322,18 +181,18 @@ int main(int argc, char** argv) {
   const bool wet = argc > 1 && std::strcmp(argv[1], "--wet") == 0;
   const double viscosity = wet && argc > 2 ? std::atof(argv[2]) : 1e-3;
   const double beta = wet && argc > 3 ? std::atof(argv[3]) : 0.0;
-  if (wet && argc > 4) g_seed = static_cast<std::uint64_t>(std::atoll(argv[4]));
+  if (wet && argc > 4) g_set.seed = static_cast<std::uint64_t>(std::atoll(argv[4]));
   std::vector<double> fs;
   double only_theta = -1.0;
   for (int k = 5; wet && k < argc; ++k) {
     if (std::strncmp(argv[k], "t=", 2) == 0) {
-      g_thickness = 1e-3 * std::atof(argv[k] + 2);
+      g_set.thickness = 1e-3 * std::atof(argv[k] + 2);
     } else if (std::strncmp(argv[k], "sx=", 3) == 0) {
-      g_sigma_x = 1e6 * std::atof(argv[k] + 3);
+      g_set.sigma_x = 1e6 * std::atof(argv[k] + 3);
     } else if (std::strncmp(argv[k], "sy=", 3) == 0) {
-      g_sigma_y = 1e6 * std::atof(argv[k] + 3);
+      g_set.sigma_y = 1e6 * std::atof(argv[k] + 3);
     } else if (std::strncmp(argv[k], "mu=", 3) == 0) {
-      g_friction = std::atof(argv[k] + 3);
+      g_set.friction = std::atof(argv[k] + 3);
     } else if (std::strncmp(argv[k], "theta=", 6) == 0) {
       only_theta = std::atof(argv[k] + 6);
     } else {
@@ -344,7 +203,7 @@ int main(int argc, char** argv) {
   for (double theta_deg : {30.0, 60.0, 90.0}) {
     if (only_theta >= 0.0 && theta_deg != only_theta) continue;
     const double theta = theta_deg * 3.141592653589793 / 180.0;
-    const double sigma_n = g_sigma_y + (g_sigma_x - g_sigma_y) * std::sin(theta) * std::sin(theta);
+    const double sigma_n = g_set.sigma_y + (g_set.sigma_x - g_set.sigma_y) * std::sin(theta) * std::sin(theta);
     if (!wet) {
       for (double source_half : {0.0, 3e-3}) {
         const double p = dry_opening_pressure(theta, source_half);
@@ -359,7 +218,7 @@ int main(int argc, char** argv) {
           "wet_reach seed=%llu width_mm=%.1f theta=%.0f f=%.2f viscosity=%.3g beta=%.3g sigma_n_MPa=%.3f ok=%d t_s=%.4g "
           "far_pressure_over_held=%.3f reach_mm=%.2f opened=%d band_force_over_dry=%.3f slip_um=%.2f "
           "opening_um=%.2f\n",
-          static_cast<unsigned long long>(g_seed), 1e3 * g_thickness, theta_deg, f, viscosity, beta, sigma_n / 1e6, r.ok ? 1 : 0, r.seconds, r.far_pressure, 1e3 * r.reach,
+          static_cast<unsigned long long>(g_set.seed), 1e3 * g_set.thickness, theta_deg, f, viscosity, beta, sigma_n / 1e6, r.ok ? 1 : 0, r.seconds, r.far_pressure, 1e3 * r.reach,
           r.reach >= 0.01 ? 1 : 0, r.force_ratio, 1e6 * r.slip, 1e6 * r.opening);
       std::fflush(stdout);
     }
