@@ -1,0 +1,76 @@
+// The band trace's JSON payload (db/band_trace.h): a round trip keeps every
+// array, the per-bin peaks of rules 3 among them (decision 0028); a model-7
+// payload without peaks reads with none, so the classifier reads bin means.
+#include <sqlite3.h>
+
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "db/band_trace.h"
+
+namespace fracmap::db {
+namespace {
+
+std::vector<engine::BandSample> two_samples() {
+  std::vector<engine::BandSample> t(2);
+  for (std::size_t s = 0; s < 2; ++s) {
+    t[s].time = 0.5 + static_cast<double>(s);
+    t[s].injected_volume = 1e-6 * static_cast<double>(s + 1);
+    t[s].borehole_pressure = 7.25e6;
+    t[s].pressure = {1e6, 2.5e6, 0.0};
+    t[s].volume = {1e-7, 2e-7, 0.0};
+    t[s].fluid = {1e-7, 2.1e-7, 0.0};
+    t[s].peak = {1.5e6, 9.0e6 + static_cast<double>(s), 0.0};
+  }
+  return t;
+}
+
+Connection store(const std::string& payload) {
+  Connection c(":memory:", SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+  c.exec("CREATE TABLE snapshots (run_id TEXT, seq INTEGER, time_s REAL, kind TEXT, encoding TEXT, payload ANY)");
+  Statement ins(c, "INSERT INTO snapshots VALUES ('r', 1, 1.5, ?1, 'json', ?2)");
+  ins.bind(1, kSnapshotKindBandTrace).bind(2, payload);
+  ins.step();
+  return c;
+}
+
+TEST(BandTrace, RoundTripKeepsThePeaks) {
+  const std::vector<engine::BandSample> t = two_samples();
+  Connection c = store(band_trace_json(0, t));
+  const std::vector<engine::BandSample> back = read_band_trace(c, "r", 0);
+  ASSERT_EQ(back.size(), 2u);
+  for (std::size_t s = 0; s < 2; ++s) {
+    EXPECT_EQ(back[s].time, t[s].time);
+    EXPECT_EQ(back[s].injected_volume, t[s].injected_volume);
+    EXPECT_EQ(back[s].borehole_pressure, t[s].borehole_pressure);
+    EXPECT_EQ(back[s].pressure, t[s].pressure);
+    EXPECT_EQ(back[s].volume, t[s].volume);
+    EXPECT_EQ(back[s].fluid, t[s].fluid);
+    EXPECT_EQ(back[s].peak, t[s].peak);
+  }
+  EXPECT_TRUE(read_band_trace(c, "r", 1).empty());  // no such pre-fracture
+}
+
+TEST(BandTrace, AModel7TraceHasNoPeaks) {
+  // The payload model 7 wrote: no peak_Pa array.
+  Connection c = store(
+      "{\"prefracture\":0,\"bins\":2,\"samples\":1,\"t_s\":[0.5],\"injected_m3\":[1e-6],"
+      "\"borehole_Pa\":[7e6],\"pressure_Pa\":[1e6,2e6],\"volume_m3\":[1e-7,2e-7],\"fluid_m3\":[]}");
+  const std::vector<engine::BandSample> back = read_band_trace(c, "r", 0);
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_TRUE(back[0].peak.empty());
+  EXPECT_EQ(back[0].pressure, (std::vector<double>{1e6, 2e6}));
+  EXPECT_EQ(engine::bin_reading(back[0], 1), 2e6);  // the bin mean, as rules 2 read it
+}
+
+TEST(BandTrace, PeaksOfAnotherLengthAreRefused) {
+  Connection c = store(
+      "{\"prefracture\":0,\"bins\":2,\"samples\":1,\"t_s\":[0.5],\"injected_m3\":[1e-6],"
+      "\"borehole_Pa\":[7e6],\"pressure_Pa\":[1e6,2e6],\"volume_m3\":[1e-7,2e-7],\"fluid_m3\":[],"
+      "\"peak_Pa\":[3e6]}");
+  EXPECT_THROW(read_band_trace(c, "r", 0), Error);
+}
+
+}  // namespace
+}  // namespace fracmap::db
