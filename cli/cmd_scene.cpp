@@ -137,10 +137,13 @@ int run_scene(const SceneArgs& a) {
     out += fmt::format(
         ",\"field\":{{\"shear_share\":{},\"b_value\":{},\"b_sigma\":{},\"b_mc\":{},\"b_events\":{},"
         "\"half_length_cracks_m\":{},\"half_length_events_m\":{},\"half_length_fluid_m\":{},"
-        "\"events_beyond_fault\":{},\"magnitudes\":[",
+        "\"events_beyond_fault\":{},\"fault_fluid_m3\":{},\"beyond_fault_fluid_m3\":{},"
+        "\"leaked_fluid_m3\":{},\"leaked_share\":{},\"magnitudes\":[",
         num(field.shear_share), gr.valid ? num(gr.b) : "null", gr.valid ? num(gr.b_sigma) : "null",
         gr.events > 0 ? num(gr.mc) : "null", gr.events, num(field.half_length_cracks),
-        num(field.half_length_events), num(field.half_length_fluid), field.events_beyond_fault);
+        num(field.half_length_events), num(field.half_length_fluid), field.events_beyond_fault,
+        num(field.leakage.fault_fluid), num(field.leakage.beyond_fluid), num(field.leakage.leaked_fluid),
+        num(field.leakage.leaked_share));
     for (std::size_t k = 0; k < field.magnitudes.size(); ++k) {
       const engine::MagnitudeBin& b = field.magnitudes[k];
       out += fmt::format("{}{{\"mw\":{},\"count\":{},\"cumulative\":{}}}", k ? "," : "", num(b.mw), b.count,
@@ -177,12 +180,14 @@ int run_scene(const SceneArgs& a) {
                r.events.empty() ? "-" : fmt::format("{:.2f}", mw_max));
     const engine::GutenbergRichter& gr = field.gutenberg_richter;
     fmt::print("field: shear share {:.2f}; b-value {}; half-length {:.3g} m (cracks), {:.3g} m (events), "
-               "{:.3g} m (fluid above sigma_h); {} events beyond the pre-fracture\n",
+               "{:.3g} m (fluid above sigma_h); {} events beyond the pre-fracture; leaked through it "
+               "{:.3g} m^3/m ({:.3g} in its band, {:.3g} beyond; {:.1f} % of the injected)\n",
                field.shear_share,
                gr.valid ? fmt::format("{:.2f} +- {:.2f} ({} events, Mc {:.1f})", gr.b, gr.b_sigma, gr.events, gr.mc)
                         : fmt::format("- ({} events above Mc, 50 needed)", gr.events),
                field.half_length_cracks, field.half_length_events, field.half_length_fluid,
-               field.events_beyond_fault);
+               field.events_beyond_fault, field.leakage.leaked_fluid, field.leakage.fault_fluid,
+               field.leakage.beyond_fluid, 100.0 * field.leakage.leaked_share);
     std::string when;
     if (o && o->metrics.decision_time) when = fmt::format(" at {:.3g} s", *o->metrics.decision_time);
     if (o && o->metrics.crossed_later) when += fmt::format(", crossed later at {:.3g} s", *o->metrics.breakout_time);

@@ -128,6 +128,39 @@ struct RunResults {
   std::optional<double> decided_at_s;           // injection.until = "decided": when it stopped
 };
 
+// The field figures of a run (tables field_results and field_magnitudes,
+// docs/decisions/0026): a done run whose scene injects against a
+// pre-fracture (the fault: the first one). engine/field_metrics.h defines
+// each figure.
+struct FieldMagnitudeBin {
+  double mw = 0.0;              // bin centre (bins of 0.1)
+  std::int64_t count = 0;       // events in [mw - 0.05, mw + 0.05)
+  std::int64_t cumulative = 0;  // events at or above the bin's lower edge
+};
+
+struct FieldRecord {
+  std::string fault_class;      // the first pre-fracture's class (outcomes.class)
+  std::int64_t events = 0;      // every clustered event, zero-moment ones included
+  std::int64_t events_shear = 0, events_explosive = 0, events_implosive = 0;
+  std::int64_t events_with_mw = 0;   // finite magnitude: the run's rows in `events`
+  double shear_share = 0.0;     // -, shear over all events (0 without events)
+  std::optional<double> mw_min, mw_max;  // none without a finite magnitude
+  // Gutenberg-Richter fit (engine/magnitudes.h): mc by maximum curvature;
+  // b, its standard error and a only with enough events above mc.
+  std::optional<double> b_mc;
+  std::int64_t b_events = 0;    // events at or above mc - bin/2
+  std::optional<double> b_value, b_sigma, b_a;
+  double max_pressure_Pa = 0.0;  // borehole
+  double injected_volume_m3 = 0.0;
+  double injection_start_s = 0.0;  // s, when the injection began: crack and event times are this
+                                   // plus injected time since
+  double half_length_cracks_m = 0.0, half_length_events_m = 0.0, half_length_fluid_m = 0.0;
+  std::int64_t events_beyond_fault = 0;
+  double fault_fluid_m3 = 0.0, beyond_fault_fluid_m3 = 0.0, leaked_fluid_m3 = 0.0;
+  double leaked_share = 0.0;    // -, leaked over injected
+  std::vector<FieldMagnitudeBin> magnitudes;  // lowest first
+};
+
 struct RunRecord {
   std::string run_id;           // must be registered (register_study) first
   RunStatus status = RunStatus::done;  // done or failed
@@ -140,6 +173,7 @@ struct RunRecord {
   std::vector<EventRecord> events;
   std::vector<TimeSample> timeseries;
   std::vector<SnapshotRecord> snapshots;
+  std::optional<FieldRecord> field;  // done runs with a fault and fluid only
 };
 
 }  // namespace fracmap::db

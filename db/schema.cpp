@@ -475,9 +475,69 @@ FROM (SELECT study, cell, prefracture, min(theta_deg) AS theta_deg,
                      fmt::arg("not_reached", cls("not_reached")));
 }
 
+// Version 7: the field figures of a run (issue 21, docs/decisions/0026),
+// one row per done run whose scene injects against a pre-fracture (the
+// fault, the first one; engine/field_metrics.h defines each figure), its
+// magnitude-frequency table, and the view field_runs that puts them beside
+// the study's points. Tables of their own: runs stored before keep none
+// (run them again to have them). Fluid volumes are m^3 per metre of
+// thickness at zero pressure; magnitudes from M0 per metre (2D).
+std::string migration7() {
+  using namespace scene_json;
+  return fmt::format(R"sql(
+CREATE TABLE field_results (
+  run_id TEXT PRIMARY KEY REFERENCES runs(run_id) ON DELETE CASCADE,
+  fault_class TEXT NOT NULL
+    CHECK (fault_class IN ('cross', 'dilate', 'arrest', 'not_reached', 'undecided')),
+  events INTEGER NOT NULL,                -- every clustered event, zero-moment ones included
+  events_shear INTEGER NOT NULL,
+  events_explosive INTEGER NOT NULL,
+  events_implosive INTEGER NOT NULL,
+  events_with_mw INTEGER NOT NULL,        -- finite magnitude: the run's rows in events
+  shear_share REAL NOT NULL,              -- shear over all events; 0 without events
+  mw_min REAL,                            -- NULL: no finite magnitude
+  mw_max REAL,
+  b_mc REAL,                              -- completeness by maximum curvature; NULL: no events
+  b_events INTEGER NOT NULL,              -- events at or above b_mc - 0.05
+  b_value REAL,                           -- Aki-Utsu; NULL: under 50 events above b_mc
+  b_sigma REAL,                           -- its standard error (Shi and Bolt)
+  b_a REAL,                               -- log10 N at b_mc
+  max_pressure_Pa REAL NOT NULL,          -- borehole
+  injected_volume_m3 REAL NOT NULL,
+  injection_start_s REAL NOT NULL,        -- crack and event times are this plus injected time
+  half_length_cracks_m REAL NOT NULL,     -- along x from the borehole centre: farthest injection crack off the bands
+  half_length_events_m REAL NOT NULL,     -- farthest event centroid
+  half_length_fluid_m REAL NOT NULL,      -- farthest pore above sigma_h at the end
+  events_beyond_fault INTEGER NOT NULL,   -- centroids past the fault's band, away from the borehole
+  fault_fluid_m3 REAL NOT NULL,           -- fluid gained by the fault band's pores
+  beyond_fault_fluid_m3 REAL NOT NULL,    -- fluid gained past the band (its line extended)
+  leaked_fluid_m3 REAL NOT NULL,          -- their sum: leaked through the fault
+  leaked_share REAL NOT NULL              -- leaked over injected
+) STRICT;
+
+CREATE TABLE field_magnitudes (
+  run_id TEXT NOT NULL REFERENCES runs(run_id) ON DELETE CASCADE,
+  bin INTEGER NOT NULL,                   -- 0: the lowest
+  mw REAL NOT NULL,                       -- bin centre, bins of 0.1
+  count INTEGER NOT NULL,                 -- events in [mw - 0.05, mw + 0.05)
+  cumulative INTEGER NOT NULL,            -- events at or above mw - 0.05
+  PRIMARY KEY (run_id, bin)
+) STRICT, WITHOUT ROWID;
+
+CREATE VIEW field_runs AS
+SELECT p.study AS study, p.idx AS point, p.cell AS cell, p.axes_json AS axes_json,
+  CAST(json_extract(r.scene_json, '{seed}') AS INTEGER) AS seed,
+  json_extract(r.scene_json, '{fidelity}') AS fidelity, r.status AS status, r.wall_s AS wall_s, f.*
+FROM points p
+JOIN runs r ON r.run_id = p.run_id
+JOIN field_results f ON f.run_id = r.run_id;
+)sql",
+                     fmt::arg("seed", kSeed), fmt::arg("fidelity", kFidelity));
+}
+
 const std::vector<std::string>& migrations() {
   static const std::vector<std::string> list = {kMigration1, migration2(), kMigration3, migration4(),
-                                                kMigration5, migration6()};
+                                                kMigration5, migration6(), migration7()};
   return list;
 }
 

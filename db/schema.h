@@ -18,8 +18,9 @@ inline constexpr std::int32_t kApplicationId = 0x46524D50;  // 'F' 'R' 'M' 'P'
 
 // The tables that hold a run's own rows, keyed by run_id beside the runs
 // row: what writing a run replaces and what `fracmap merge` copies.
-inline constexpr std::array<const char*, 6> kRunRowTables = {
-    "run_results", "outcomes", "cracks", "events", "timeseries", "snapshots"};
+inline constexpr std::array<const char*, 8> kRunRowTables = {
+    "run_results", "outcomes",      "cracks",        "events",
+    "timeseries",  "snapshots",     "field_results", "field_magnitudes"};
 
 // SQL text of each migration, in order; migrations()[i] goes from i to i+1.
 const std::vector<std::string>& migrations();

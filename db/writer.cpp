@@ -109,7 +109,7 @@ struct Statements {
   Statement insert_cell, select_cell, insert_number, select_number;
   Statement mark_running, mark_stopped, run_state;
   Statement update_run, insert_result, insert_outcome, insert_crack, insert_event, insert_sample,
-      insert_snapshot;
+      insert_snapshot, insert_field, insert_field_bin;
   std::vector<Statement> delete_children;
 };
 
@@ -174,7 +174,16 @@ Statements::Statements(const Connection& db)
           "?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15)"),
       insert_snapshot(db,
           "INSERT INTO snapshots(run_id, seq, time_s, kind, encoding, payload) "
-          "VALUES (?1, ?2, ?3, ?4, ?5, ?6)") {
+          "VALUES (?1, ?2, ?3, ?4, ?5, ?6)"),
+      insert_field(db,
+          "INSERT INTO field_results(run_id, fault_class, events, events_shear, events_explosive, "
+          "events_implosive, events_with_mw, shear_share, mw_min, mw_max, b_mc, b_events, b_value, "
+          "b_sigma, b_a, max_pressure_Pa, injected_volume_m3, injection_start_s, half_length_cracks_m, "
+          "half_length_events_m, half_length_fluid_m, events_beyond_fault, fault_fluid_m3, "
+          "beyond_fault_fluid_m3, leaked_fluid_m3, leaked_share) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, "
+          "?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, ?21, ?22, ?23, ?24, ?25, ?26)"),
+      insert_field_bin(db,
+          "INSERT INTO field_magnitudes(run_id, bin, mw, count, cumulative) VALUES (?1, ?2, ?3, ?4, ?5)") {
   for (const char* table : kRunRowTables) {
     delete_children.emplace_back(db, fmt::format("DELETE FROM {} WHERE run_id = ?1", table));
   }
@@ -397,6 +406,38 @@ void Handler::operator()(const RunRecord& run) {
       bind_optional(s, 14, ts.friction_J, "friction_J");
       bind_optional(s, 15, ts.released_J, "released_J");
       s.run();
+    }
+
+    if (run.field && run.status == RunStatus::done) {
+      const FieldRecord& f = *run.field;
+      Statement& s = st_.insert_field;
+      s.bind(1, id).bind(2, f.fault_class).bind(3, f.events).bind(4, f.events_shear)
+          .bind(5, f.events_explosive).bind(6, f.events_implosive).bind(7, f.events_with_mw)
+          .bind(8, finite(f.shear_share, "shear_share"));
+      bind_optional(s, 9, f.mw_min, "mw_min");
+      bind_optional(s, 10, f.mw_max, "mw_max");
+      bind_optional(s, 11, f.b_mc, "b_mc");
+      s.bind(12, f.b_events);
+      bind_optional(s, 13, f.b_value, "b_value");
+      bind_optional(s, 14, f.b_sigma, "b_sigma");
+      bind_optional(s, 15, f.b_a, "b_a");
+      s.bind(16, finite(f.max_pressure_Pa, "field max_pressure_Pa"))
+          .bind(17, finite(f.injected_volume_m3, "field injected_volume_m3"))
+          .bind(18, finite(f.injection_start_s, "injection_start_s"))
+          .bind(19, finite(f.half_length_cracks_m, "half_length_cracks_m"))
+          .bind(20, finite(f.half_length_events_m, "half_length_events_m"))
+          .bind(21, finite(f.half_length_fluid_m, "half_length_fluid_m"))
+          .bind(22, f.events_beyond_fault)
+          .bind(23, finite(f.fault_fluid_m3, "fault_fluid_m3"))
+          .bind(24, finite(f.beyond_fault_fluid_m3, "beyond_fault_fluid_m3"))
+          .bind(25, finite(f.leaked_fluid_m3, "leaked_fluid_m3"))
+          .bind(26, finite(f.leaked_share, "leaked_share"))
+          .run();
+      seq = 0;
+      for (const FieldMagnitudeBin& b : f.magnitudes) {
+        st_.insert_field_bin.bind(1, id).bind(2, seq++).bind(3, finite(b.mw, "magnitude bin"))
+            .bind(4, b.count).bind(5, b.cumulative).run();
+      }
     }
 
     seq = 0;

@@ -13,6 +13,24 @@
 
 namespace fracmap::engine {
 
+// Fluid that leaked through the fault (docs/decisions/0026), m^3 per metre
+// of thickness at zero pressure (the network's mass unit, fluid.h): what the
+// pores of a region hold at the end less what they held when the injection
+// began, summed over pores by their centroids. By mass conservation the gain
+// of a region without a source is the net flow into it.
+struct FaultLeakage {
+  double fault_fluid = 0.0;   // the band's region: |along| <= L_h, |across| <= L_t/2
+  double beyond_fluid = 0.0;  // past the band, away from the borehole (its line extended)
+  double leaked_fluid = 0.0;  // their sum: fluid that went into or through the fault
+  double leaked_share = 0.0;  // -, leaked over the injected volume (0 without injection)
+};
+
+// The leakage through `fault` from the pore fields at the injection's start
+// and end (SimulationResult::initial_pressure, final_pressure).
+FaultLeakage fault_leakage(const PreFracture& fault, double borehole_x, double borehole_y,
+                           const std::vector<PressureSample>& initial,
+                           const std::vector<PressureSample>& final, double injected_volume);
+
 struct FieldMetrics {
   std::uint32_t events = 0, shear = 0, explosive = 0, implosive = 0;
   double shear_share = 0.0;         // -, shear events over all (0 without events)
@@ -28,6 +46,7 @@ struct FieldMetrics {
   // extended), on the side away from the borehole: growth out of the zone the
   // fault bounds (0 without a pre-fracture).
   std::uint32_t events_beyond_fault = 0;
+  FaultLeakage leakage;  // 0 without a pre-fracture or fluid
 };
 
 inline constexpr double kMagnitudeBin = 0.1;

@@ -271,6 +271,7 @@ SimulationResult simulate(const Scene& scene, const Specimen& specimen,
     }
   };
   record();
+  if (w->fluid) r.initial_pressure = field;  // record() read the field as built
   if (w->fluid) {
     const double duration = scene.injection.duration;  // injected (physical) time
     const double cadence = scene.outputs.timeseries_interval > 0.0 ? scene.outputs.timeseries_interval

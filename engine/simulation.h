@@ -88,6 +88,10 @@ struct SimulationResult {
   std::vector<SeismicEvent> events;       // induced seismicity of the injection phase
   std::vector<PrefractureOutcome> outcomes;  // one per pre-fracture
   std::vector<PressureSample> final_pressure;  // pores at the end (empty without fluid)
+  // Pores when the injection began (the network as built on the confined
+  // specimen; empty without fluid): with final_pressure, the fluid a region
+  // gained (engine/field_metrics.h).
+  std::vector<PressureSample> initial_pressure;
   double final_pressure_time = 0.0;       // s since injection start, of final_pressure
   // Per pre-fracture, its band at every time-series sample (the last at
   // the end), bins of the scene's thresholds: what classify() reads.

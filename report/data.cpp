@@ -196,13 +196,14 @@ RunDetail ReportData::detail(const std::string& run_id) {
   RunDetail d;
   d.cracks = cracks(run_id);
   auto ev = db::run_query(
-      db_, fmt::format("SELECT time_s, x_m, y_m, m11, m12, m22, m0_Nm_per_m, mw, type FROM events "
-                       "WHERE run_id = {} ORDER BY seq",
+      db_, fmt::format("SELECT time_s, x_m, y_m, m11, m12, m22, m0_Nm_per_m, mw, type, duration_s "
+                       "FROM events WHERE run_id = {} ORDER BY seq",
                        sql_quote(run_id)));
   for (const auto& v : ev.rows) {
     d.events.push_back({value_double(v[0]), value_double(v[1]), value_double(v[2]),
                         value_double(v[3]), value_double(v[4]), value_double(v[5]),
-                        value_double(v[6]), value_double(v[7]), value_text(v[8])});
+                        value_double(v[6]), value_double(v[7]), value_text(v[8]),
+                        value_double(v[9])});
   }
   auto ts = db::run_query(
       db_, fmt::format("SELECT t_s, injection_pressure_Pa, injected_volume_m3, cracks_tensile, "
@@ -242,6 +243,95 @@ db::QueryResult ReportData::outcomes(const std::string& study) {
                        "points WHERE study = {} GROUP BY run_id) p ON p.run_id = o.run_id "
                        "ORDER BY p.first, o.prefracture",
                        sql_quote(study)));
+}
+
+std::string ReportData::study_text(const std::string& study) {
+  auto r = db::run_query(db_, fmt::format("SELECT t.text FROM studies s JOIN study_texts t ON "
+                                          "t.text_id = s.text_id WHERE s.name = {}",
+                                          sql_quote(study)));
+  return r.rows.empty() ? std::string() : value_text(r.rows.front()[0]);
+}
+
+std::vector<FieldRow> ReportData::field_rows(const std::string& study) {
+  std::vector<FieldRow> out;
+  // Databases older than schema version 7 have no field figures.
+  if (db_.query_int("SELECT count(*) FROM sqlite_schema WHERE type = 'view' AND name = 'field_runs'") == 0) {
+    return out;
+  }
+  auto r = db::run_query(
+      db_, fmt::format(
+               "SELECT f.point, f.cell, f.seed, f.fidelity, f.run_id, f.fault_class, f.wall_s, f.events, "
+               "f.events_shear, f.events_explosive, f.events_implosive, f.events_with_mw, f.shear_share, "
+               "f.mw_min, f.mw_max, f.b_mc, f.b_value, f.b_sigma, f.b_events, f.max_pressure_Pa, "
+               "f.injected_volume_m3, f.injection_start_s, f.half_length_cracks_m, f.half_length_events_m, "
+               "f.half_length_fluid_m, f.events_beyond_fault, f.fault_fluid_m3, f.beyond_fault_fluid_m3, "
+               "f.leaked_fluid_m3, f.leaked_share, "
+               "(SELECT max(t.t_s) FROM timeseries t WHERE t.run_id = f.run_id), f.b_a, "
+               "(SELECT json_extract(r.scene_json, '$.numerics.time_scale') FROM runs r WHERE r.run_id = f.run_id) "
+               "FROM field_runs f WHERE f.study = {} AND f.status = 'done' AND f.point = "
+               "(SELECT min(q.idx) FROM points q WHERE q.study = f.study AND q.run_id = f.run_id) "
+               "ORDER BY f.point",
+               sql_quote(study)));
+  const double nan = std::nan("");
+  for (const auto& v : r.rows) {
+    FieldRow f;
+    f.point = value_int(v[0]);
+    f.cell = value_int(v[1]);
+    f.seed = value_int(v[2]);
+    f.fidelity = value_text(v[3]);
+    f.run_id = value_text(v[4]);
+    f.fault_class = value_text(v[5]);
+    f.wall_s = value_double(v[6]);
+    f.events = value_int(v[7]);
+    f.shear = value_int(v[8]);
+    f.explosive = value_int(v[9]);
+    f.implosive = value_int(v[10]);
+    f.events_with_mw = value_int(v[11]);
+    f.shear_share = value_double(v[12]);
+    f.mw_min = value_double(v[13], nan);
+    f.mw_max = value_double(v[14], nan);
+    f.b_mc = value_double(v[15], nan);
+    f.b_value = value_double(v[16], nan);
+    f.b_sigma = value_double(v[17], nan);
+    f.b_events = value_int(v[18]);
+    f.max_pressure_Pa = value_double(v[19]);
+    f.injected_volume_m3 = value_double(v[20]);
+    f.injection_start_s = value_double(v[21]);
+    f.half_length_cracks_m = value_double(v[22]);
+    f.half_length_events_m = value_double(v[23]);
+    f.half_length_fluid_m = value_double(v[24]);
+    f.events_beyond_fault = value_int(v[25]);
+    f.fault_fluid_m3 = value_double(v[26]);
+    f.beyond_fault_fluid_m3 = value_double(v[27]);
+    f.leaked_fluid_m3 = value_double(v[28]);
+    f.leaked_share = value_double(v[29]);
+    f.injected_time_s = value_double(v[30]);
+    f.b_a = value_double(v[31], nan);
+    f.time_scale = value_double(v[32], 1.0);
+    out.push_back(std::move(f));
+  }
+  if (out.empty()) return out;
+  auto ax = db::run_query(db_, fmt::format("SELECT point, axis, value FROM point_axes WHERE study = {} "
+                                           "ORDER BY point",
+                                           sql_quote(study)));
+  std::map<std::int64_t, std::vector<std::pair<std::string, std::string>>> axes;
+  for (const auto& v : ax.rows) axes[value_int(v[0])].emplace_back(value_text(v[1]), value_text(v[2]));
+  for (FieldRow& f : out) {
+    if (auto it = axes.find(f.point); it != axes.end()) f.axes = it->second;
+  }
+  return out;
+}
+
+std::vector<MagnitudeRow> ReportData::magnitudes(const std::string& run_id) {
+  std::vector<MagnitudeRow> out;
+  if (db_.query_int("SELECT count(*) FROM sqlite_schema WHERE type = 'table' AND name = 'field_magnitudes'") == 0) {
+    return out;
+  }
+  auto r = db::run_query(db_, fmt::format("SELECT mw, count, cumulative FROM field_magnitudes WHERE run_id = {} "
+                                          "ORDER BY bin",
+                                          sql_quote(run_id)));
+  for (const auto& v : r.rows) out.push_back({value_double(v[0]), value_int(v[1]), value_int(v[2])});
+  return out;
 }
 
 }  // namespace fracmap::report

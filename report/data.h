@@ -67,6 +67,31 @@ struct EventRow {
   double time_s = 0.0, x_m = 0.0, y_m = 0.0;
   double m11 = 0.0, m12 = 0.0, m22 = 0.0, m0 = 0.0, mw = 0.0;
   std::string type;
+  double duration_s = 0.0;
+};
+
+// One field_runs row (db/schema.cpp version 7), SI; the optional figures
+// are NaN where NULL.
+struct FieldRow {
+  std::int64_t point = 0, cell = 0, seed = 0;
+  std::string fidelity, run_id, fault_class;
+  std::vector<std::pair<std::string, std::string>> axes;  // as MapRow::axes
+  double wall_s = 0.0;
+  std::int64_t events = 0, shear = 0, explosive = 0, implosive = 0, events_with_mw = 0;
+  double shear_share = 0.0, mw_min = 0.0, mw_max = 0.0;
+  double b_mc = 0.0, b_value = 0.0, b_sigma = 0.0, b_a = 0.0;
+  std::int64_t b_events = 0;
+  double max_pressure_Pa = 0.0, injected_volume_m3 = 0.0, injection_start_s = 0.0;
+  double half_length_cracks_m = 0.0, half_length_events_m = 0.0, half_length_fluid_m = 0.0;
+  std::int64_t events_beyond_fault = 0;
+  double fault_fluid_m3 = 0.0, beyond_fault_fluid_m3 = 0.0, leaked_fluid_m3 = 0.0, leaked_share = 0.0;
+  double injected_time_s = 0.0;  // the last time-series sample: how long it injected
+  double time_scale = 1.0;       // numerics.time_scale of its scene
+};
+
+struct MagnitudeRow {
+  double mw = 0.0;
+  std::int64_t count = 0, cumulative = 0;
 };
 
 struct RunDetail {
@@ -92,6 +117,11 @@ class ReportData {
   std::optional<std::string> run_status(const std::string& run_id);
   // outcomes rows of the study's runs (all columns).
   db::QueryResult outcomes(const std::string& study);
+  // The study file's text as registered (empty when unknown).
+  std::string study_text(const std::string& study);
+  // field_runs rows of the study, done runs only, in point order (one per run).
+  std::vector<FieldRow> field_rows(const std::string& study);
+  std::vector<MagnitudeRow> magnitudes(const std::string& run_id);
   db::Connection& connection() { return db_; }
 
  private:

@@ -82,8 +82,9 @@ struct Field {
   Drawing d;
   Axes ax;
   double px_per_m;
-  double X(double x) const { return ax.x(x * 1e3); }
-  double Y(double y) const { return ax.y(y * 1e3); }
+  double unit = 1e3;  // axis units per metre: mm for a laboratory block, m for a field slice
+  double X(double x) const { return ax.x(x * unit); }
+  double Y(double y) const { return ax.y(y * unit); }
   double R(double r) const { return r * px_per_m; }
   double legend_x() const { return ax.left + ax.width + 20; }
 };
@@ -94,9 +95,12 @@ Field make_field(const Frame& f, const std::string& title) {
   double ppm = std::min(size / wx, size / wy);
   double pw = wx * ppm, ph = wy * ppm;
   const double left = 72, top = 40;
-  Field fld{Drawing(left + pw + 220, top + ph + 58), {}, ppm};
-  fld.ax = Axes::make(left, top, pw, ph, f.x0 * 1e3, f.x1 * 1e3, f.y0 * 1e3, f.y1 * 1e3);
-  draw_axes(fld.d, fld.ax, "x (mm)", "y (mm)", title, false);
+  // Metres once the frame is a metre or more across (ticks of 10^5 mm read badly).
+  const double unit = std::max(wx, wy) >= 1.0 ? 1.0 : 1e3;
+  Field fld{Drawing(left + pw + 220, top + ph + 58), {}, ppm, unit};
+  fld.ax = Axes::make(left, top, pw, ph, f.x0 * unit, f.x1 * unit, f.y0 * unit, f.y1 * unit);
+  const char* u = unit == 1.0 ? "m" : "mm";
+  draw_axes(fld.d, fld.ax, fmt::format("x ({})", u), fmt::format("y ({})", u), title, false);
   return fld;
 }
 
@@ -124,6 +128,43 @@ void draw_context(Field& fld, const RunInfo& run, const Frame& f) {
 double legend_row(Field& fld, double y, const std::string& text) {
   fld.d.text(fld.legend_x() + 22, y + 4, text, 12);
   return y + 20;
+}
+
+void draw_arrow(Drawing& d, double xa, double ya, double xb, double yb, const Style& s) {
+  d.line(xa, ya, xb, yb, s);
+  double ang = std::atan2(yb - ya, xb - xa), h = 6.0;
+  Style head = fill_style(s.stroke_colour, s.stroke_colour, 1.0);
+  d.polyline({{xb, yb},
+              {xb - h * std::cos(ang - 0.45), yb - h * std::sin(ang - 0.45)},
+              {xb - h * std::cos(ang + 0.45), yb - h * std::sin(ang + 0.45)}},
+             true, head);
+}
+
+// Principal axes of an event's symmetric 2x2 moment tensor: unit vector
+// and eigenvalue of each.
+struct PrincipalAxis {
+  double ux, uy, value;
+};
+std::array<PrincipalAxis, 2> principal_axes(const EventRow& e) {
+  double mean = 0.5 * (e.m11 + e.m22), diff = 0.5 * (e.m11 - e.m22);
+  double rad = std::hypot(diff, e.m12);
+  double phi = 0.5 * std::atan2(2.0 * e.m12, e.m11 - e.m22);
+  return {PrincipalAxis{std::cos(phi), std::sin(phi), mean + rad},
+          PrincipalAxis{-std::sin(phi), std::cos(phi), mean - rad}};
+}
+
+// The glyph of one axis at pixel (x, y): a tension axis as outward arrows, a
+// compression axis as inward ones, `len` pixels each way.
+void draw_principal_axis(Drawing& d, double x, double y, const PrincipalAxis& a, double len,
+                         const Style& tension, const Style& compression) {
+  double dx = len * a.ux, dy = -len * a.uy;
+  if (a.value > 0.0) {
+    draw_arrow(d, x, y, x + dx, y + dy, tension);
+    draw_arrow(d, x, y, x - dx, y - dy, tension);
+  } else {
+    draw_arrow(d, x + dx, y + dy, x, y, compression);
+    draw_arrow(d, x - dx, y - dy, x, y, compression);
+  }
 }
 
 }  // namespace
@@ -714,50 +755,24 @@ std::optional<Drawing> moment_tensor_figure(const RunInfo& run, const RunDetail&
   if (!frame) return std::nullopt;
   Field fld = make_field(*frame, "Moment tensors (principal axes)");
   draw_context(fld, run, *frame);
-  struct Axis {
-    double x, y, ux, uy, value;
-  };
-  std::vector<Axis> axes;
   double vmax = 0.0;
   for (const auto& e : d.events) {
-    // Eigen-decomposition of the symmetric 2x2 tensor.
-    double mean = 0.5 * (e.m11 + e.m22), diff = 0.5 * (e.m11 - e.m22);
-    double rad = std::hypot(diff, e.m12);
-    double phi = 0.5 * std::atan2(2.0 * e.m12, e.m11 - e.m22);
-    double l1 = mean + rad, l2 = mean - rad;
-    axes.push_back({e.x_m, e.y_m, std::cos(phi), std::sin(phi), l1});
-    axes.push_back({e.x_m, e.y_m, -std::sin(phi), std::cos(phi), l2});
-    vmax = std::max({vmax, std::fabs(l1), std::fabs(l2)});
+    for (const PrincipalAxis& a : principal_axes(e)) vmax = std::max(vmax, std::fabs(a.value));
   }
   const double lmax = 26.0;
   const Style tension = stroke_style(kBlue, 1.8);
   const Style compression = stroke_style(kVermilion, 1.8, {4.0, 2.0});
-  auto arrow = [&](double xa, double ya, double xb, double yb, const Style& s) {
-    fld.d.line(xa, ya, xb, yb, s);
-    double ang = std::atan2(yb - ya, xb - xa), h = 6.0;
-    Style head = fill_style(s.stroke_colour, s.stroke_colour, 1.0);
-    fld.d.polyline({{xb, yb},
-                    {xb - h * std::cos(ang - 0.45), yb - h * std::sin(ang - 0.45)},
-                    {xb - h * std::cos(ang + 0.45), yb - h * std::sin(ang + 0.45)}},
-                   true, head);
-  };
-  for (const auto& a : axes) {
-    if (!(vmax > 0.0) || a.value == 0.0) continue;
-    double len = std::max(lmax * std::fabs(a.value) / vmax, 3.0);
-    double x = fld.X(a.x), y = fld.Y(a.y);
-    double dx = len * a.ux, dy = -len * a.uy;
-    if (a.value > 0.0) {  // tension axis: arrows point outwards
-      arrow(x, y, x + dx, y + dy, tension);
-      arrow(x, y, x - dx, y - dy, tension);
-    } else {  // compression axis: arrows point inwards
-      arrow(x + dx, y + dy, x, y, compression);
-      arrow(x - dx, y - dy, x, y, compression);
+  for (const auto& e : d.events) {
+    for (const PrincipalAxis& a : principal_axes(e)) {
+      if (!(vmax > 0.0) || a.value == 0.0) continue;
+      draw_principal_axis(fld.d, fld.X(e.x_m), fld.Y(e.y_m), a,
+                          std::max(lmax * std::fabs(a.value) / vmax, 3.0), tension, compression);
     }
   }
   double lx = fld.legend_x(), ly = fld.ax.top + 10;
-  arrow(lx, ly, lx + 18, ly, tension);
+  draw_arrow(fld.d, lx, ly, lx + 18, ly, tension);
   ly = legend_row(fld, ly - 4, "tension (T) axis") + 6;
-  arrow(lx + 18, ly, lx, ly, compression);
+  draw_arrow(fld.d, lx + 18, ly, lx, ly, compression);
   ly = legend_row(fld, ly - 4, "compression (P) axis") + 6;
   ly = legend_row(fld, ly, "length ∝ |eigenvalue|");
   legend_row(fld, ly, fmt::format("max {:.3g} N·m/m", vmax));
@@ -817,6 +832,302 @@ std::optional<Drawing> history_figure(const RunDetail& d) {
   entry(st, Marker::circle, "tensile");
   entry(ss, Marker::square, "shear");
   entry(sa, Marker::triangle, "total");
+  return dr;
+}
+
+// --- field figures (issue 21; the reference's Fig. 12-14) --------------------
+
+namespace {
+
+// Event colours by source type; shapes differ too, for greyscale prints.
+Rgb type_colour(const std::string& type) {
+  if (type == "shear") return kVermilion;
+  if (type == "explosive") return kBlue;
+  return kGreen;  // implosive
+}
+Marker type_marker(const std::string& type) {
+  if (type == "shear") return Marker::square;
+  if (type == "explosive") return Marker::circle;
+  return Marker::triangle_down;
+}
+constexpr std::array<const char*, 3> kEventTypes{"shear", "explosive", "implosive"};
+
+bool in_frame(const Frame& f, double x, double y, double r = 0.0) {
+  return x - r >= f.x0 && x + r <= f.x1 && y - r >= f.y0 && y + r <= f.y1;
+}
+
+
+// Crack lines (faint: the background the events are read against) inside the frame.
+void draw_cracks(Field& fld, const RunDetail& d, const Frame& f, bool faint) {
+  const Style tensile = faint ? stroke_style(Rgb{150, 190, 225}, 1.0) : stroke_style(Rgb{40, 90, 150}, 1.6);
+  const Style shear = faint ? stroke_style(Rgb{240, 175, 140}, 1.0) : stroke_style(Rgb{170, 60, 0}, 1.6);
+  for (const auto& c : d.cracks) {
+    if (!in_frame(f, c.x, c.y)) continue;
+    double half = std::max(0.5 * fld.R(c.size), 1.5);
+    double x = fld.X(c.x), y = fld.Y(c.y);
+    double dx = half * std::cos(c.angle), dy = -half * std::sin(c.angle);
+    fld.d.line(x - dx, y - dy, x + dx, y + dy, c.type == engine::CrackType::shear ? shear : tensile);
+  }
+}
+
+// The field figures' frame: the injection's cracks, the events and the
+// fault's band, padded by a fifth of their span (a 500 m slice is mostly far
+// field); the centre from the stored state, as field_frame.
+std::optional<Frame> activity_frame(const RunInfo& run, const RunDetail& d, double injection_start_s) {
+  auto whole = field_frame(d);
+  if (!whole) return std::nullopt;
+  const double inf = std::numeric_limits<double>::infinity();
+  Frame f{inf, -inf, inf, -inf, whole->has_centre, whole->cx, whole->cy};
+  auto grow = [&](double x, double y) {
+    f.x0 = std::min(f.x0, x);
+    f.x1 = std::max(f.x1, x);
+    f.y0 = std::min(f.y0, y);
+    f.y1 = std::max(f.y1, y);
+  };
+  for (const auto& c : d.cracks) {
+    if (c.time >= injection_start_s) grow(c.x, c.y);
+  }
+  for (const auto& e : d.events) grow(e.x_m, e.y_m);
+  if (f.has_centre) {
+    grow(f.cx, f.cy);
+    for (const auto& pf : run.scene.prefractures) {
+      const double ux = std::cos(pf.theta), uy = std::sin(pf.theta);
+      grow(f.cx + pf.distance + pf.half_length * ux, f.cy + pf.half_length * uy);
+      grow(f.cx + pf.distance - pf.half_length * ux, f.cy - pf.half_length * uy);
+    }
+  }
+  if (!(f.x1 > f.x0) || !(f.y1 > f.y0)) return whole;
+  const double pad = 0.2 * std::max(f.x1 - f.x0, f.y1 - f.y0);
+  f.x0 = std::max(whole->x0, f.x0 - pad);
+  f.x1 = std::min(whole->x1, f.x1 + pad);
+  f.y0 = std::max(whole->y0, f.y0 - pad);
+  f.y1 = std::min(whole->y1, f.y1 + pad);
+  return f;
+}
+
+double type_legend(Field& fld, double ly, const RunDetail& d) {
+  for (const char* t : kEventTypes) {
+    const auto n = std::count_if(d.events.begin(), d.events.end(), [&](const EventRow& e) { return e.type == t; });
+    draw_marker(fld.d, type_marker(t), fld.legend_x() + 8, ly, 9.0, type_colour(t), true);
+    ly = legend_row(fld, ly - 4, fmt::format("{} ({})", t, n)) + 4;
+  }
+  return ly;
+}
+
+}  // namespace
+
+std::optional<Drawing> field_events_figure(const RunInfo& run, const RunDetail& d, double injection_start_s) {
+  if (d.events.empty()) return std::nullopt;
+  auto frame = activity_frame(run, d, injection_start_s);
+  if (!frame) return std::nullopt;
+  Field fld = make_field(*frame, "Events over cracks and fluid pressure");
+  double pmax = 0.0, rmean = 0.0;
+  if (d.snapshot) {
+    const auto& s = d.snapshot->state;
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+      rmean += s.radius[i];
+      if (std::isfinite(s.pressure[i])) pmax = std::max(pmax, s.pressure[i]);
+    }
+    if (!s.x.empty()) rmean /= static_cast<double>(s.x.size());
+    Style dot = fill_style(Rgb{120, 160, 210}, kBlack, 0.0);
+    dot.stroke = false;
+    dot.opacity = 0.35;
+    const double rmax_px = std::max(1.3 * fld.R(rmean), 3.0);
+    for (std::size_t i = 0; pmax > 0.0 && i < s.x.size(); ++i) {
+      if (!(s.pressure[i] > 0.0) || !in_frame(*frame, s.x[i], s.y[i], s.radius[i])) continue;
+      fld.d.circle(fld.X(s.x[i]), fld.Y(s.y[i]), rmax_px * std::sqrt(s.pressure[i] / pmax), dot);
+    }
+  }
+  draw_cracks(fld, d, *frame, false);
+  draw_context(fld, run, *frame);
+  double m0 = d.events.front().mw, m1 = m0;
+  for (const auto& e : d.events) {
+    m0 = std::min(m0, e.mw);
+    m1 = std::max(m1, e.mw);
+  }
+  auto size = [&](double mw) { return m1 > m0 ? 7.0 + 10.0 * (mw - m0) / (m1 - m0) : 10.0; };
+  std::vector<const EventRow*> order;
+  for (const auto& e : d.events) order.push_back(&e);
+  std::stable_sort(order.begin(), order.end(), [](const EventRow* a, const EventRow* b) { return a->mw > b->mw; });
+  for (const EventRow* e : order) {
+    draw_marker(fld.d, type_marker(e->type), fld.X(e->x_m), fld.Y(e->y_m), size(e->mw), type_colour(e->type), true);
+  }
+  double ly = type_legend(fld, fld.ax.top + 12, d);
+  for (double mw : {m1, m0}) {
+    draw_marker(fld.d, Marker::circle, fld.legend_x() + 8, ly, size(mw), kDarkGrey, false);
+    ly = legend_row(fld, ly - 4, fmt::format("Mw {:.2f}", mw)) + 8;
+    if (m1 == m0) break;
+  }
+  ly = legend_row(fld, ly, "cracks: dark lines") + 2;
+  if (pmax > 0.0) {
+    ly = legend_row(fld, ly, "pressure: area ∝ p,");
+    ly = legend_row(fld, ly - 4, fmt::format("max {} MPa", mpa(pmax / 1e6)));
+    legend_row(fld, ly - 4, fmt::format("at t = {:.4g} s", d.snapshot->state.time));
+  }
+  return std::move(fld.d);
+}
+
+std::optional<Drawing> field_sources_figure(const RunInfo& run, const RunDetail& d, double injection_start_s) {
+  if (d.events.empty()) return std::nullopt;
+  auto frame = activity_frame(run, d, injection_start_s);
+  if (!frame) return std::nullopt;
+  Field fld = make_field(*frame, "Shear and tensile events: moment tensors");
+  draw_cracks(fld, d, *frame, true);
+  draw_context(fld, run, *frame);
+  double vmax = 0.0;
+  for (const auto& e : d.events) {
+    for (const PrincipalAxis& a : principal_axes(e)) vmax = std::max(vmax, std::fabs(a.value));
+  }
+  const double lmax = 24.0;
+  for (const auto& e : d.events) {
+    const Rgb c = type_colour(e.type);
+    const Style tension = stroke_style(c, 1.6), compression = stroke_style(c, 1.6, {4.0, 2.0});
+    for (const PrincipalAxis& a : principal_axes(e)) {
+      if (!(vmax > 0.0) || a.value == 0.0) continue;
+      draw_principal_axis(fld.d, fld.X(e.x_m), fld.Y(e.y_m), a, std::max(lmax * std::fabs(a.value) / vmax, 3.0),
+                          tension, compression);
+    }
+  }
+  double ly = type_legend(fld, fld.ax.top + 12, d) + 6;
+  const double lx = fld.legend_x();
+  draw_arrow(fld.d, lx, ly, lx + 18, ly, stroke_style(kDarkGrey, 1.6));
+  ly = legend_row(fld, ly - 4, "tension (T) axis") + 6;
+  draw_arrow(fld.d, lx + 18, ly, lx, ly, stroke_style(kDarkGrey, 1.6, {4.0, 2.0}));
+  ly = legend_row(fld, ly - 4, "compression (P) axis") + 6;
+  ly = legend_row(fld, ly, "length ∝ |eigenvalue|");
+  legend_row(fld, ly, fmt::format("max {:.3g} N·m/m", vmax));
+  return std::move(fld.d);
+}
+
+std::optional<LargestEvent> largest_event_figure(const RunDetail& d,
+                                                 const std::vector<db::StateSnapshot>& states,
+                                                 double injection_start_s, double time_scale) {
+  if (d.events.empty() || states.empty()) return std::nullopt;
+  const EventRow& e = *std::max_element(d.events.begin(), d.events.end(),
+                                        [](const EventRow& a, const EventRow& b) { return a.mw < b.mw; });
+  // The state stored nearest the event (state times count from the injection's start).
+  const double t_event = e.time_s - injection_start_s;
+  const db::StateSnapshot* near = &states.front();
+  for (const auto& s : states) {
+    if (std::fabs(s.state.time - t_event) < std::fabs(near->state.time - t_event)) near = &s;
+  }
+  const auto& s = near->state;
+  if (s.x.empty()) return std::nullopt;
+  double rmean = 0.0;
+  for (double r : s.radius) rmean += r;
+  rmean /= static_cast<double>(s.x.size());
+  // A window of 10 mean diameters each side of the centroid: the source and
+  // its neighbours at a readable scale.
+  const double half = 20.0 * rmean;
+  // (No band outline or borehole: they reach past the window; the band's
+  // particles are shaded.)
+  const Frame f{e.x_m - half, e.x_m + half, e.y_m - half, e.y_m + half};
+  Field fld = make_field(f, fmt::format("Largest event, Mw {:.2f} ({})", e.mw, e.type));
+  auto inside = [&](double x, double y, double r = 0.0) { return in_frame(f, x, y, r); };
+  double vmax = 0.0;
+  for (std::size_t i = 0; i < s.x.size(); ++i) {
+    if (inside(s.x[i], s.y[i])) vmax = std::max(vmax, std::hypot(s.vx[i], s.vy[i]));
+  }
+  const Style outline = stroke_style(Rgb{200, 200, 200}, 0.6);
+  const Style band = fill_style(kLightGrey, kLightGrey, 0.3);
+  for (std::size_t i = 0; i < s.x.size(); ++i) {
+    if (!inside(s.x[i], s.y[i], s.radius[i])) continue;
+    fld.d.circle(fld.X(s.x[i]), fld.Y(s.y[i]), fld.R(s.radius[i]), s.in_band[i] ? band : outline);
+  }
+  // Cracks of the event's time window strong, others faint: crack and event
+  // times are injected time, the duration mechanical (the window spans
+  // duration x time_scale of injected time).
+  const double window = e.duration_s * time_scale;
+  const Style tensile = stroke_style(kBlue, 2.2), shear = stroke_style(kVermilion, 2.2);
+  const Style faint_t = stroke_style(Rgb{150, 190, 225}, 1.0), faint_s = stroke_style(Rgb{240, 175, 140}, 1.0);
+  std::size_t in_window = 0;
+  for (const auto& c : d.cracks) {
+    if (!inside(c.x, c.y)) continue;
+    const bool now = c.time >= e.time_s && c.time <= e.time_s + window;
+    in_window += now;
+    double hl = std::max(0.5 * fld.R(c.size), 2.0);
+    double x = fld.X(c.x), y = fld.Y(c.y), dx = hl * std::cos(c.angle), dy = -hl * std::sin(c.angle);
+    const bool sh = c.type == engine::CrackType::shear;
+    fld.d.line(x - dx, y - dy, x + dx, y + dy, now ? (sh ? shear : tensile) : (sh ? faint_s : faint_t));
+  }
+  // Particle velocities: arrows, the fastest 0.8 of a mean diameter long.
+  const Style vel = stroke_style(kDarkGrey, 1.0);
+  const double vlen = 1.6 * fld.R(rmean);
+  for (std::size_t i = 0; vmax > 0.0 && i < s.x.size(); ++i) {
+    if (!inside(s.x[i], s.y[i], s.radius[i])) continue;
+    const double v = std::hypot(s.vx[i], s.vy[i]);
+    if (!(v > 0.0)) continue;
+    const double l = vlen * v / vmax, x = fld.X(s.x[i]), y = fld.Y(s.y[i]);
+    if (l < 10.0) {  // too short for a head
+      fld.d.line(x, y, x + l * s.vx[i] / v, y - l * s.vy[i] / v, vel);
+    } else {
+      draw_arrow(fld.d, x, y, x + l * s.vx[i] / v, y - l * s.vy[i] / v, vel);
+    }
+  }
+  // The event: its centroid and moment tensor.
+  const Rgb c = type_colour(e.type);
+  double amax = 0.0;
+  for (const PrincipalAxis& a : principal_axes(e)) amax = std::max(amax, std::fabs(a.value));
+  for (const PrincipalAxis& a : principal_axes(e)) {
+    if (!(amax > 0.0) || a.value == 0.0) continue;
+    draw_principal_axis(fld.d, fld.X(e.x_m), fld.Y(e.y_m), a, std::max(40.0 * std::fabs(a.value) / amax, 4.0),
+                        stroke_style(c, 2.4), stroke_style(c, 2.4, {5.0, 3.0}));
+  }
+  draw_marker(fld.d, type_marker(e.type), fld.X(e.x_m), fld.Y(e.y_m), 12.0, c, false);
+  double ly = fld.ax.top + 12, lx = fld.legend_x();
+  draw_arrow(fld.d, lx, ly, lx + 18, ly, vel);
+  ly = legend_row(fld, ly - 4, "particle velocity,");
+  ly = legend_row(fld, ly - 4, fmt::format("max {:.3g} m/s,", vmax));
+  ly = legend_row(fld, ly - 4, fmt::format("state at t = {:.4g} s", s.time));
+  ly = legend_row(fld, ly - 4, fmt::format("(event at {:.4g} s)", t_event)) + 4;
+  fld.d.line(lx, ly, lx + 16, ly, tensile);
+  ly = legend_row(fld, ly - 4, "crack in the event's window") + 4;
+  fld.d.line(lx, ly, lx + 16, ly, faint_t);
+  ly = legend_row(fld, ly - 4, "other crack") + 4;
+  draw_arrow(fld.d, lx, ly, lx + 18, ly, stroke_style(c, 2.4));
+  ly = legend_row(fld, ly - 4, "event T axis (P dashed)") + 4;
+  ly = legend_row(fld, ly, fmt::format("M0 {:.3g} N·m/m", e.m0));
+  legend_row(fld, ly - 4, fmt::format("duration {:.3g} s", e.duration_s));
+  return LargestEvent{std::move(fld.d), e, s.time, t_event, in_window};
+}
+
+std::optional<Drawing> magnitude_frequency_figure(const std::vector<MagnitudeRow>& bins, double b_value,
+                                                  double b_a, double b_mc) {
+  if (bins.empty()) return std::nullopt;
+  Drawing dr(560, 380);
+  double m0 = bins.front().mw - 0.05, m1 = bins.back().mw + 0.05;
+  double nmax = 1.0;
+  for (const auto& b : bins) nmax = std::max(nmax, static_cast<double>(b.cumulative));
+  double lo = m0, hi = m1, ylo = 0.0, yhi = std::ceil(std::log10(nmax) + 0.2);
+  nice_range(lo, hi);
+  Axes a = Axes::make(72, 40, 330, 280, lo, hi, ylo, yhi);
+  draw_axes(dr, a, "moment magnitude Mw (-)", "log10 N (-)", "Magnitude-frequency");
+  for (const auto& b : bins) {
+    if (b.cumulative > 0) {
+      draw_marker(dr, Marker::circle, a.x(b.mw), a.y(std::log10(static_cast<double>(b.cumulative))), 7.0, kBlack, true);
+    }
+    if (b.count > 0) {
+      draw_marker(dr, Marker::square, a.x(b.mw), a.y(std::log10(static_cast<double>(b.count))), 6.0, kBlue, false);
+    }
+  }
+  double ly = a.top + 14, lx = a.left + a.width + 20;
+  draw_marker(dr, Marker::circle, lx + 6, ly - 4, 7.0, kBlack, true);
+  dr.text(lx + 18, ly, "N at or above Mw", 12);
+  ly += 20;
+  draw_marker(dr, Marker::square, lx + 6, ly - 4, 6.0, kBlue, false);
+  dr.text(lx + 18, ly, "N in the bin (0.1)", 12);
+  ly += 20;
+  if (std::isfinite(b_value) && std::isfinite(b_a) && std::isfinite(b_mc)) {
+    // log10 N = a - b (M - Mc): a is log10 N at Mc.
+    const double x0 = b_mc, x1 = m1;
+    const Style fit = stroke_style(kVermilion, 1.8, {6.0, 3.0});
+    dr.line(a.x(x0), a.y(b_a), a.x(x1), a.y(b_a - b_value * (x1 - x0)), fit);
+    dr.line(lx, ly - 4, lx + 14, ly - 4, fit);
+    dr.text(lx + 18, ly, fmt::format("fit b = {:.2f}, Mc {:.1f}", b_value, b_mc), 12);
+  } else {
+    dr.text(lx, ly, "no b-value fit (under 50", 12);
+    dr.text(lx, ly + 16, "events above Mc)", 12);
+  }
   return dr;
 }
 

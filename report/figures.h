@@ -69,4 +69,29 @@ std::optional<Drawing> events_figure(const RunInfo& run, const RunDetail& d);
 std::optional<Drawing> moment_tensor_figure(const RunInfo& run, const RunDetail& d);
 std::optional<Drawing> history_figure(const RunDetail& d);
 
+// The field section's figures (issue 21, the reference's Fig. 12-14); axes
+// in metres for a field slice. Events over the cracks and the fluid pressure
+// of the latest state, marker by source type, size by Mw:
+// (Frames on the injection's cracks, the events and the fault, not the whole slice.)
+std::optional<Drawing> field_events_figure(const RunInfo& run, const RunDetail& d, double injection_start_s);
+// Each event's moment-tensor principal axes, coloured by source type:
+std::optional<Drawing> field_sources_figure(const RunInfo& run, const RunDetail& d, double injection_start_s);
+// The largest event close up: particles, their velocities in the stored
+// state nearest the event's time, the cracks of its window (duration x
+// time_scale of injected time: durations are mechanical), its tensor.
+struct LargestEvent {
+  Drawing drawing;
+  EventRow event;
+  double state_time_s = 0.0;   // the state drawn, s since injection start
+  double event_time_s = 0.0;   // the event, likewise
+  std::size_t window_cracks = 0;  // cracks in the frame within [time, time + duration]
+};
+std::optional<LargestEvent> largest_event_figure(const RunDetail& d,
+                                                 const std::vector<db::StateSnapshot>& states,
+                                                 double injection_start_s, double time_scale);
+// log10 of the cumulative and per-bin counts against Mw, the fit's line
+// where b_value is finite.
+std::optional<Drawing> magnitude_frequency_figure(const std::vector<MagnitudeRow>& bins, double b_value,
+                                                  double b_a, double b_mc);
+
 }  // namespace fracmap::report

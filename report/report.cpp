@@ -14,6 +14,7 @@
 #include "report/data.h"
 #include "report/drawing.h"
 #include "report/figures.h"
+#include "studies/field_reference.h"
 
 namespace fracmap::report {
 
@@ -25,7 +26,7 @@ constexpr const char* kCss = R"css(
 body { font-family: "DejaVu Sans", Verdana, sans-serif; color: #111; background: #fff;
        margin: 1.5em auto; max-width: 1200px; padding: 0 1em; line-height: 1.4; }
 h1 { font-size: 1.6em; } h2 { font-size: 1.35em; border-bottom: 2px solid #444; margin-top: 2em; }
-h3 { font-size: 1.15em; margin-top: 1.6em; }
+h3 { font-size: 1.15em; margin-top: 1.6em; } h4 { font-size: 1.02em; margin-top: 1.2em; }
 figure { margin: 1em 0; } figcaption { font-size: 0.9em; color: #333; max-width: 900px; }
 svg { max-width: 100%; height: auto; display: block; }
 table { border-collapse: collapse; font-size: 0.82em; margin: 0.5em 0 1em 0; }
@@ -97,6 +98,180 @@ std::string status_line(const std::vector<RunInfo>& runs) {
   std::string out;
   for (const auto& [k, n] : counts) out += fmt::format("{}{} {}", out.empty() ? "" : ", ", n, k);
   return out.empty() ? "no runs" : out;
+}
+
+std::string fixed(double v, int digits) {
+  return std::isfinite(v) ? fmt::format("{:.{}f}", v, digits) : std::string("—");
+}
+
+std::string axes_text(const std::vector<std::pair<std::string, std::string>>& axes) {
+  std::string out;
+  for (const auto& [k, v] : axes) out += (out.empty() ? "" : ", ") + axis_label(k, v);
+  return out;
+}
+
+std::string b_text(const FieldRow& f) {
+  if (!std::isfinite(f.b_value)) {
+    return fmt::format("— ({} events above Mc, 50 needed)", f.b_events);
+  }
+  return fmt::format("{:.2f} ± {:.2f} (Mc {:.1f}, {} events)", f.b_value, f.b_sigma, f.b_mc, f.b_events);
+}
+
+// The field section of a study whose scene is a field preset (issue 21): the
+// stored field figures per run, the model against the recorded figures
+// (studies/records/), and the reference's Fig. 12-14 kind of figures for the
+// run with the most events.
+void field_section(Builder& b, ReportData& data, const std::string& study, const std::vector<RunInfo>& runs) {
+  const std::string preset = study::scene_preset_of(data.study_text(study));
+  if (!study::is_field_preset(preset)) return;
+  const std::string sid = slug(study);
+  std::string& h = b.html;
+  h += fmt::format("<h3 id=\"field-{}\">Field figures</h3>\n", sid);
+  const std::vector<FieldRow> rows = data.field_rows(study);
+  if (rows.empty()) {
+    h += "<p>No field figures are stored for this study's runs (none done yet, or done before schema "
+         "version 7): run the study again with this fracmap to have them.</p>\n";
+    return;
+  }
+  h += fmt::format(
+      "<p>The scene <code>{}</code> is a field slice: each done run's field figures as the table "
+      "<code>field_results</code> stores them (view <code>field_runs</code>; docs/decisions/0026). "
+      "Events count every clustered event; magnitudes come from M0 per metre of thickness (2D). "
+      "Leaked through the fault: the fluid the fault band's pores and those past it gained over "
+      "the injection, m³ per metre at zero pressure.</p>\n",
+      esc(preset));
+  h += "<div class=\"scroll\"><table class=\"field-runs\">\n<tr>";
+  for (const char* c : {"point", "axes", "seed", "fidelity", "events", "shear", "explosive", "implosive",
+                        "shear share (%)", "Mw min", "Mw max", "b-value", "max pressure (MPa)",
+                        "injected (m³/m)", "fault class", "half-length, cracks (m)", "half-length, events (m)",
+                        "half-length, fluid-filled (m)", "events beyond the fault", "leaked (m³/m)",
+                        "leaked (% of injected)", "wall (s)", "run"}) {
+    h += fmt::format("<th>{}</th>", esc(c));
+  }
+  h += "</tr>\n";
+  for (const FieldRow& f : rows) {
+    h += "<tr>" + cell(std::to_string(f.point), false) + cell(axes_text(f.axes), true) +
+         cell(std::to_string(f.seed), false) + cell(f.fidelity, true) + cell(std::to_string(f.events), false) +
+         cell(std::to_string(f.shear), false) + cell(std::to_string(f.explosive), false) +
+         cell(std::to_string(f.implosive), false) + cell(fixed(100.0 * f.shear_share, 1), false) +
+         cell(fixed(f.mw_min, 2), false) + cell(fixed(f.mw_max, 2), false) + cell(b_text(f), true) +
+         cell(fixed(f.max_pressure_Pa / 1e6, 2), false) + cell(fmt::format("{:.4g}", f.injected_volume_m3), false) +
+         cell(f.fault_class, true) + cell(fixed(f.half_length_cracks_m, 1), false) +
+         cell(fixed(f.half_length_events_m, 1), false) + cell(fixed(f.half_length_fluid_m, 1), false) +
+         cell(std::to_string(f.events_beyond_fault), false) + cell(fmt::format("{:.4g}", f.leaked_fluid_m3), false) +
+         cell(fixed(100.0 * f.leaked_share, 1), false) + cell(fixed(f.wall_s, 1), false) + run_link(f.run_id) +
+         "</tr>\n";
+  }
+  h += "</table></div>\n";
+
+  // The model against the record.
+  const study::FieldReference* rec = study::find_field_reference(preset);
+  if (rec == nullptr) {
+    h += fmt::format("<p>No recorded figures are kept for <code>{}</code> (studies/records/).</p>\n", esc(preset));
+  } else {
+    h += fmt::format("<h4>Model against the record</h4>\n<p>Record: {} (<code>{}</code>){}.</p>\n",
+                     esc(rec->reference), esc(rec->file), rec->note.empty() ? "" : "; " + esc(rec->note));
+    h += "<div class=\"scroll\"><table class=\"field-record\">\n<tr><th>figure</th><th>unit</th><th>record</th>";
+    for (const FieldRow& f : rows) {
+      const std::string a = axes_text(f.axes);
+      h += fmt::format("<th>model, point {}{}</th>", f.point, a.empty() ? "" : " (" + esc(a) + ")");
+    }
+    h += "</tr>\n";
+    const std::string not_reported = "not reported";
+    auto row = [&](const std::string& figure, const std::string& unit, const std::string& record, auto model) {
+      h += "<tr>" + cell(figure, true) + cell(unit, true) + cell(record, true);
+      for (const FieldRow& f : rows) h += cell(model(f), false);
+      h += "</tr>\n";
+    };
+    row("located events", "-",
+        fmt::format("{} ({} upper layer, {} lower)", rec->events_located, rec->events_upper_layer,
+                    rec->events_lower_layer),
+        [](const FieldRow& f) { return fmt::format("{} with a magnitude ({} clustered)", f.events_with_mw, f.events); });
+    row("shear / explosive / implosive events", "-", not_reported,
+        [](const FieldRow& f) { return fmt::format("{} / {} / {}", f.shear, f.explosive, f.implosive); });
+    row("shear share", "%", not_reported, [](const FieldRow& f) { return fixed(100.0 * f.shear_share, 1); });
+    row("Mw, smallest", "-", fmt::format("{:.2f}", rec->mw_min), [](const FieldRow& f) { return fixed(f.mw_min, 2); });
+    row("Mw, largest", "-", fmt::format("{:.2f}", rec->mw_max), [](const FieldRow& f) { return fixed(f.mw_max, 2); });
+    row("Gutenberg-Richter b-value", "-", not_reported, [](const FieldRow& f) { return b_text(f); });
+    row("pressure, maximum", "MPa", fmt::format("below {:g} (treating pressure)", rec->treating_pressure_max_Pa / 1e6),
+        [](const FieldRow& f) { return fmt::format("{:.2f} (borehole, effective)", f.max_pressure_Pa / 1e6); });
+    row("injection time", "h", fmt::format("{:g}", rec->injection_s / 3600.0),
+        [](const FieldRow& f) { return fixed(f.injected_time_s / 3600.0, 2); });
+    row("fault class", "-", not_reported, [](const FieldRow& f) { return f.fault_class; });
+    row("leaked through the fault", "m³/m (% of injected)", rec->fault_leakage.empty() ? not_reported : rec->fault_leakage,
+        [](const FieldRow& f) { return fmt::format("{:.4g} ({:.1f} %)", f.leaked_fluid_m3, 100.0 * f.leaked_share); });
+    row("half-length: cracks / events / fluid-filled", "m", not_reported, [](const FieldRow& f) {
+      return fmt::format("{:.1f} / {:.1f} / {:.1f}", f.half_length_cracks_m, f.half_length_events_m,
+                         f.half_length_fluid_m);
+    });
+    row("events beyond the fault", "-", not_reported,
+        [](const FieldRow& f) { return std::to_string(f.events_beyond_fault); });
+    h += "</table></div>\n<p>Read with care: the model is a 2D slice (moments and fluid volumes per metre "
+         "of thickness) against a 3D record, so event counts and magnitudes compare in range and "
+         "order, not one for one; the scene's stresses are effective (PHYSICS.md 5), so its pressures "
+         "are above the reservoir's initial pore pressure, while the record's is the treating pressure "
+         "as reported.</p>\n";
+  }
+
+  // Figures of the run with the most events (the first in point order on a tie).
+  const FieldRow* shown = &rows.front();
+  for (const FieldRow& f : rows) {
+    if (f.events_with_mw > shown->events_with_mw) shown = &f;
+  }
+  auto info = std::find_if(runs.begin(), runs.end(), [&](const RunInfo& r) { return r.run_id == shown->run_id; });
+  if (info == runs.end()) return;
+  const std::string a = axes_text(shown->axes);
+  h += fmt::format("<h4>Run of point {}{}: its events</h4>\n", shown->point, a.empty() ? "" : " (" + esc(a) + ")");
+  const RunDetail d = data.detail(shown->run_id);
+  const std::string stem = fmt::format("{}-field-{}", sid, slug(shown->run_id));
+  int drawn = 0;
+  auto add = [&](const std::optional<Drawing>& fig, const char* what, const std::string& label,
+                 const std::string& caption) {
+    if (!fig) return;
+    ++drawn;
+    h += b.figure(*fig, fmt::format("{}-{}", stem, what), label, caption);
+  };
+  add(field_events_figure(*info, d, shown->injection_start_s), "events",
+      fmt::format("Field events over cracks and pressure, point {}", shown->point),
+      fmt::format("The reference's Fig. 12 kind: {} events at their centroids (square shear, circle "
+                  "explosive, triangle implosive; size by Mw) over the cracks (faint) and the fluid "
+                  "pressure of the latest stored state (area ∝ p); the fault's band dashed, the borehole "
+                  "white; framed on the injection's cracks, the events and the fault.",
+                  d.events.size()));
+  add(field_sources_figure(*info, d, shown->injection_start_s), "sources",
+      fmt::format("Shear and tensile events with their moment tensors, point {}", shown->point),
+      "The reference's Fig. 13 kind: each event's moment-tensor principal axes at its centroid, "
+      "tension (T) as outward arrows, compression (P) as inward dashed ones, length ∝ |eigenvalue|, "
+      "coloured by source type.");
+  if (auto big = largest_event_figure(d, data.state_snapshots(shown->run_id), shown->injection_start_s,
+                                      shown->time_scale)) {
+    ++drawn;
+    h += b.figure(big->drawing, fmt::format("{}-largest", stem),
+                  fmt::format("The largest event, point {}", shown->point),
+                  fmt::format("The reference's Fig. 14 kind: the largest event (Mw {:.2f}, {}, M0 {:.3g} N·m/m, "
+                              "{:.3g} s long, mechanical time) close up, 10 mean diameters each side of its centroid: "
+                              "particles with their velocities in the stored state nearest the event "
+                              "(t = {:.4g} s since the injection began; the event at {:.4g} s: the velocities "
+                              "are of that state, not of the event's instant), the {} cracks of the event's "
+                              "window (its duration × the time scale {:g} of injected time) strong, its moment "
+                              "tensor's axes.",
+                              big->event.mw, esc(big->event.type), big->event.m0, big->event.duration_s,
+                              big->state_time_s, big->event_time_s, big->window_cracks, shown->time_scale));
+  }
+  const std::vector<MagnitudeRow> mags = data.magnitudes(shown->run_id);
+  add(magnitude_frequency_figure(mags, shown->b_value, shown->b_a, shown->b_mc), "magnitudes",
+      fmt::format("Magnitude-frequency, point {}", shown->point),
+      fmt::format("Cumulative and per-bin event counts against Mw (bins of 0.1); b-value {}.", esc(b_text(*shown))));
+  if (drawn == 0) h += "<p>This run stored no events to draw.</p>\n";
+  if (!mags.empty()) {
+    h += "<details><summary>Magnitude-frequency table</summary>\n<table class=\"field-magnitudes\">\n"
+         "<tr><th>Mw (bin centre)</th><th>events in the bin</th><th>events at or above</th></tr>\n";
+    for (const MagnitudeRow& m : mags) {
+      h += "<tr>" + cell(fmt::format("{:.1f}", m.mw), false) + cell(std::to_string(m.count), false) +
+           cell(std::to_string(m.cumulative), false) + "</tr>\n";
+    }
+    h += "</table></details>\n";
+  }
 }
 
 void study_section(Builder& b, ReportData& data, const std::string& study,
@@ -202,6 +377,8 @@ void study_section(Builder& b, ReportData& data, const std::string& study,
     h += "</tr>\n";
   }
   h += "</table></div>\n";
+
+  field_section(b, data, study, runs);
 
   // Metrics per run.
   db::QueryResult oc = data.outcomes(study);

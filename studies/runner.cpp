@@ -32,6 +32,7 @@
 #include "engine/simulation.h"
 #include "studies/build_info.h"
 #include "studies/canonical.h"
+#include "studies/field_rows.h"
 
 namespace fracmap::study {
 
@@ -399,6 +400,8 @@ db::RunRecord Runner::make_record(const Job& job, const engine::SimulationResult
     ev.type = static_cast<db::EventType>(static_cast<std::uint8_t>(e.type));
     rec.events.push_back(ev);
   }
+  // The field figures (docs/decisions/0026): runs against a fault only.
+  if (extras.has_centre) rec.field = field_record(job.point->scene, r, extras.centre_x, extras.centre_y);
   const bool energy = job.point->scene.outputs.energy;
   rec.timeseries.reserve(r.timeseries.size());
   for (const engine::TimeSample& s : r.timeseries) rec.timeseries.push_back(to_record(s, energy));

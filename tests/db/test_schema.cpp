@@ -91,6 +91,30 @@ TEST(DbSchema, Version4KeepsOutcomesAndAcceptsUndecided) {
   EXPECT_EQ(latest.query_int("SELECT count(*) FROM pragma_foreign_key_check"), 0);
 }
 
+// Version 7 (docs/decisions/0026): a version-6 file keeps its runs, gains
+// the field tables and view, and its old runs have no field rows.
+TEST(DbSchema, Version7AddsTheFieldTablesToOldFiles) {
+  TempDir dir;
+  std::string path = dir.file("v6.db");
+  {
+    Connection v6 = open_for_write(path, {1000, 6});
+    EXPECT_EQ(objects(v6, "table", "field_results"), 0);
+    v6.exec("INSERT INTO runs(run_id, scene_json, status, created_utc) VALUES ('r1', '{}', 'done', 'now')");
+  }
+  Connection latest = open_for_write(path);
+  EXPECT_EQ(latest.query_int("PRAGMA user_version"), schema_version());
+  EXPECT_GE(schema_version(), 7);
+  for (const char* t : {"field_results", "field_magnitudes"}) EXPECT_EQ(objects(latest, "table", t), 1) << t;
+  EXPECT_EQ(objects(latest, "view", "field_runs"), 1);
+  EXPECT_EQ(latest.query_int("SELECT count(*) FROM runs WHERE status = 'done'"), 1);
+  EXPECT_EQ(latest.query_int("SELECT count(*) FROM field_runs"), 0);  // compiles; no figures for old runs
+  // A class outside the outcomes' classes is refused.
+  EXPECT_THROW(latest.exec("INSERT INTO field_results VALUES ('r1', 'crossed', 0, 0, 0, 0, 0, 0, NULL, NULL, "
+                           "NULL, 0, NULL, NULL, NULL, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0)"),
+               Error);
+  EXPECT_EQ(latest.query_text("PRAGMA integrity_check"), "ok");
+}
+
 TEST(DbSchema, ReopeningChangesNothing) {
   TempDir dir;
   std::string path = dir.file("again.db");

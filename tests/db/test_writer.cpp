@@ -282,6 +282,88 @@ TEST(DbWriter, RunLevelResultsNeedNoPrefracture) {
   EXPECT_EQ(status_of(c, run_id_for("s", 1)), "pending");
 }
 
+// The field figures of a run (schema version 7, docs/decisions/0026): one
+// field_results row with its magnitude table, beside the study's point in
+// the field_runs view; rewriting replaces them; a non-finite figure refuses
+// the run whole; a failed run keeps none.
+FieldRecord field_of(std::int64_t events) {
+  FieldRecord f;
+  f.fault_class = "undecided";
+  f.events = events;
+  f.events_shear = 2;
+  f.events_explosive = events - 3;
+  f.events_implosive = 1;
+  f.events_with_mw = events;
+  f.shear_share = 2.0 / static_cast<double>(events);
+  f.mw_min = -0.7;
+  f.mw_max = 0.3;
+  f.b_mc = -0.4;
+  f.b_events = 20;  // under 50: no b-value
+  f.max_pressure_Pa = 10.74e6;
+  f.injected_volume_m3 = 10.8;
+  f.injection_start_s = 0.61;
+  f.half_length_cracks_m = 61.5;
+  f.half_length_events_m = 58.0;
+  f.half_length_fluid_m = 40.2;
+  f.events_beyond_fault = 3;
+  f.fault_fluid_m3 = 0.9;
+  f.beyond_fault_fluid_m3 = 0.3;
+  f.leaked_fluid_m3 = 1.2;
+  f.leaked_share = 1.2 / 10.8;
+  f.magnitudes = {{-0.7, 4, events}, {-0.6, 0, events - 4}, {-0.5, events - 4, events - 4}};
+  return f;
+}
+
+TEST(DbWriter, FieldFiguresAreStoredPerRunAndQueryable) {
+  TempDir dir;
+  std::string path = dir.file("field.db");
+  {
+    Writer w(path);
+    w.register_study(make_study("f", 4)).get();
+    RunRecord a = make_run(run_id_for("f", 0), 0);
+    a.field = field_of(26);
+    w.write_run(a).get();
+    a.field = field_of(27);  // written again: replaced, not added
+    w.write_run(std::move(a)).get();
+    w.write_run(make_run(run_id_for("f", 1), 1)).get();  // no fault: no field row
+    RunRecord bad = make_run(run_id_for("f", 2), 2);
+    bad.field = field_of(26);
+    bad.field->leaked_fluid_m3 = std::nan("");
+    EXPECT_THROW(w.write_run(std::move(bad)).get(), Error);
+    RunRecord failed = make_run(run_id_for("f", 3), 3);
+    failed.status = RunStatus::failed;
+    failed.reason = "overpressure";
+    failed.field = field_of(26);
+    w.write_run(std::move(failed)).get();
+    EXPECT_THROW(w.close(), Error);  // the NaN run's failure
+  }
+  Connection c = open_read_only(path);
+  EXPECT_EQ(c.query_int("SELECT count(*) FROM field_results"), 1);
+  EXPECT_EQ(c.query_text(fmt::format(
+                "SELECT printf('%s %d %d/%d/%d %.4f %.1f %.1f %d %.2f %.1f %.1f %.1f %d %.2f %.4f', fault_class, "
+                "events, events_shear, events_explosive, events_implosive, shear_share, mw_min, mw_max, "
+                "b_events, max_pressure_Pa / 1e6, half_length_cracks_m, half_length_events_m, "
+                "half_length_fluid_m, events_beyond_fault, leaked_fluid_m3, leaked_share) "
+                "FROM field_results WHERE run_id = '{}'",
+                run_id_for("f", 0))),
+            "undecided 27 2/24/1 0.0741 -0.7 0.3 20 10.74 61.5 58.0 40.2 3 1.20 0.1111");
+  // Too few events for a fit: the b-value and its error are NULL, not 0.
+  EXPECT_EQ(c.query_int("SELECT b_value IS NULL AND b_sigma IS NULL AND b_mc = -0.4 FROM field_results"), 1);
+  EXPECT_EQ(c.query_int("SELECT count(*) FROM field_magnitudes"), 3);
+  EXPECT_EQ(c.query_int(fmt::format("SELECT sum(count) FROM field_magnitudes WHERE run_id = '{}'",
+                                    run_id_for("f", 0))),
+            27);
+  EXPECT_EQ(c.query_text("SELECT group_concat(printf('%.1f:%d:%d', mw, count, cumulative), ' ') FROM "
+                         "(SELECT * FROM field_magnitudes ORDER BY bin)"),
+            "-0.7:4:27 -0.6:0:23 -0.5:23:23");
+  // The view: the study's point beside its figures.
+  EXPECT_EQ(c.query_text("SELECT printf('%s %d %s %d %.1f', study, point, status, events, leaked_fluid_m3) "
+                         "FROM field_runs"),
+            "f 0 done 27 1.2");
+  EXPECT_EQ(status_of(c, run_id_for("f", 3)), "failed");
+  EXPECT_EQ(status_of(c, run_id_for("f", 2)), "pending");  // refused whole
+}
+
 TEST(DbWriter, RegisteringAgainReplacesPointsAndKeepsOldTexts) {
   TempDir dir;
   std::string path = dir.file("again.db");
