@@ -382,6 +382,90 @@ TEST(Report, SpeedAndAccuracyComparesFidelities) {
   EXPECT_EQ(count_of(sec, "data-changed=\"1\""), 2u);
 }
 
+// The field section (docs/decisions/0026): a study of a field preset gets
+// its stored field figures per run and the table against the recorded ones
+// (studies/records/bonner.toml, compiled in) with those figures; a
+// laboratory study gets none.
+TEST(Report, FieldStudyHasTheFieldSectionAndTheRecordTable) {
+  TempDir tmp;
+  const std::string db_path = tmp.file("field.db");
+  db::StudyRecord st{"field", "[study]\nname = \"field\"\nscene = \"bonner-field\"\nfidelity = \"fast\"\n", {}};
+  const Cell c{60, 9.6, 6.3, "dilate", ""};
+  st.points.push_back({0, 0, R"({"time_scale":3000})", point_run_id(0, "field"), scene(60, 9.6, 6.3, 0.5, 1)});
+  db::RunRecord r = make_run_record(0, c, "field");
+  db::FieldRecord f;
+  f.fault_class = "undecided";
+  f.events = 7;
+  f.events_shear = 2;
+  f.events_explosive = 4;
+  f.events_implosive = 1;
+  f.events_with_mw = 5;
+  f.shear_share = 2.0 / 7.0;
+  f.mw_min = -0.734;
+  f.mw_max = 0.291;
+  f.b_mc = -0.4;
+  f.b_events = 5;
+  f.max_pressure_Pa = 10.74e6;
+  f.injected_volume_m3 = 10.8;
+  f.injection_start_s = 0.3;
+  f.half_length_cracks_m = 61.5;
+  f.half_length_events_m = 58.0;
+  f.half_length_fluid_m = 40.2;
+  f.events_beyond_fault = 3;
+  f.fault_fluid_m3 = 0.9;
+  f.beyond_fault_fluid_m3 = 0.3;
+  f.leaked_fluid_m3 = 1.2;
+  f.leaked_share = 1.2 / 10.8;
+  f.magnitudes = {{-0.7, 2, 5}, {-0.6, 0, 3}, {-0.5, 3, 3}};
+  r.field = f;
+  {
+    db::Writer w(db_path);
+    w.register_study(st).get();
+    w.mark_running(point_run_id(0, "field"), "field", 1).get();
+    w.write_run(std::move(r)).get();
+    w.close();
+  }
+  write_study(db_path);  // and a laboratory study, "mini"
+  ReportOptions o;
+  o.db_path = db_path;
+  o.out_dir = tmp.file("out");
+  o.png_scale = 1.0;
+  const ReportSummary summary = build_report(o);
+  const std::string html = read_bytes(summary.index_html);
+  EXPECT_TRUE(markup_problems(html).empty());
+  EXPECT_NE(html.find("<h3 id=\"field-field\">Field figures</h3>"), std::string::npos);
+  EXPECT_EQ(html.find("id=\"field-mini\""), std::string::npos) << "a laboratory study has no field section";
+  const auto table_at = html.find("<table class=\"field-record\">");
+  ASSERT_NE(table_at, std::string::npos);
+  const std::string table = html.substr(table_at, html.find("</table>", table_at) - table_at);
+  // One row: figure, unit, record, model.
+  auto row = [&](const std::string& figure) {
+    const auto at = table.find("<td class=\"t\">" + figure + "</td>");
+    EXPECT_NE(at, std::string::npos) << figure;
+    return at == std::string::npos ? std::string() : table.substr(at, table.find("</tr>", at) - at);
+  };
+  EXPECT_NE(row("located events").find("1066 (660 upper layer, 406 lower)</td><td>5 with a magnitude (7 clustered)"),
+            std::string::npos) << row("located events");
+  EXPECT_NE(row("shear / explosive / implosive events").find("not reported</td><td>2 / 4 / 1"), std::string::npos);
+  EXPECT_NE(row("Mw, smallest").find("-0.93</td><td>-0.73"), std::string::npos) << row("Mw, smallest");
+  EXPECT_NE(row("Mw, largest").find("1.15</td><td>0.29"), std::string::npos) << row("Mw, largest");
+  EXPECT_NE(row("pressure, maximum").find("below 77 (treating pressure)</td><td>10.74 (borehole, effective)"),
+            std::string::npos) << row("pressure, maximum");
+  EXPECT_NE(row("leaked through the fault").find("<td>1.2 (11.1 %)"), std::string::npos)
+      << row("leaked through the fault");
+  EXPECT_NE(row("fault class").find("<td>undecided"), std::string::npos);
+  EXPECT_NE(row("events beyond the fault").find("<td>3</td>"), std::string::npos);
+  EXPECT_NE(row("Gutenberg-Richter b-value").find("— (5 events above Mc, 50 needed)"), std::string::npos);
+  // The per-run table, the magnitude table and the run's figures.
+  EXPECT_NE(html.find("<table class=\"field-runs\">"), std::string::npos);
+  EXPECT_NE(html.find("<table class=\"field-magnitudes\">"), std::string::npos);
+  for (const char* what : {"events", "sources", "largest", "magnitudes"}) {
+    EXPECT_TRUE(fs::is_regular_file(fs::path(tmp.file("out")) / "figures" /
+                                    fmt::format("field-field-{}-{}.png", point_run_id(0, "field"), what)))
+        << what;
+  }
+}
+
 TEST(Report, UnknownStudyIsAnInputError) {
   TempDir tmp;
   std::string db_path = tmp.file("study.db");
