@@ -1123,10 +1123,12 @@ std::optional<Drawing> magnitude_frequency_figure(const std::vector<MagnitudeRow
     const Style fit = stroke_style(kVermilion, 1.8, {6.0, 3.0});
     dr.line(a.x(x0), a.y(b_a), a.x(x1), a.y(b_a - b_value * (x1 - x0)), fit);
     dr.line(lx, ly - 4, lx + 14, ly - 4, fit);
-    dr.text(lx + 18, ly, fmt::format("fit b = {:.2f}, Mc {:.1f}", b_value, b_mc), 12);
+    dr.text(lx + 18, ly, fmt::format("fit b = {:.2f},", b_value), 12);
+    dr.text(lx + 18, ly + 16, fmt::format("Mc {:.1f}", b_mc), 12);
   } else {
-    dr.text(lx, ly, "no b-value fit (under 50", 12);
-    dr.text(lx, ly + 16, "events above Mc)", 12);
+    dr.text(lx, ly, "no b-value fit", 12);
+    dr.text(lx, ly + 16, "(under 50 events", 12);
+    dr.text(lx, ly + 32, "above Mc)", 12);
   }
   return dr;
 }

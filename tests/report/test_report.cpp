@@ -466,6 +466,29 @@ TEST(Report, FieldStudyHasTheFieldSectionAndTheRecordTable) {
   }
 }
 
+// The magnitude-frequency plot draws the fit's line only with a b-value.
+TEST(Report, MagnitudeFrequencyFitLineFollowsTheBValue) {
+  const std::vector<MagnitudeRow> bins = {{-0.5, 60, 100}, {-0.4, 25, 40}, {-0.3, 15, 15}};
+  auto dashed_lines = [](const Drawing& d) {
+    std::vector<Line> out;
+    for (const Item& it : d.items()) {
+      if (const Line* l = std::get_if<Line>(&it); l != nullptr && !l->style.dash.empty()) out.push_back(*l);
+    }
+    return out;
+  };
+  const auto none = magnitude_frequency_figure(bins, std::nan(""), std::nan(""), std::nan(""));
+  ASSERT_TRUE(none);
+  EXPECT_TRUE(dashed_lines(*none).empty());
+  const auto fit = magnitude_frequency_figure(bins, 1.0, 2.0, -0.5);
+  ASSERT_TRUE(fit);
+  const std::vector<Line> lines = dashed_lines(*fit);
+  ASSERT_EQ(lines.size(), 2u);  // the fit and its legend entry
+  const Line& l = lines.front();
+  EXPECT_LT(l.y1, l.y2);  // log10 N falls with Mw (y is down on screen)
+  EXPECT_GT(l.x2, l.x1);
+  EXPECT_FALSE(magnitude_frequency_figure({}, 1.0, 2.0, -0.5).has_value());
+}
+
 TEST(Report, UnknownStudyIsAnInputError) {
   TempDir tmp;
   std::string db_path = tmp.file("study.db");
