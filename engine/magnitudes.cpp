@@ -23,7 +23,11 @@ std::vector<MagnitudeBin> magnitude_table(std::span<const double> mw, double bin
   const double lo = std::round(*lo_it / bin) * bin;  // centre of the lowest bin
   const std::size_t n = bin_index(*hi_it, lo, bin) + 1;
   table.resize(n);
-  for (std::size_t k = 0; k < n; ++k) table[k].mw = lo + static_cast<double>(k) * bin;
+  // Centres as index / (1 / bin): for a bin of 0.1 the double nearest each
+  // decimal (0.3, not 0.30000000000000004 from lo + k bin), so a stored
+  // table reads as written.
+  const double first = std::round(*lo_it / bin), per_unit = 1.0 / bin;
+  for (std::size_t k = 0; k < n; ++k) table[k].mw = (first + static_cast<double>(k)) / per_unit;
   for (double m : mw) ++table[std::min(n - 1, bin_index(m, lo, bin))].count;
   std::uint32_t above = 0;
   for (std::size_t k = n; k-- > 0;) {
