@@ -17,3 +17,6 @@ add_test(NAME study_extremes
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/extremes.sh $<TARGET_FILE:fracmap>
           ${PROJECT_SOURCE_DIR}/studies/extremes.toml)
 set_tests_properties(study_extremes PROPERTIES TIMEOUT 900)
+fracmap_test(test_field_reference test_field_reference.cpp LIBS fracmap::study)
+target_compile_definitions(test_field_reference PRIVATE
+  FRACMAP_RECORDS_DIR="${PROJECT_SOURCE_DIR}/studies/records")
