@@ -1,7 +1,7 @@
 // `fracmap slurm submit|status|resubmit`: a study as a SLURM job array of
 // shard databases (studies/slurm.h), recorded in the main database.
 //
-//   submit STUDY --db MAIN [--fidelity F] [--partition P] [--time T]
+//   submit STUDY --db MAIN [--fidelity F] [--seeds N] [--partition P] [--time T]
 //          [--cpus-per-task N] [--runs-per-task K] [--shards DIR] [--dry-run]
 //   status --db MAIN
 //   resubmit --db MAIN [--partition P] [--time T] [--runs-per-task K] [--dry-run]
@@ -14,6 +14,7 @@
 #include <memory>
 #include <optional>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,7 @@ struct SlurmArgs {
   int cpus_per_task = 1;
   int runs_per_task = 1;
   std::string shards;  // empty: <db>.shards
+  std::size_t seeds = 0;  // submit --seeds N: every cell gets at least N seeds
   bool dry_run = false;
 };
 
@@ -71,12 +73,28 @@ void print_warnings(const std::vector<std::string>& warnings) {
   for (const std::string& w : warnings) fmt::print(stderr, "warning: {}\n", w);
 }
 
-// Writes the script, submits it and records the submission; with dry_run
-// prints the script instead. Returns the exit code.
-int submit_runs(const study::slurm::ScriptOptions& o, const std::vector<db::TaskRun>& runs,
-                const SlurmArgs& a, std::optional<std::int64_t> resubmit_of,
-                const std::string& main_db) {
+// The numbering database the shards start from: `numbered` registered
+// alone, closed whole (no -wal file left, so a plain copy is the database).
+void write_numbering_db(const std::string& path, const db::StudyRecord& numbered) {
+  db::Writer writer(path);
+  writer.register_study(numbered).get();
+  writer.close();
+  std::error_code ec;
+  if (fs::exists(path + "-wal", ec)) {
+    throw std::runtime_error(fmt::format("{}: its write-ahead log was not folded in on close", path));
+  }
+}
+
+// Writes the script and the numbering database, submits it and records the
+// submission; with dry_run prints the script instead. `numbered`: the study
+// as MAIN numbers it. Returns the exit code.
+int submit_runs(study::slurm::ScriptOptions o, const std::vector<db::TaskRun>& runs,
+                const db::StudyRecord& numbered, const SlurmArgs& a,
+                std::optional<std::int64_t> resubmit_of, const std::string& main_db) {
   const auto tasks = study::slurm::plan_tasks(runs, a.runs_per_task);
+  const std::string base =
+      fmt::format("{}/submit-{}-{}", o.shard_dir, submissions_of(main_db).size() + 1, ::getpid());
+  o.numbering_db = base + ".points.db";
   const std::string script = study::slurm::job_script(o, tasks);
   if (a.dry_run) {
     fmt::print("{}", script);
@@ -87,8 +105,8 @@ int submit_runs(const study::slurm::ScriptOptions& o, const std::vector<db::Task
   std::error_code ec;
   fs::create_directories(o.shard_dir, ec);
   if (ec) throw std::runtime_error(fmt::format("cannot create {}: {}", o.shard_dir, ec.message()));
-  const std::string file =
-      fmt::format("{}/submit-{}-{}.sh", o.shard_dir, submissions_of(main_db).size() + 1, ::getpid());
+  write_numbering_db(o.numbering_db, numbered);
+  const std::string file = base + ".sh";
   {
     std::ofstream out(file);
     out << script;
@@ -156,36 +174,35 @@ int submit_command(const SlurmArgs& a) {
   o.time_limit = a.time_limit;
   o.cpus_per_task = a.cpus_per_task;
 
-  // Each task's shard starts empty and numbers the study in file order, and
-  // its --points are those numbers; MAIN must give the file's points the same
-  // numbers. It does unless the file changed since MAIN numbered it (cells
-  // inserted or removed); points MAIN has beyond the file (seeds added with
-  // run --seeds) are not submitted.
+  // The study as MAIN numbers it, with the seeds asked for (registered first,
+  // so MAIN has the points and the pending runs the tasks fill); the shards
+  // start from a copy of that numbering, so every point keeps MAIN's number.
+  const study::SeedRequest seeds{a.seeds, 0, {}};
   std::error_code exists_ec;
-  if (fs::is_regular_file(main_db, exists_ec)) {
-    study::Study numbered = s;
-    db::Reader reader(main_db);
-    study::number_study(numbered, reader, {});
-    std::map<std::string, std::size_t> file_number;  // run id -> point in file order
-    for (const study::StudyPoint& p : s.points) file_number.emplace(p.run_id, p.index);
-    for (const study::StudyPoint& p : numbered.points) {
-      const auto in_file = file_number.find(p.run_id);
-      if (in_file != file_number.end() && in_file->second != p.index) {
-        throw UsageError(fmt::format(
-            "study {}: run {} is point {} in {} but point {} for the tasks, which number the study in file "
-            "order (the file changed since that database numbered it); submit to a new main database, or run "
-            "the study with fracmap run",
-            s.name, p.run_id, p.index, main_db, in_file->second));
+  std::size_t added = 0;
+  try {
+    if (!a.dry_run) {
+      db::Writer writer(main_db);
+      {
+        db::Reader reader(main_db);
+        added = study::number_study(s, reader, seeds).added_seeds;
       }
+      writer.register_study(study::study_record(s)).get();
+      writer.close();
+    } else if (fs::is_regular_file(main_db, exists_ec)) {
+      db::Reader reader(main_db);
+      added = study::number_study(s, reader, seeds).added_seeds;
+    } else {
+      added = study::number_study(s, seeds).added_seeds;
     }
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());  // more runs than a study may have
   }
-  if (!a.dry_run) {
-    // Registered first, so MAIN has the points and the pending runs the tasks fill.
-    db::Writer writer(main_db);
-    writer.register_study(study::study_record(s)).get();
-    writer.close();
+  if (added > 0) {
+    fmt::print(stderr, "{} point(s) added by --seeds {} (new numbers; existing points keep theirs)\n",
+               added, a.seeds);
   }
-  // Distinct runs in study order, without those done or in flight.
+  // Distinct runs in MAIN's order, without those done or in flight.
   std::vector<std::string> ids;
   std::vector<db::TaskRun> candidates;
   std::set<std::string> seen;
@@ -218,7 +235,7 @@ int submit_command(const SlurmArgs& a) {
     fmt::print("nothing to submit\n");
     return kExitOk;
   }
-  return submit_runs(o, runs, a, std::nullopt, main_db);
+  return submit_runs(o, runs, study::study_record(s), a, std::nullopt, main_db);
 }
 
 void print_states(const std::vector<study::slurm::RunView>& views, const std::string& main_db) {
@@ -305,7 +322,24 @@ int resubmit_command(const SlurmArgs& a, const CLI::App& cmd) {
     b.runs_per_task = cmd.count("--runs-per-task") ? a.runs_per_task : old.runs_per_task;
     fmt::print(stderr, "submission {} (job {}): {} failed or lost run(s)\n", id, old.job_id,
                runs.size());
-    rc = std::max(rc, submit_runs(o, runs, b, id, main_db));
+    // The study as MAIN numbers it now (its seeds joined), for the new shards.
+    study::Study s = study::load_study(old.study_file, old.fidelity);
+    s.name = old.study;
+    {
+      db::Reader reader(main_db);
+      study::number_study(s, reader, {});
+    }
+    std::set<std::string> have;
+    for (const study::StudyPoint& p : s.points) have.insert(p.run_id);
+    for (const db::TaskRun& r : runs) {
+      if (!have.count(r.run_id)) {
+        throw UsageError(fmt::format(
+            "resubmit: run {} (point {}) is no longer a point of {} as {} reads it now (the file "
+            "changed); run it with fracmap run, or restore the file",
+            r.run_id, r.point, old.study, old.study_file));
+      }
+    }
+    rc = std::max(rc, submit_runs(o, runs, study::study_record(s), b, id, main_db));
   }
   return rc;
 }
@@ -341,8 +375,11 @@ void add_slurm(CLI::App& app, Outcome& outcome) {
   slurm->footer(
       "Each array task runs its share of the pending runs with `fracmap run --points` into a\n"
       "shard database of its own (<shards>/<job>_<task>.db, beside its .log and .exit files),\n"
-      "sharing MAIN's specimen cache; `fracmap merge` gathers the shards into MAIN. The shard\n"
-      "folder (default MAIN.shards) and MAIN's folder must be on disk the nodes share.");
+      "sharing MAIN's specimen cache; `fracmap merge` gathers the shards into MAIN. Every shard\n"
+      "starts as a copy of the submission's <shards>/submit-N-PID.points.db, the study as MAIN\n"
+      "numbers it (seeds of --seeds included), so a point number means the same run in MAIN,\n"
+      "in the script and in every shard. The shard folder (default MAIN.shards) and MAIN's\n"
+      "folder must be on disk the nodes share.");
 
   CLI::App* submit = slurm->add_subcommand(
       "submit", "Submit the runs of STUDY not yet done in MAIN (nor queued) as a job array");
@@ -350,6 +387,11 @@ void add_slurm(CLI::App& app, Outcome& outcome) {
   submit->add_option("--db", args->db, "Main database (records the submission)")->capture_default_str();
   submit->add_option("--fidelity", args->fidelity,
                      "Fidelity instead of the study's, as for `fracmap run --fidelity`");
+  submit->add_option("--seeds", args->seeds,
+                     "Every cell (a point without its seed) gets at least N seeds, as `fracmap run "
+                     "--seeds N` gives them: registered in MAIN first with their point numbers, "
+                     "which the tasks' --points and the shards use")
+      ->check(CLI::Range(1, 1000000));
   submit->add_option("--shards", args->shards, "Folder of the shards, logs and scripts (default: MAIN.shards)");
   add_job_options(submit, *args, false);
   submit->callback([args, &outcome] {

@@ -24,8 +24,11 @@ std::string number_ranges(std::vector<std::size_t> numbers) {
   return out;
 }
 
-Numbered number_study(Study& study, db::Reader& reader, const SeedRequest& request) {
-  const db::StudyNumbering stored = reader.numbering(study.name);
+namespace {
+
+// `reader` null: nothing stored.
+Numbered number_with(Study& study, db::Reader* reader, const SeedRequest& request) {
+  const db::StudyNumbering stored = reader ? reader->numbering(study.name) : db::StudyNumbering{};
 
   // The file's points grouped by cell, in file order.
   std::vector<std::vector<StudyPoint>> cells;
@@ -37,7 +40,8 @@ Numbered number_study(Study& study, db::Reader& reader, const SeedRequest& reque
   std::vector<std::string> scenes;
   for (const auto& c : cells) scenes.push_back(c.front().canonical_json);
   const std::vector<std::optional<std::int64_t>> cell_numbers =
-      reader.cells_of_scenes(study.name, scenes);
+      reader ? reader->cells_of_scenes(study.name, scenes)
+             : std::vector<std::optional<std::int64_t>>(scenes.size());
 
   // Cell numbers: stored, else the next never given.
   std::int64_t next_cell = stored.next_cell;
@@ -130,6 +134,16 @@ Numbered number_study(Study& study, db::Reader& reader, const SeedRequest& reque
   std::sort(study.points.begin(), study.points.end(),
             [](const StudyPoint& a, const StudyPoint& b) { return a.index < b.index; });
   return out;
+}
+
+}  // namespace
+
+Numbered number_study(Study& study, db::Reader& reader, const SeedRequest& request) {
+  return number_with(study, &reader, request);
+}
+
+Numbered number_study(Study& study, const SeedRequest& request) {
+  return number_with(study, nullptr, request);
 }
 
 }  // namespace fracmap::study

@@ -33,6 +33,9 @@ struct Numbered {
 // std::invalid_argument when `request.points` names a number the study
 // does not have.
 Numbered number_study(Study& study, db::Reader& reader, const SeedRequest& request);
+// As a database that has never seen the study numbers it (`slurm submit
+// --dry-run` before the main database exists).
+Numbered number_study(Study& study, const SeedRequest& request);
 
 // "0-3, 8, 10-11": numbers written as ranges.
 std::string number_ranges(std::vector<std::size_t> numbers);

@@ -111,16 +111,25 @@ std::string job_script(const ScriptOptions& o, const std::vector<std::vector<db:
   if (!o.time_limit.empty()) s += fmt::format("#SBATCH --time={}\n", o.time_limit);
   s += fmt::format(
       "# Written by `fracmap slurm submit`: study {} ({}), {} run(s) in {} task(s) of up to {}.\n"
-      "# Task i runs its points into its own shard database, <job>_<i>.db in {};\n"
+      "# Task i runs its points into its own shard database, <job>_<i>.db in {},\n"
+      "# which starts as a copy of {} (the study as the main database numbers it);\n"
       "# the tasks share the specimen cache {}. Afterwards:\n"
       "#   fracmap merge {}/<job>_*.db --db {}\n",
-      o.study, o.study_file, runs, tasks.size(), most, o.shard_dir, o.cache_dir, o.shard_dir,
-      o.main_db);
-  s += "set -u\n# Study point indices of each task (fracmap expand numbers them).\npoints=(\n";
+      o.study, o.study_file, runs, tasks.size(), most, o.shard_dir, o.numbering_db, o.cache_dir,
+      o.shard_dir, o.main_db);
+  s += "set -u\n# Point numbers of each task, as the main database numbers them.\npoints=(\n";
   for (const auto& t : tasks) s += "  " + points_list(t) + "\n";
   s += ")\n";
   s += fmt::format("shard={}/\"${{SLURM_ARRAY_JOB_ID}}_${{SLURM_ARRAY_TASK_ID}}\"\n",
                    sh_quote(o.shard_dir));
+  // The shard starts numbered as the main database (a copy, renamed into
+  // place whole); a requeued task keeps the shard it has.
+  s += fmt::format(
+      "if [[ ! -e \"$shard.db\" ]]; then\n"
+      "  cp -- {} \"$shard.db.part\" && mv -- \"$shard.db.part\" \"$shard.db\" ||"
+      " {{ echo 1 > \"$shard.exit\"; exit 1; }}\n"
+      "fi\n",
+      sh_quote(o.numbering_db));
   s += run_command(o, "\"$shard\"", "\"${points[$SLURM_ARRAY_TASK_ID]}\"") + "\n";
   s += "rc=$?\necho \"$rc\" > \"$shard.exit\"\nexit \"$rc\"\n";
   return s;

@@ -6,6 +6,10 @@
 // shared filesystem), all tasks sharing the main database's specimen cache.
 // `fracmap merge` gathers the shards. The task's fracmap exit code goes to
 // `<job>_<i>.exit` and its output to `<job>_<i>.log`, beside the shard.
+// Each shard starts as a copy of the submission's numbering database (the
+// study registered as the main database numbers it, seeds added by
+// `submit --seeds` included), so `--points` means the same point in every
+// shard and in the main database (docs/decisions/0027).
 //
 // The states of the submitted runs come from the main database (merged),
 // the shards (done in a shard), squeue (pending, running) and the exit files
@@ -30,6 +34,7 @@ struct ScriptOptions {
   std::string fidelity;    // empty: the study's own
   std::string shard_dir;   // absolute
   std::string cache_dir;   // absolute: the shared specimen cache
+  std::string numbering_db;  // absolute: the database each shard starts as a copy of
   std::string partition;   // empty: the cluster's default
   std::string time_limit;  // HH:MM:SS or any sbatch --time; empty: the partition's
   int cpus_per_task = 1;   // threads per run (run -t)

@@ -10,6 +10,9 @@
 #   e) a missing file and a file that is not a fracmap database are refused
 #   f) `slurm submit --dry-run` and `slurm status` without a cluster, and a
 #      main database that numbers the study otherwise than its file
+#   g) `slurm submit --seeds 2` into that main database: its script, run task
+#      by task as SLURM runs it, makes shards numbered as the main database,
+#      which merge into what the same commands make locally
 set -u
 fracmap="${1:?usage: merge_cli.sh FRACMAP TINY_SCENE}"
 scene="${2:?usage: merge_cli.sh FRACMAP TINY_SCENE}"
@@ -121,15 +124,52 @@ check "f: all done: nothing to submit" "$(grep -c '^nothing to submit' f2.out)" 
 "$fracmap" slurm status --db missing.db > /dev/null 2>&1
 check "f: status of a missing database is an input error" "$?" 2
 check "f: no submissions" "$("$fracmap" slurm status --db merged.db)" "no SLURM submissions recorded in $work/merged.db"
+check "f: dry run with --seeds 2: 8 runs, the new seeds numbered 4-7" \
+  "$("$fracmap" slurm submit tiny.toml --db none.db --seeds 2 --runs-per-task 4 --dry-run 2> /dev/null |
+     sed -n '/^points=(/,/^)/p' | tr -d ' \n')" "points=(0,1,2,34,5,6,7)"
+check "f: still nothing created" "$(ls -d none.db* 2> /dev/null | wc -l)" 0
 # A main database that numbered the study otherwise (its file had only theta
-# 90, so those points are 0-1 there and 2-3 in tiny.toml): refused, nothing
-# recorded.
+# 90, so those points are 0-1 there and 2-3 in tiny.toml): the tasks get the
+# main database's numbers, whatever order the file has now.
 sed 's/^theta_deg = \[60, 90\]/theta_deg = [90]/' tiny.toml > tiny90.toml
 "$fracmap" run tiny90.toml --db renum.db --no-report > renum.out 2>&1
 check "f: the renumbered main database" "$?" 0
-"$fracmap" slurm submit tiny.toml --db renum.db --dry-run > f3.out 2> f3.err
-check "f: numbered otherwise: input error" "$?" 2
-check "f: says which run and numbers" "$(grep -c 'is point 0 in .*renum.db but point 2 for the tasks' f3.err)" 1
+"$fracmap" slurm submit tiny.toml --db renum.db --dry-run > f3.sh 2> f3.err
+check "f: numbered otherwise: submitted with its numbers" "$? $(sed -n '/^points=(/,/^)/p' f3.sh | tr -d ' \n')" \
+  "0 points=(23)"
+check "f: the shards start from the numbering" "$(grep -c '^  cp -- .*/renum.db.shards/submit-1-[0-9]*\.points\.db' f3.sh)" 1
+
+# --- g) --seeds into that database, the tasks run as SLURM runs them --------------
+# Without sbatch in PATH the submission fails after writing the main
+# database's points, the numbering database and the script; each array task
+# is then that script with SLURM's two variables set.
+PATH=/nonexistent "$fracmap" slurm submit tiny.toml --db renum.db --seeds 2 --runs-per-task 3 > g.out 2> g.err
+check "g: no sbatch: runtime error" "$? $(grep -c 'cannot run sbatch' g.err)" "1 1"
+check "g: 4 seeds added" "$(grep -c '^4 point(s) added by --seeds 2' g.err)" 1
+check "g: main database numbers: seed 2 after the file's new cells" \
+  "$(q renum.db "SELECT group_concat(point || ':' || seed, ' ')
+     FROM (SELECT DISTINCT point, seed FROM interaction_map WHERE study = 'tiny' ORDER BY point)")" "0:1 1:1 2:1 3:1 4:2 5:2 6:2 7:2"
+script=$(ls renum.db.shards/submit-1-*.sh)
+check "g: 6 runs in 2 tasks" "$(sed -n '/^points=(/,/^)/p' "$script" | tr -d ' \n')" "points=(2,3,45,6,7)"
+for task in 0 1; do
+  SLURM_ARRAY_JOB_ID=77 SLURM_ARRAY_TASK_ID=$task bash "$script" > "task$task.log" 2>&1
+  check "g: task $task" "$? $(cat renum.db.shards/77_$task.exit)" "0 0"
+done
+check "g: a shard numbers as the main database" \
+  "$(q renum.db.shards/77_1.db "SELECT group_concat(idx || ':' || run_id) FROM (SELECT * FROM points ORDER BY idx)")" \
+  "$(q renum.db "SELECT group_concat(idx || ':' || run_id) FROM (SELECT * FROM points WHERE study = 'tiny' ORDER BY idx)")"
+check "g: task 1 ran its three points" "$(q renum.db.shards/77_1.db "SELECT group_concat(idx, ' ') FROM (SELECT p.idx FROM runs r
+  JOIN points p USING (run_id) WHERE r.status = 'done' ORDER BY p.idx)")" "5 6 7"
+"$fracmap" merge renum.db.shards/77_*.db --db renum.db > g_merge.out 2>&1
+check "g: merge" "$? $(tail -n 1 g_merge.out)" "0 merge into renum.db: 6 run(s) merged, 0 skipped, 0 of 2 shard(s) refused"
+# The same history locally: theta 90, then the whole file with --seeds 2.
+"$fracmap" run tiny90.toml --db renum_local.db --no-report > g_l1.out 2>&1 &&
+  "$fracmap" run tiny.toml --db renum_local.db --seeds 2 --no-report > g_l2.out 2>&1
+check "g: local runs" "$?" 0
+dump_results renum_local.db > renum_local.dump
+dump_results renum.db > renum.dump
+check "g: merged = local, run by run and number by number" \
+  "$(cmp -s renum_local.dump renum.dump && echo same || diff renum_local.dump renum.dump | head -5)" same
 "$fracmap" merge s1.db --db merged.db --help | grep -q "idempotent\|twice changes nothing"
 check "help text" "$?" 0
 exit "$fail"

@@ -6,8 +6,10 @@
 # of 3 tasks x 2 runs; task 2 is cancelled mid-run (scancel), `slurm status`
 # reports it, `slurm resubmit` runs its runs again; the shards are merged
 # and the main database equals, run by run, the one a local `fracmap run`
-# makes; a second merge changes nothing. Daemons that cannot start are a
-# failure with the reason, never a skip.
+# makes; a second merge changes nothing. Then `submit --seeds 2` gives every
+# cell a second seed (numbered in MAIN first); its shards merge into what a
+# local `run --seeds 2` makes. Daemons that cannot start are a failure with
+# the reason, never a skip.
 set -u
 fracmap="${1:?usage: slurm_cluster.sh FRACMAP TINY_SCENE}"
 scene="${2:?usage: slurm_cluster.sh FRACMAP TINY_SCENE}"
@@ -202,5 +204,31 @@ check "submit again: nothing to do" "$(grep -c '^nothing to submit' again.out)" 
 # --- the shared specimen cache --------------------------------------------------------
 check "one specimen file, no temporary left" "$(ls main.db.cache/specimens | sed 's/^[0-9a-f]*\.bin$/KEY.bin/')" KEY.bin
 check "tasks loaded it" "$(( $(grep -h '^specimens:' main.db.shards/*.log | grep -vc ' 0 loaded') >= 1 ))" 1
+# --- --seeds 2: every cell gets a second seed, numbered in MAIN first ---------------
+"$fracmap" slurm submit six.toml --db main.db --seeds 2 --runs-per-task 3 --dry-run > seeds_dry.sh 2> seeds_dry.err
+check "seeds dry run: the 6 new points, 2 tasks" "$? $(sed -n '/^points=(/,/^)/p' seeds_dry.sh | tr -d ' \n')" \
+  "0 points=(6,7,89,10,11)"
+check "seeds dry run: nothing recorded" "$(q main.db "SELECT count(*) FROM points WHERE study = 'six'")" 6
+"$fracmap" slurm submit six.toml --db main.db --seeds 2 --runs-per-task 3 > seeds.out 2> seeds.err
+check "seeds: exit code" "$?" 0
+job3=$(sed -n 's/^submitted job \([0-9]*\) .*/\1/p' seeds.out)
+[[ -n "$job3" ]] || { cat seeds.out seeds.err; die "no job id for --seeds 2"; }
+check "seeds: registered in MAIN before the tasks run" "$(q main.db "SELECT count(*) FROM points WHERE study = 'six'")" 12
+check "seeds: the tasks own points 6-11" "$(q main.db "SELECT group_concat(point, ' ') FROM (SELECT r.point FROM
+  slurm_task_runs r JOIN slurm_submissions s USING (submission) WHERE s.job_id = '$job3' ORDER BY r.point)")" \
+  "6 7 8 9 10 11"
+wait_job "$job3" 120 || die "job $job3 did not finish in 120 s"
+echo "ok: job $job3 (--seeds 2) over at $((SECONDS - t_start)) s"
+"$fracmap" merge main.db.shards/"$job3"_*.db --db main.db > merge3.out 2>&1
+check "seeds: merge" "$? $(tail -n 1 merge3.out | grep -c ': 6 run(s) merged, 0 skipped, 0 of 2 ')" "0 1"
+"$fracmap" run six.toml --db local.db --seeds 2 --no-report > local2.out 2>&1
+check "seeds: local run --seeds 2" "$?" 0
+dump_results local.db > local2.dump
+dump_results main.db > main2.dump
+check "seeds: merged = local run --seeds 2, run by run and number by number" \
+  "$(cmp -s local2.dump main2.dump && echo same || diff local2.dump main2.dump | head -5)" same
+check "seeds: 12 classes stored" "$(q main.db "SELECT count(*) FROM outcomes")" 12
+"$fracmap" slurm submit six.toml --db main.db --seeds 2 > again2.out 2>&1
+check "seeds: submit again: nothing to do" "$(grep -c '^nothing to submit' again2.out)" 1
 echo "slurm_cluster: $((SECONDS - t_start)) s"
 exit "$fail"

@@ -29,6 +29,7 @@ ScriptOptions options() {
   o.shard_dir = "/data/main.db.shards";
   o.cache_dir = "/data/main.db.cache/specimens";
   o.cpus_per_task = 4;
+  o.numbering_db = "/data/main.db.shards/submit-1-9.points.db";
   return o;
 }
 
@@ -56,7 +57,13 @@ TEST(Slurm, ScriptIsAnArrayBashAcceptsAndItsTaskReadsItsPoints) {
   const auto dir = std::filesystem::temp_directory_path() /
                    ("fracmap_test_slurm." + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
-  std::string head = script.substr(0, script.find("'/opt/fracmap"));
+  // The shard starts as a copy of the numbering database, renamed whole.
+  EXPECT_NE(script.find("if [[ ! -e \"$shard.db\" ]]; then\n  cp -- "
+                        "'/data/main.db.shards/submit-1-9.points.db' \"$shard.db.part\" && "
+                        "mv -- \"$shard.db.part\" \"$shard.db\""),
+            std::string::npos);
+  EXPECT_LT(script.find("cp -- "), script.find("'/opt/fracmap"));
+  std::string head = script.substr(0, script.find("if [[ ! -e"));
   {
     std::ofstream f(dir / "head.sh");
     f << "SLURM_ARRAY_JOB_ID=77 SLURM_ARRAY_TASK_ID=1\n" << head
