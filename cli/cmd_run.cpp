@@ -1,7 +1,9 @@
 // `fracmap run FILE [--db PATH] [-j J] [-t T] [--fidelity NAME] [--points LIST] [--seeds N]
-// [--add-seeds K] [--cache DIR] [--no-report]`:
+// [--add-seeds K] [--cache DIR] [--max-wall T] [--no-report]`:
 // runs what is missing of a study (studies/runner.h) with a live progress
-// line, then rewrites the study's report beside the database.
+// line, then rewrites the study's report beside the database. Before any run
+// starts it prints the estimate (studies/estimate.h) and refuses one above
+// --max-wall.
 //
 // Ctrl-C once: no new runs start, running runs stop at their next check and
 // are recorded `interrupted` (exit 130). Ctrl-C twice: exit at once; the runs
@@ -15,6 +17,7 @@
 #include <cstdio>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -155,6 +158,7 @@ struct RunArgs {
   std::size_t add_seeds = 0;
   bool no_report = false;
   std::string cache;
+  std::string max_wall = study::wall_text(study::kDefaultMaxWallS);
 };
 
 std::size_t cell_count(const study::Study& s) {
@@ -181,6 +185,12 @@ int run_command(const RunArgs& a) {
   study::Study s = study::load_study(a.file, a.fidelity);
   if (!a.fidelity.empty()) s.name = study::registered_name(s, study::load_study(a.file).fidelity);
 
+  std::optional<double> budget;
+  try {
+    budget = study::parse_wall_budget(a.max_wall);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
   study::RunnerOptions options;
   options.points = a.points;
   options.seeds_at_least = a.seeds;
@@ -196,6 +206,11 @@ int run_command(const RunArgs& a) {
   study::RunnerCallbacks callbacks;
   callbacks.stop_requested = [] { return g_sigints.load(std::memory_order_relaxed) > 0; };
   callbacks.progress = [&](const study::RunProgress& p) { printer.progress(p); };
+  callbacks.planned = [&](const study::WallEstimate& e) {
+    if (budget && e.wall_s > *budget) return false;
+    fmt::print(stderr, "estimate: {}\n", study::describe(e, a.jobs, a.threads));
+    return true;
+  };
   callbacks.finished = [&](const study::RunEvent& e, const study::RunProgress& p) {
     printer.finished(e, p);
   };
@@ -214,6 +229,16 @@ int run_command(const RunArgs& a) {
     });
   }
   printer.end_line();
+  if (r.refused) {
+    fmt::print(stderr,
+               "refused: study {} is estimated at {}, above --max-wall {}: {}. Nothing was run (the "
+               "study is registered, its runs pending). Run part of it (--points), more at once "
+               "(-j), at a lower fidelity (--fidelity), or raise the budget (--max-wall HH:MM:SS, "
+               "0 for none)\n",
+               r.study, study::wall_text(r.estimate.wall_s), study::wall_text(*budget),
+               study::describe(r.estimate, a.jobs, a.threads));
+    return kExitUsage;
+  }
 
   if (r.added_seeds > 0) {
     fmt::print(stderr, "{} point(s) added by --seeds / --add-seeds (new numbers; existing points "
@@ -278,6 +303,13 @@ void add_run(CLI::App& app, Outcome& outcome) {
   cmd->add_option("--cache", args->cache,
                   "Specimen cache folder, may be shared by concurrent runs on other databases "
                   "(default: <db>.cache/specimens)");
+  cmd->add_option("--max-wall", args->max_wall,
+                  "Wall-time budget of this invocation: the estimate printed before the runs start "
+                  "(each run's particles x steps at the rate measured by the study's done runs, "
+                  "else by the database's, else the stated 1.5e6 particle-steps/s; J runs at once) "
+                  "above it refuses, exit code 2, nothing run. HH:MM:SS, D-HH:MM:SS or seconds; "
+                  "0: none")
+      ->capture_default_str();
   cmd->add_flag("--no-report", args->no_report,
                 "Do not rewrite the study's report (default: <db folder>/<db name>-report/<study>)");
   cmd->callback([args, &outcome] { outcome.exit_code = run_command(*args); });

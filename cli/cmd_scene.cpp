@@ -1,6 +1,8 @@
 // `fracmap scene FILE`: one simulation of a scene file; prints a summary,
 // one JSON object with --json, the time per step stage with --profile, and
-// the time series as CSV with --timeseries FILE.
+// the time series as CSV with --timeseries FILE. Before it starts, the run's
+// estimate (studies/estimate.h) goes to stderr (into the JSON with --json)
+// and a run estimated above --max-wall is refused.
 #include <unistd.h>
 
 #include <algorithm>
@@ -17,6 +19,7 @@
 #include "cli/commands.h"
 #include "engine/field_metrics.h"
 #include "engine/simulation.h"
+#include "studies/estimate.h"
 #include "studies/scene_file.h"
 #include "studies/specimen_cache.h"
 
@@ -33,6 +36,7 @@ struct SceneArgs {
   bool profile = false;
   std::string timeseries;  // CSV path, empty: none
   std::uint64_t max_steps = engine::kDefaultStepBudget;
+  std::string max_wall = study::wall_text(study::kDefaultMaxWallS);
 };
 
 // The time series as CSV (SI units, injected time).
@@ -57,6 +61,28 @@ std::string num(double v) {
 int run_scene(const SceneArgs& a) {
   engine::Scene scene = study::load_scene_file(a.file, a.fidelity);
   scene.numerics.threads = a.threads;
+  std::optional<double> budget;
+  try {
+    budget = study::parse_wall_budget(a.max_wall);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  // No database here: the stated rate (one thread; more threads are faster).
+  const study::WallEstimate estimate = study::estimate_wall({&scene}, study::Rate{}, 1);
+  if (budget && estimate.wall_s > *budget) {
+    fmt::print(stderr,
+               "refused: {} is estimated at {}, above --max-wall {}: {}. Nothing was run. Lower the "
+               "fidelity (--fidelity), shorten injection.duration_s, or raise the budget "
+               "(--max-wall HH:MM:SS, 0 for none)\n",
+               a.file, study::wall_text(estimate.wall_s), study::wall_text(*budget),
+               study::describe(estimate, 1, a.threads));
+    return kExitUsage;
+  }
+  if (!a.json) fmt::print(stderr, "estimate: {}\n", study::describe(estimate, 1, a.threads));
+  if (!a.json && estimate.largest_steps > static_cast<double>(a.max_steps) && a.max_steps > 0) {
+    fmt::print(stderr, "warning: {:.0f} steps estimated, more than --max-steps {}: the run will "
+               "likely end step_budget_exceeded\n", estimate.largest_steps, a.max_steps);
+  }
   study::SpecimenCache cache{a.cache.empty() ? std::filesystem::path{} : std::filesystem::path{a.cache}};
   auto specimen = cache.get(scene.material, scene.specimen, a.threads);
   // A live progress line on a terminal; nothing when stderr is a file or pipe.
@@ -106,6 +132,11 @@ int run_scene(const SceneArgs& a) {
         r.events.size(), ev_shear, ev_exp, ev_imp, r.events.empty() ? "null" : num(mw_min),
         r.events.empty() ? "null" : num(mw_max), cls, sub.empty() ? "null" : "\"" + sub + "\"",
         engine::to_string(r.status), r.reason);
+    out += fmt::format(",\"estimate\":{{\"particles\":{},\"steps\":{},\"particle_steps\":{},\"wall_s\":{},"
+                       "\"particle_steps_per_s\":{}}}",
+                       num(estimate.largest_particles), num(estimate.largest_steps),
+                       num(estimate.particle_steps), num(estimate.wall_s),
+                       num(1.0 / estimate.rate.seconds_per_particle_step));
     if (o) {
       const engine::PrefractureMetrics& m = o->metrics;
       out += fmt::format(
@@ -216,6 +247,11 @@ void add_scene(CLI::App& app, Outcome& outcome) {
   sub->add_option("--timeseries", a.timeseries, "Write the time series to this CSV file");
   sub->add_option("--max-steps", a.max_steps,
                   "Step budget: past it the run ends with status step_budget_exceeded (0: none)")
+      ->capture_default_str();
+  sub->add_option("--max-wall", a.max_wall,
+                  "Wall-time budget: a run estimated above it (printed before it starts: particles x "
+                  "steps at the stated rate of 1.5e6 particle-steps/s) is refused, exit code 2. "
+                  "HH:MM:SS, D-HH:MM:SS or seconds; 0: none")
       ->capture_default_str();
   sub->callback([&outcome] { outcome.exit_code = run_scene(a); });
 }

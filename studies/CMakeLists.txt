@@ -29,7 +29,7 @@ fracmap_set_warnings(fracmap_study)
 
 # The runner writes through db/, which itself links fracmap::study: a library
 # of its own keeps the link order one way (runner -> db -> study).
-add_library(fracmap_runner cells.cpp runner.cpp slurm.cpp)
+add_library(fracmap_runner cells.cpp estimate.cpp runner.cpp slurm.cpp)
 add_library(fracmap::runner ALIAS fracmap_runner)
 target_link_libraries(fracmap_runner PUBLIC fracmap::study fracmap::db fracmap::engine TBB::tbb fmt::fmt)
 fracmap_set_warnings(fracmap_runner)

@@ -14,7 +14,6 @@
 #include <map>
 #include <mutex>
 #include <optional>
-#include <numbers>
 #include <set>
 #include <stdexcept>
 #include <thread>
@@ -42,13 +41,6 @@ using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
-
-// Steps allowed for reaching the confinement before injection: a guess for
-// the estimate only (the engine stops when the walls are at their targets).
-constexpr double kConfinementSteps = 2.0e4;
-// Seconds per particle-step before anything was measured (DESIGN.md: about
-// 1e7 particle-steps per second per core).
-constexpr double kDefaultSecondsPerParticleStep = 1.0e-7;
 
 // One writer per database file: an open-file-description lock on one byte
 // of the database file itself, far past the bytes SQLite locks (its lock
@@ -222,6 +214,7 @@ class Runner {
   std::vector<Job> jobs_;            // to run, longest first
   std::size_t total_ = 0, already_done_ = 0, not_selected_ = 0;
   bool have_measured_rate_ = false;  // from runs already in the database
+  Rate rate_;
 
   mutable std::atomic<bool> stop_seen_{false};
   std::vector<std::unique_ptr<Slot>> slots_;
@@ -234,25 +227,6 @@ class Runner {
   double finished_estimate_s_ = 0.0, finished_actual_s_ = 0.0;  // done runs, this invocation
   RunSummary summary_;
 };
-
-double seconds_per_particle_step(const std::vector<db::MeasuredCost>& costs, int threads,
-                                 bool& measured) {
-  // Prefer runs measured at this thread count; any thread count otherwise.
-  for (int pass = 0; pass < 2; ++pass) {
-    double wall = 0.0, work = 0.0;
-    for (const db::MeasuredCost& c : costs) {
-      if (pass == 0 && c.threads != threads) continue;
-      wall += c.wall_s;
-      work += static_cast<double>(c.particles) * static_cast<double>(c.steps);
-    }
-    if (work > 0.0 && wall > 0.0) {
-      measured = true;
-      return wall / work;
-    }
-  }
-  measured = false;
-  return kDefaultSecondsPerParticleStep;
-}
 
 void Runner::prepare_jobs(db::Reader& reader) {
   // Distinct runs in study order (validation forbids duplicates; be safe).
@@ -271,8 +245,16 @@ void Runner::prepare_jobs(db::Reader& reader) {
   std::vector<std::string> ids;
   for (const StudyPoint* p : distinct) ids.push_back(p->run_id);
   const std::vector<std::optional<db::RunStatus>> status = db::statuses_of(reader, ids);
-  const double rate = seconds_per_particle_step(db::measured_costs(reader), threads_,
-                                                have_measured_rate_);
+  const std::vector<db::MeasuredCost> costs = db::measured_costs(reader);
+  std::set<std::string> measured;
+  for (const db::MeasuredCost& c : costs) measured.insert(c.run_id);
+  std::map<std::string, double> estimated;  // the study's measured runs, selected or not
+  for (const StudyPoint& p : study_.points) {
+    if (measured.count(p.run_id)) estimated[p.run_id] = estimated_particle_steps(p.scene);
+  }
+  rate_ = particle_step_rate(costs, threads_, estimated);
+  have_measured_rate_ = rate_.measured_runs > 0;
+  const double rate = rate_.seconds_per_particle_step;
   for (std::size_t i = 0; i < distinct.size(); ++i) {
     if (status[i] == db::RunStatus::done) {
       ++already_done_;
@@ -662,6 +644,18 @@ RunSummary Runner::run() {
   summary_.total = total_;
   summary_.not_selected = not_selected_;
   summary_.already_done = already_done_;
+  {
+    std::vector<const engine::Scene*> scenes;
+    for (const Job& j : jobs_) scenes.push_back(&j.point->scene);
+    summary_.estimate = estimate_wall(scenes, rate_, jobs_count_);
+  }
+  if (callbacks_.planned && !jobs_.empty() && !callbacks_.planned(summary_.estimate)) {
+    summary_.refused = true;
+    summary_.not_started = jobs_.size();
+    summary_.wall_s = seconds_since(start_);
+    writer_->close();
+    return summary_;
+  }
 
   const std::size_t workers = std::min<std::size_t>(static_cast<std::size_t>(jobs_count_),
                                                     jobs_.size());
@@ -710,25 +704,6 @@ RunSummary Runner::run() {
 }
 
 }  // namespace
-
-double estimated_particle_steps(const engine::Scene& scene) {
-  const double n = static_cast<double>(engine::expected_particle_count(scene.specimen));
-  double steps = kConfinementSteps;
-  if (scene.inject && scene.injection.duration > 0.0) {
-    double dt = scene.numerics.fixed_timestep;
-    if (dt <= 0.0) {
-      // DESIGN.md: dt ~ safety*sqrt(m/k_sum), m ~ rho*pi*r^2*t*s, k_sum ~ 4*E_c*t.
-      const double r = scene.specimen.radius_min;
-      const double m = scene.material.density * std::numbers::pi * r * r *
-                       std::max(scene.numerics.mass_scaling, 1.0);
-      const double k = 4.0 * scene.material.contact_modulus;
-      dt = scene.numerics.timestep_safety * std::sqrt(m / k);
-    }
-    const double scale = std::max(scene.numerics.time_scale, 1.0);
-    if (dt > 0.0 && std::isfinite(dt)) steps += scene.injection.duration / (scale * dt);
-  }
-  return n * steps;
-}
 
 db::StudyRecord study_record(const Study& study) {
   db::StudyRecord record;

@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "db/records.h"
+#include "studies/estimate.h"
 #include "studies/specimen_cache.h"
 #include "studies/study.h"
 
@@ -76,6 +77,9 @@ struct RunEvent {
 
 struct RunnerCallbacks {
   std::function<bool()> stop_requested;                        // polled often; must be cheap
+  // Once the runs to run are known, before any starts: their estimate
+  // (studies/estimate.h); returning false runs nothing (RunSummary::refused).
+  std::function<bool(const WallEstimate&)> planned;
   std::function<void(const RunProgress&)> progress;            // every progress_interval_s
   std::function<void(const RunEvent&, const RunProgress&)> finished;  // after each run
 };
@@ -98,13 +102,11 @@ struct RunSummary {
   std::vector<RunEvent> failures;  // failed runs, in the order they ended
   std::vector<std::string> db_errors;  // database writes that failed (each also a failed run)
   bool stopped = false;
+  bool refused = false;          // callbacks.planned said no: nothing ran
+  WallEstimate estimate;         // of the runs this invocation had to run
 
   bool all_done() const { return already_done + done == total; }
 };
-
-// Estimated cost of a scene in particle-steps (particles x steps), for the
-// order of the runs and, scaled by measured seconds per particle-step, the ETA.
-double estimated_particle_steps(const engine::Scene& scene);
 
 // The name a study is registered under: its own, or `NAME@FIDELITY` when
 // `fidelity_override` changes the file's fidelity (so both run lists stay).

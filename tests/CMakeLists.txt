@@ -49,6 +49,9 @@ set_tests_properties(scene_cli_water PROPERTIES TIMEOUT 600)
 # Absurd runs end with a named status, also in the database (issue 19).
 add_test(NAME absurd_runs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scenes/absurd_runs.sh $<TARGET_FILE:fracmap> ${CMAKE_CURRENT_SOURCE_DIR}/scenes)
 set_tests_properties(absurd_runs PROPERTIES TIMEOUT 300)
+# The estimate before a run and the --max-wall budget (issue 19, decision 0027).
+add_test(NAME estimate_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scenes/estimate_cli.sh $<TARGET_FILE:fracmap> ${CMAKE_CURRENT_SOURCE_DIR}/scenes)
+set_tests_properties(estimate_cli PROPERTIES TIMEOUT 300)
 
 # End-to-end runs of the laboratory scene (issue 5): theta 90 at (13, 3)
 # MPa crosses, a very weak pre-fracture is not crossed, a very permeable

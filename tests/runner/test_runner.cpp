@@ -5,6 +5,7 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -14,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include "db/reader.h"
+#include "db/run_queries.h"
 #include "db/sqlite.h"
 #include "engine/genesis.h"
 #include "studies/runner.h"
@@ -160,6 +162,54 @@ TEST(Runner, EstimatesGrowWithParticlesAndInjectedTime) {
   EXPECT_GT(estimated_particle_steps(injecting), 10.0 * estimated_particle_steps(small));
 }
 
+TEST(Estimate, WallBudgetReadsSlurmTimesAndSaysWhatIsValid) {
+  EXPECT_EQ(parse_wall_budget("01:30:00"), 5400.0);
+  EXPECT_EQ(parse_wall_budget("2-00:00:01"), 2.0 * 86400.0 + 1.0);
+  EXPECT_EQ(parse_wall_budget("90"), 90.0);
+  EXPECT_EQ(parse_wall_budget("0"), std::nullopt);
+  EXPECT_EQ(parse_wall_budget("00:00:00"), std::nullopt);
+  for (const char* bad : {"", "1:30", "01:60:00", "-1", "1h", "2-", "2-5", "1:2:3:4", "a:b:c"}) {
+    try {
+      parse_wall_budget(bad);
+      ADD_FAILURE() << "accepted '" << bad << "'";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("expected HH:MM:SS, D-HH:MM:SS or a number of seconds"),
+                std::string::npos);
+    }
+  }
+  EXPECT_EQ(wall_text(5400.0), "01:30:00");
+  EXPECT_EQ(wall_text(2.0 * 86400.0 + 61.0), "2-00:01:01");
+}
+
+TEST(Estimate, RateComesFromTheStudysRunsThenTheDatabaseThenTheConstant) {
+  EXPECT_EQ(particle_step_rate({}, 1).measured_runs, 0u);
+  EXPECT_EQ(particle_step_rate({}, 1).seconds_per_particle_step, kDefaultSecondsPerParticleStep);
+  // Two runs: "a" of this study at 2 threads, "b" of another at 1.
+  const std::vector<db::MeasuredCost> costs = {{"a", 10.0, 1000, 100, 2}, {"b", 4.0, 1000, 100, 1}};
+  const Rate any = particle_step_rate(costs, 1);
+  EXPECT_DOUBLE_EQ(any.seconds_per_particle_step, 4.0 / 1.0e5);  // b: the same thread count
+  EXPECT_TRUE(any.same_threads);
+  EXPECT_FALSE(any.per_estimate);
+  const Rate own = particle_step_rate(costs, 1, {{"a", 5.0e5}});
+  EXPECT_DOUBLE_EQ(own.seconds_per_particle_step, 10.0 / 5.0e5);  // a, per estimated step
+  EXPECT_TRUE(own.per_estimate);
+  EXPECT_FALSE(own.same_threads);
+  EXPECT_EQ(own.measured_runs, 1u);
+}
+
+TEST(Estimate, WallTimeIsTheLongestLaneOfLongestFirst) {
+  engine::Scene s;
+  s.specimen = tiny_spec();
+  s.inject = false;
+  const Rate r{1.0 / estimated_particle_steps(s), 1, true, false};  // one second per run
+  const std::vector<const engine::Scene*> five(5, &s);
+  EXPECT_NEAR(estimate_wall(five, r, 1).wall_s, 5.0, 1e-9);
+  EXPECT_NEAR(estimate_wall(five, r, 2).wall_s, 3.0, 1e-9);
+  EXPECT_NEAR(estimate_wall(five, r, 8).wall_s, 1.0, 1e-9);
+  EXPECT_EQ(estimate_wall(five, r, 2).runs, 5u);
+  EXPECT_NEAR(estimate_wall(five, r, 2).particle_steps, 5.0 * estimated_particle_steps(s), 1e-6);
+}
+
 TEST(Runner, RegisteredNameNamesAnOverriddenFidelity) {
   Study s;
   s.name = "zhou2008";
@@ -219,6 +269,46 @@ TEST(Runner, StopRequestEndsDispatchAndARerunFinishes) {
   EXPECT_TRUE(r.all_done());
   EXPECT_EQ(r.specimens.generated, 0u);  // the cache file from the first invocation
   EXPECT_EQ(r.specimens.loaded, 1u);
+}
+
+TEST(Runner, PlannedSeesTheEstimateAndItsRefusalRunsNothing) {
+  TempDir dir;
+  const Study study = load_study_text(study_text("", "theta_deg = [30, 60]"), "unit.toml", ".");
+  RunnerOptions o;
+  o.db_path = dir.file("plan.db");
+  std::optional<WallEstimate> seen;
+  RunnerCallbacks cb;
+  cb.planned = [&](const WallEstimate& e) {
+    seen = e;
+    return false;
+  };
+  RunSummary r = run_study(study, o, cb);
+  EXPECT_TRUE(r.refused);
+  EXPECT_EQ(r.done, 0u);
+  EXPECT_EQ(r.not_started, 2u);
+  ASSERT_TRUE(seen);
+  EXPECT_EQ(seen->runs, 2u);
+  EXPECT_EQ(seen->rate.measured_runs, 0u);
+  EXPECT_GT(seen->wall_s, 0.0);
+  {
+    db::Reader reader(o.db_path);
+    EXPECT_EQ(reader.status().runs[static_cast<std::size_t>(db::RunStatus::pending)], 2);
+  }
+  // One run measured: the other's estimate comes at the study's own rate.
+  o.points = {0};
+  cb.planned = [](const WallEstimate&) { return true; };
+  EXPECT_EQ(run_study(study, o, cb).done, 1u);
+  o.points = {1};
+  cb.planned = [&](const WallEstimate& e) {
+    seen = e;
+    return true;
+  };
+  r = run_study(study, o, cb);
+  EXPECT_FALSE(r.refused);
+  EXPECT_EQ(r.done, 1u);
+  EXPECT_EQ(seen->runs, 1u);
+  EXPECT_EQ(seen->rate.measured_runs, 1u);
+  EXPECT_TRUE(seen->rate.per_estimate);
 }
 
 TEST(Runner, NumericalFailureIsFailedWithTheReason) {
