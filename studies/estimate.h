@@ -23,8 +23,8 @@ namespace fracmap::study {
 // Seconds per particle-step before anything was measured: 1.5e6
 // particle-steps per second, one run at 1 thread, as measured on the 2-core
 // VM with the lab scene at draft (the tiny scene runs 3.1e6/s; DESIGN.md's
-// 1e7 is the mechanical loops alone, without the fluid, the outputs and the
-// classification). The slower figure, so that a first estimate errs long.
+// 1e7 per core is not reached by the coupled scenes there). The slower
+// figure, so that a first estimate errs long.
 inline constexpr double kDefaultSecondsPerParticleStep = 1.0 / 1.5e6;
 // `--max-wall` when not given: 7 days, far above any shipped study (the
 // paper-level Zhou matrix with 3 seeds is about 62 h on 2 threads), so it

@@ -45,11 +45,13 @@ std::string points_list(const std::vector<db::TaskRun>& runs) {
 }
 
 // The task's `fracmap run` with the shard (without .db) and the point list
-// as given: shell expansions in the script, values in the record.
+// as given: shell expansions in the script, values in the record. No wall
+// budget of fracmap's own: the task's is SLURM's --time.
 std::string run_command(const ScriptOptions& o, const std::string& shard, const std::string& points) {
-  std::string cmd = fmt::format("{} run {} --db {}.db --points {} --cache {} -t {} --no-report",
-                                sh_quote(o.fracmap), sh_quote(o.study_file), shard, points,
-                                sh_quote(o.cache_dir), o.cpus_per_task);
+  std::string cmd = fmt::format(
+      "{} run {} --db {}.db --points {} --cache {} -t {} --max-wall 0 --no-report",
+      sh_quote(o.fracmap), sh_quote(o.study_file), shard, points, sh_quote(o.cache_dir),
+      o.cpus_per_task);
   if (!o.fidelity.empty()) cmd += " --fidelity " + sh_quote(o.fidelity);
   return cmd;
 }

@@ -85,7 +85,7 @@ TEST(Slurm, RecordedTaskHasItsFilesAndExactCommand) {
   EXPECT_EQ(t.command,
             "'/opt/fracmap/bin/fracmap' run '/data/it'\\''s a study.toml' --db "
             "'/data/main.db.shards/123_2'.db --points 4,6 --cache '/data/main.db.cache/specimens' "
-            "-t 4 --no-report --fidelity 'paper'");
+            "-t 4 --max-wall 0 --no-report --fidelity 'paper'");
   ASSERT_EQ(t.runs.size(), 2u);
 }
 
