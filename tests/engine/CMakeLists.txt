@@ -7,3 +7,9 @@ fracmap_test(test_seismic test_seismic.cpp LIBS fracmap::engine)
 fracmap_test(test_magnitudes test_magnitudes.cpp LIBS fracmap::engine)
 fracmap_test(test_classify test_classify.cpp LIBS fracmap::engine)
 fracmap_test(test_fluid test_fluid.cpp LIBS fracmap::engine)
+# Golden values (tests/engine/golden/, decision 0025): bit-exact state after
+# short scenes; FRACMAP_REGENERATE_GOLDEN=1 rewrites them (model version bump).
+fracmap_test(test_golden test_golden.cpp LIBS fracmap::engine)
+target_compile_definitions(test_golden PRIVATE
+  FRACMAP_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
+  FRACMAP_MODEL_VERSION="${FRACMAP_MODEL_VERSION}")
