@@ -3,11 +3,14 @@ add_library(fracmap_engine
   bonds.cpp
   calibrate.cpp
   classify.cpp
+  contacts.cpp
+  energy.cpp
   field_metrics.cpp
   fluid_flow.cpp
   fluid_graph.cpp
   fluid_network.cpp
   genesis.cpp
+  integrate.cpp
   labtest.cpp
   magnitudes.cpp
   materials.cpp
@@ -15,6 +18,8 @@ add_library(fracmap_engine
   particles.cpp
   seismic.cpp
   simulation.cpp
+  timestep.cpp
+  walls.cpp
   world.cpp
 )
 add_library(fracmap::engine ALIAS fracmap_engine)

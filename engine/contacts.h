@@ -47,6 +47,12 @@ inline double contact_stiffness(double ra, double rb, double thickness, double m
   return 2.0 * std::min(ra, rb) * thickness * modulus / (ra + rb);
 }
 
+// Normal force of the law, compression > 0: K_n times the overlap, 0 apart
+// (also for a NaN overlap). The fluid's aperture law reads the same force.
+inline double contact_normal_force(double kn, double overlap) {
+  return overlap > 0.0 ? kn * overlap : 0.0;
+}
+
 struct ContactResult {
   double fn;         // N
   double fs;         // N
@@ -59,7 +65,7 @@ inline ContactResult contact_law(const ContactLaw& law, double overlap, double v
                                  double dt) {
   ContactResult r{0.0, 0.0, 0.0};
   if (overlap <= 0.0) return r;
-  r.fn = law.kn * overlap;
+  r.fn = contact_normal_force(law.kn, overlap);
   double trial = fs_old - law.ks * vt * dt;
   double cap = law.friction * r.fn;
   // fabs and copysign, not a test of the sign: the sign of the shear force

@@ -3,6 +3,7 @@
 // step; state terms are evaluated on demand. Balance: boundary work + fluid
 // work = strain + kinetic + damping + friction + released by breaks.
 #include <cmath>
+#include <initializer_list>
 
 namespace fracmap::engine {
 

@@ -21,6 +21,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "engine/fluid_coupling.h"
 #include "engine/scene.h"
 
 namespace fracmap::engine {
@@ -154,15 +155,7 @@ double pipe_length(const World& w, const FluidNetwork& net, std::size_t k);
 double mean_pipe_force(const World& w, const FluidNetwork& net);
 // Pressure clusters from the open pipes; sums of volume per cluster.
 void update_clusters(FluidNetwork& net);
-// Adds the pore fluid's stiffness on each particle to kt (N/m): moving a
-// boundary particle by dx changes its cluster's volume by about
-// t (l_in + l_out) dx, so K_f (t (l_in + l_out))^2 / V on that particle.
-void add_fluid_stiffness(const World& w, const FluidNetwork& net, std::vector<double>& kt);
-
-// One fluid step of length dt: apertures, flow (explicit, sub-cycled or
-// implicit as stability requires), injection, pressure from mass and the
-// mechanical volume, and pressure forces into particles.ext_fx/ext_fy.
-// Returns false when pressure became non-finite.
-bool fluid_step(World& w, FluidNetwork& net, double dt);
+// The fluid's contribution to the critical time step (add_fluid_stiffness)
+// and the fluid step: fluid_coupling.h, the world's only door to the fluid.
 
 }  // namespace fracmap::engine

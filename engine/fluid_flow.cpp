@@ -44,8 +44,9 @@ PairState pair_state(const World& w, std::uint32_t a, std::uint32_t b, std::int6
   double d = length(p.x[b] - p.x[a], p.y[b] - p.y[a]);
   double ra = p.radius[a], rb = p.radius[b];
   s.gap = d - ra - rb;
+  // The contact law's normal force (contacts.h), from the overlap -gap.
   double kn = contact_stiffness(ra, rb, w.settings.thickness, w.material.contact_modulus);
-  s.force = select(s.gap < 0.0, -s.gap * kn, 0.0);
+  s.force = contact_normal_force(kn, -s.gap);
   if (bond >= 0 && w.bonds.intact[static_cast<std::size_t>(bond)]) {
     auto k = static_cast<std::size_t>(bond);
     s.bonded = true;
@@ -398,10 +399,10 @@ void update_clusters(FluidNetwork& net) {
   }
 }
 
-void add_fluid_stiffness(const World& w, const FluidNetwork& net, std::vector<double>& kt) {
-  const Particles& p = w.particles;
+void add_fluid_stiffness(const FluidNetwork& net, const Particles& p, double thickness,
+                         std::vector<double>& kt) {
   const double kf = net.params.bulk_modulus;
-  const double t = w.settings.thickness;
+  const double t = thickness;
   // Per domain, with the domain's own volume: a cluster's coherent mode
   // (all its walls moving together) is about as stiff as one of its pores.
   for (std::size_t d = 0; d < net.domain_count(); ++d) {

@@ -18,7 +18,7 @@ enum class Stage : std::size_t {
   wall_forces,
   gather_forces,
   integrate,
-  seismic_events,
+  seismic_events,  // the seismic tracker after each step (simulation.cpp), not World::step
   count
 };
 

@@ -289,7 +289,11 @@ SimulationResult simulate(const Scene& scene, const Specimen& specimen,
     while (going()) {
       for (std::uint64_t k = 0; k < control.poll_every && going(); ++k) {
         w->step();
-        if (seismic) tracker.observe(*w);
+        if (seismic) {
+          // Not a World stage: the scene's tracker, timed into the same profile.
+          StageTimer timer(w->profile, Stage::seismic_events);
+          tracker.observe(*w);
+        }
         double pb = borehole_pressure();
         r.max_pressure = std::max(r.max_pressure, pb);
         if (p_bound > 0.0 && pb > p_bound) w->health.fail(RunStatus::overpressure, w->steps, pb);

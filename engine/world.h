@@ -1,12 +1,12 @@
 #pragma once
 // World: the mutable state of one simulation (particles, contacts, bonds,
 // walls, cracks, energy, health) and the step that advances it. The step
-// reads as its stages; each is a member function that times itself.
+// reads as its stages (world.cpp); each is a member function that times
+// itself, defined in its concept's file: contacts.cpp, bonds.cpp,
+// walls.cpp, integrate.cpp, timestep.cpp, energy.cpp (docs/architecture.md).
 #include <cstdint>
 #include <memory>
 #include <vector>
-
-#include <oneapi/tbb/task_arena.h>
 
 #include "engine/bonds.h"
 #include "engine/contacts.h"
@@ -57,6 +57,7 @@ class World {
   double critical_dt = 0.0;     // s, min sqrt(m/k) over particles (no safety factor)
   std::uint64_t rebuilds = 0;   // neighbour list rebuilds
   // Fluid network coupled to this world (owned by the caller); null: none.
+  // The world reaches it only through fluid_coupling.h.
   struct FluidNetwork* fluid = nullptr;
 
   // The pore graph changed since the last clear: a contact formed or
@@ -107,7 +108,10 @@ class World {
   std::uint64_t state_hash() const;
 
  private:
+  struct Arena;  // the TBB arena of settings.threads (world.cpp)
+
   void refresh_neighbors();
+  void find_near_walls();
   void update_contacts(std::vector<std::uint32_t>& old_a, std::vector<std::uint32_t>& old_b,
                        std::vector<double>& old_fs, std::vector<std::uint8_t>& old_touching);
   void contact_forces();
@@ -118,6 +122,7 @@ class World {
   void build_gather_list();
   void gather_forces();
   void integrate();
+  void move_walls();
 
   bool needs_rebuild_ = true;
   bool topology_changed_ = false;
@@ -134,7 +139,7 @@ class World {
   double rotation_critical_ = 0.0;       // s, rotational critical step
   double skin_ = 0.0;
   double kinetic_now_ = 0.0;
-  std::unique_ptr<tbb::task_arena> arena_;
+  std::unique_ptr<Arena> arena_;
 };
 
 }  // namespace fracmap::engine
