@@ -8,13 +8,19 @@ add_custom_target(fracmap_git_commit
 add_library(fracmap_study
   build_info.cpp
   canonical.cpp
-  input_detail.cpp
+  keys.cpp
   presets.cpp
+  scene_checks.cpp
   scene_file.cpp
+  scene_layers.cpp
   scene_schema.cpp
   specimen_cache.cpp
   study.cpp
+  study_axes.cpp
+  study_expand.cpp
+  toml_read.cpp
   toml_scan.cpp
+  units.cpp
 )
 add_library(fracmap::study ALIAS fracmap_study)
 add_dependencies(fracmap_study fracmap_git_commit)
@@ -29,7 +35,7 @@ fracmap_set_warnings(fracmap_study)
 
 # The runner writes through db/, which itself links fracmap::study: a library
 # of its own keeps the link order one way (runner -> db -> study).
-add_library(fracmap_runner cells.cpp runner.cpp slurm.cpp)
+add_library(fracmap_runner cells.cpp run_cost.cpp run_record.cpp runner.cpp slurm.cpp)
 add_library(fracmap::runner ALIAS fracmap_runner)
 target_link_libraries(fracmap_runner PUBLIC fracmap::study fracmap::db fracmap::engine TBB::tbb fmt::fmt)
 fracmap_set_warnings(fracmap_runner)

@@ -30,6 +30,8 @@
 #include <vector>
 
 #include "db/records.h"
+#include "studies/run_cost.h"
+#include "studies/run_record.h"
 #include "studies/specimen_cache.h"
 #include "studies/study.h"
 
@@ -102,18 +104,13 @@ struct RunSummary {
   bool all_done() const { return already_done + done == total; }
 };
 
-// Estimated cost of a scene in particle-steps (particles x steps), for the
-// order of the runs and, scaled by measured seconds per particle-step, the ETA.
-double estimated_particle_steps(const engine::Scene& scene);
+// estimated_particle_steps (a scene's cost, for the order and the ETA): studies/run_cost.h.
 
 // The name a study is registered under: its own, or `NAME@FIDELITY` when
 // `fidelity_override` changes the file's fidelity (so both run lists stay).
 std::string registered_name(const Study& study, std::string_view file_fidelity);
 
-// What registering `study` writes (its text, points with their numbers and
-// cells, run ids), as the runner registers it once number_study
-// (studies/cells.h) has given it the database's numbers.
-db::StudyRecord study_record(const Study& study);
+// study_record (what registering a study writes): studies/run_record.h.
 
 // Runs what is missing of `study`, numbered as the database numbers it
 // (studies/cells.h). Throws db::Error / db::SchemaError when the database

@@ -3,7 +3,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "studies/input_detail.h"
+#include "studies/scene_layers.h"
 
 namespace fracmap::study {
 

@@ -14,25 +14,11 @@
 #include <vector>
 
 #include "engine/scene.h"
+#include "studies/units.h"
 
 namespace fracmap::study {
 
 enum class ValueKind { number, integer, boolean, string, enumeration, number_array };
-
-// Physical unit category; every value is stored in its SI unit.
-enum class UnitKind {
-  none,          // dimensionless or not a number
-  length,        // m
-  stress,        // Pa (also moduli)
-  angle,         // rad
-  viscosity,     // Pa*s
-  permeability,  // m^2
-  flow_rate,     // m^3/s per metre of thickness
-  time,          // s
-  density,       // kg/m^3
-  force,         // N
-  velocity,      // m/s
-};
 
 // A value in SI. number_array fields hold std::vector<double>.
 using Value = std::variant<bool, std::int64_t, double, std::string, std::vector<double>>;
@@ -91,23 +77,6 @@ struct FieldRef {
   bool operator==(const FieldRef& o) const;
 };
 
-// A unit spelling and its conversion to SI: si = value * scale, or
-// value / scale when divide (so that 40 mm is exactly the double 0.04).
-struct UnitSpelling {
-  std::string_view text;    // as written in a string value: "MPa", "Pa*s", "m^2"
-  std::string_view suffix;  // as written after a key: "MPa", "Pa_s", "m2"
-  UnitKind kind;
-  double scale;
-  bool divide;
-  double to_si(double v) const { return divide ? v / scale : v * scale; }
-};
-std::span<const UnitSpelling> unit_spellings();
-const UnitSpelling* find_unit_text(UnitKind kind, std::string_view text);
-const UnitSpelling* find_unit_suffix(UnitKind kind, std::string_view suffix);
-std::string_view si_unit_name(UnitKind kind);  // "Pa", "m", "-" for none
-std::string_view unit_kind_name(UnitKind kind);  // "stress", "length", ...
-std::string valid_unit_texts(UnitKind kind);     // "Pa, kPa, MPa, GPa"
-std::string valid_unit_suffixes(UnitKind kind);  // "_Pa, _kPa, _MPa, _GPa"
 std::string_view value_kind_name(ValueKind kind);
 
 // Levenshtein distance, for did-you-mean suggestions.
