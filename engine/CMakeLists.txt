@@ -18,6 +18,7 @@ add_library(fracmap_engine
   particles.cpp
   seismic.cpp
   simulation.cpp
+  specimen_bytes.cpp
   timestep.cpp
   walls.cpp
   world.cpp

@@ -17,6 +17,10 @@
 
 namespace fracmap::engine {
 
+// Bumped when genesis changes what it produces for the same inputs: it is
+// part of a specimen's bytes and of its cache key (specimen_bytes.cpp).
+inline constexpr std::uint32_t kGenesisVersion = 3;
+
 // A consolidated, bonded specimen: geometry and bond strengths.
 struct Specimen {
   Material material;
