@@ -33,8 +33,10 @@ target_compile_definitions(fracmap_study PRIVATE
 target_link_libraries(fracmap_study PUBLIC fracmap::engine tomlplusplus::tomlplusplus fmt::fmt TBB::tbb)
 fracmap_set_warnings(fracmap_study)
 
-# The runner writes through db/, which itself links fracmap::study: a library
-# of its own keeps the link order one way (runner -> db -> study).
+# The runner is the part of studies/ that writes through db/ (and schedules
+# runs); a library of its own keeps the readers, the schema and the
+# expansion (fracmap::study: the fuzz harness, the study tests) free of
+# SQLite. Edges: runner -> study -> engine, runner -> db -> engine.
 add_library(fracmap_runner cells.cpp run_cost.cpp run_record.cpp runner.cpp slurm.cpp)
 add_library(fracmap::runner ALIAS fracmap_runner)
 target_link_libraries(fracmap_runner PUBLIC fracmap::study fracmap::db fracmap::engine TBB::tbb fmt::fmt)
