@@ -47,11 +47,11 @@ inline double contact_stiffness(double ra, double rb, double thickness, double m
   return 2.0 * std::min(ra, rb) * thickness * modulus / (ra + rb);
 }
 
-// Normal force of the law, compression > 0: K_n times the overlap, 0 apart
-// (also for a NaN overlap). The fluid's aperture law reads the same force.
-inline double contact_normal_force(double kn, double overlap) {
-  return overlap > 0.0 ? kn * overlap : 0.0;
-}
+// Normal force of the law for a pair in contact (overlap > 0), compression
+// > 0. contact_law and the fluid's aperture law (pair_state, fluid_flow.cpp)
+// both take it from here; each tests for contact in its own way (an early
+// return; a select, as the sign of a pipe's gap is a coin toss).
+inline double contact_normal_force(double kn, double overlap) { return kn * overlap; }
 
 struct ContactResult {
   double fn;         // N

@@ -44,9 +44,9 @@ PairState pair_state(const World& w, std::uint32_t a, std::uint32_t b, std::int6
   double d = length(p.x[b] - p.x[a], p.y[b] - p.y[a]);
   double ra = p.radius[a], rb = p.radius[b];
   s.gap = d - ra - rb;
-  // The contact law's normal force (contacts.h), from the overlap -gap.
+  // The contact law's normal force (contacts.h) where the disks overlap.
   double kn = contact_stiffness(ra, rb, w.settings.thickness, w.material.contact_modulus);
-  s.force = contact_normal_force(kn, -s.gap);
+  s.force = select(s.gap < 0.0, contact_normal_force(kn, -s.gap), 0.0);
   if (bond >= 0 && w.bonds.intact[static_cast<std::size_t>(bond)]) {
     auto k = static_cast<std::size_t>(bond);
     s.bonded = true;
