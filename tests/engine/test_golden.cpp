@@ -137,6 +137,35 @@ void add_fluid(Table& t, const fe::FluidNetwork& net) {
   t.add("fluid_work_J", net.fluid_work);
 }
 
+// The table of a world after its run (and of its fluid, when coupled).
+Table table_of(fe::World& w, const fe::FluidNetwork* net = nullptr) {
+  Table t;
+  add_world(t, w);
+  if (net != nullptr) add_fluid(t, *net);
+  return t;
+}
+
+// Every wall servo-controlled: sigma_x on left/right, sigma_y on bottom/top.
+void servo_walls(fe::World& w, double sigma_x, double sigma_y) {
+  for (std::size_t k = 0; k < 4; ++k) {
+    w.walls.mode[k] = fe::WallMode::servo;
+    w.walls.target[k] = k < 2 ? sigma_x : sigma_y;
+  }
+}
+
+// A sealed network on the world's current graph, injected at `rate` into
+// the borehole at the specimen's centre, coupled to the world.
+void inject(fe::World& w, fe::FluidNetwork& net, double viscosity, double rate) {
+  net.params.viscosity = viscosity;
+  net.params.bulk_modulus = 2e9;
+  net.params.rate = rate;
+  net.params.borehole_x = net.params.borehole_y = 0.01;
+  fe::build_fluid_network(w, 1e-15, net);
+  w.fluid = &net;
+  w.clear_topology_changed();  // build_fluid_network reads the graph as it is now
+  w.compute_timestep();
+}
+
 const fe::CalibratedMaterial& lab() { return *fe::find_calibrated("lab", "fast"); }
 
 // A bonded lab-material specimen, side 20 mm, smallest radius 0.5 mm.
@@ -186,9 +215,7 @@ Table scene_bonds(int threads) {
   w->walls.mode[fe::kLeft] = w->walls.mode[fe::kRight] = fe::WallMode::servo;
   w->walls.target[fe::kLeft] = w->walls.target[fe::kRight] = 1e6;
   w->run(2500);
-  Table t;
-  add_world(t, *w);
-  return t;
+  return table_of(*w);
 }
 
 // Contact law with friction: the same grains without bonds, sheared by
@@ -207,22 +234,15 @@ Table scene_contacts(int threads) {
   }
   w->particles.vx[0] = 0.5;  // an impact among the grains
   w->run(2000);
-  Table t;
-  add_world(t, *w);
-  return t;
+  return table_of(*w);
 }
 
 // Walls: all four servo-controlled to unequal targets from rest.
 Table scene_walls(int threads) {
   auto w = fe::make_world(bonded_specimen(), settings(threads));
-  for (std::size_t k = 0; k < 4; ++k) {
-    w->walls.mode[k] = fe::WallMode::servo;
-    w->walls.target[k] = k < 2 ? 3e6 : 1e6;
-  }
+  servo_walls(*w, 3e6, 1e6);
   w->run(2000);
-  Table t;
-  add_world(t, *w);
-  return t;
+  return table_of(*w);
 }
 
 // Fluid alone: grains fixed, a borehole injected at a constant rate into
@@ -232,20 +252,10 @@ Table scene_fluid(int threads) {
   fe::cut_borehole(*w, 0.01, 0.01, 2e-3);
   for (auto& f : w->particles.fixed) f = 1;
   w->step();
-  w->clear_topology_changed();
   fe::FluidNetwork net;
-  net.params.viscosity = 1e-3;
-  net.params.bulk_modulus = 2e9;
-  net.params.rate = 1e-4;
-  net.params.borehole_x = net.params.borehole_y = 0.01;
-  fe::build_fluid_network(*w, 1e-15, net);
-  w->fluid = &net;
-  w->compute_timestep();
+  inject(*w, net, 1e-3, 1e-4);
   w->run(1500);
-  Table t;
-  add_world(t, *w);
-  add_fluid(t, net);
-  return t;
+  return table_of(*w, &net);
 }
 
 // Coupled: servo-confined specimen with a borehole injected fast enough to
@@ -253,26 +263,13 @@ Table scene_fluid(int threads) {
 Table scene_coupled(int threads) {
   auto w = fe::make_world(bonded_specimen(), settings(threads));
   fe::cut_borehole(*w, 0.01, 0.01, 2e-3);
-  for (std::size_t k = 0; k < 4; ++k) {
-    w->walls.mode[k] = fe::WallMode::servo;
-    w->walls.target[k] = k < 2 ? 2e6 : 1e6;
-  }
+  servo_walls(*w, 2e6, 1e6);
   w->run(1000);
   fe::FluidNetwork net;
-  net.params.viscosity = 0.01;
-  net.params.bulk_modulus = 2e9;
-  net.params.rate = 5e-3;
-  net.params.borehole_x = net.params.borehole_y = 0.01;
-  fe::build_fluid_network(*w, 1e-15, net);
-  w->fluid = &net;
-  w->clear_topology_changed();
-  w->compute_timestep();
+  inject(*w, net, 0.01, 5e-3);
   w->settings.damping = 0.1;
   w->run(8000);
-  Table t;
-  add_world(t, *w);
-  add_fluid(t, net);
-  return t;
+  return table_of(*w, &net);
 }
 
 // ---- storage ----------------------------------------------------------------
