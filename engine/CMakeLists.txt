@@ -25,5 +25,6 @@ add_library(fracmap_engine
 )
 add_library(fracmap::engine ALIAS fracmap_engine)
 target_include_directories(fracmap_engine PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(fracmap_engine PUBLIC Eigen3::Eigen TBB::tbb)
+# TBB is used inside the engine only (parallel.h; no public header includes it).
+target_link_libraries(fracmap_engine PUBLIC Eigen3::Eigen PRIVATE TBB::tbb)
 fracmap_set_warnings(fracmap_engine)

@@ -6,7 +6,7 @@ fracmap_test(test_labtest test_labtest.cpp LIBS fracmap::engine)
 fracmap_test(test_seismic test_seismic.cpp LIBS fracmap::engine)
 fracmap_test(test_magnitudes test_magnitudes.cpp LIBS fracmap::engine)
 fracmap_test(test_classify test_classify.cpp LIBS fracmap::engine)
-fracmap_test(test_fluid test_fluid.cpp LIBS fracmap::engine)
+fracmap_test(test_fluid test_fluid.cpp LIBS fracmap::engine TBB::tbb)  # includes engine/parallel.h
 # Golden values (tests/engine/golden/, decision 0025): bit-exact state after
 # short scenes; FRACMAP_REGENERATE_GOLDEN=1 rewrites them (model version bump).
 fracmap_test(test_golden test_golden.cpp LIBS fracmap::engine)
