@@ -3,11 +3,14 @@ add_library(fracmap_engine
   bonds.cpp
   calibrate.cpp
   classify.cpp
+  contacts.cpp
+  energy.cpp
   field_metrics.cpp
   fluid_flow.cpp
   fluid_graph.cpp
   fluid_network.cpp
   genesis.cpp
+  integrate.cpp
   labtest.cpp
   magnitudes.cpp
   materials.cpp
@@ -15,9 +18,13 @@ add_library(fracmap_engine
   particles.cpp
   seismic.cpp
   simulation.cpp
+  specimen_bytes.cpp
+  timestep.cpp
+  walls.cpp
   world.cpp
 )
 add_library(fracmap::engine ALIAS fracmap_engine)
 target_include_directories(fracmap_engine PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(fracmap_engine PUBLIC Eigen3::Eigen TBB::tbb)
+# TBB is used inside the engine only (parallel.h; no public header includes it).
+target_link_libraries(fracmap_engine PUBLIC Eigen3::Eigen PRIVATE TBB::tbb)
 fracmap_set_warnings(fracmap_engine)

@@ -47,6 +47,12 @@ inline double contact_stiffness(double ra, double rb, double thickness, double m
   return 2.0 * std::min(ra, rb) * thickness * modulus / (ra + rb);
 }
 
+// Normal force of the law for a pair in contact (overlap > 0), compression
+// > 0. contact_law and the fluid's aperture law (pair_state, fluid_flow.cpp)
+// both take it from here; each tests for contact in its own way (an early
+// return; a select, as the sign of a pipe's gap is a coin toss).
+inline double contact_normal_force(double kn, double overlap) { return kn * overlap; }
+
 struct ContactResult {
   double fn;         // N
   double fs;         // N
@@ -59,7 +65,7 @@ inline ContactResult contact_law(const ContactLaw& law, double overlap, double v
                                  double dt) {
   ContactResult r{0.0, 0.0, 0.0};
   if (overlap <= 0.0) return r;
-  r.fn = law.kn * overlap;
+  r.fn = contact_normal_force(law.kn, overlap);
   double trial = fs_old - law.ks * vt * dt;
   double cap = law.friction * r.fn;
   // fabs and copysign, not a test of the sign: the sign of the shear force

@@ -9,13 +9,19 @@ add_library(fracmap_study
   build_info.cpp
   canonical.cpp
   field_reference.cpp
-  input_detail.cpp
+  keys.cpp
   presets.cpp
+  scene_checks.cpp
   scene_file.cpp
+  scene_layers.cpp
   scene_schema.cpp
   specimen_cache.cpp
   study.cpp
+  study_axes.cpp
+  study_expand.cpp
+  toml_read.cpp
   toml_scan.cpp
+  units.cpp
 )
 add_library(fracmap::study ALIAS fracmap_study)
 add_dependencies(fracmap_study fracmap_git_commit)
@@ -28,9 +34,11 @@ target_compile_definitions(fracmap_study PRIVATE
 target_link_libraries(fracmap_study PUBLIC fracmap::engine tomlplusplus::tomlplusplus fmt::fmt TBB::tbb)
 fracmap_set_warnings(fracmap_study)
 
-# The runner writes through db/, which itself links fracmap::study: a library
-# of its own keeps the link order one way (runner -> db -> study).
-add_library(fracmap_runner cells.cpp estimate.cpp field_rows.cpp runner.cpp slurm.cpp)
+# The runner is the part of studies/ that writes through db/ (and schedules
+# runs); a library of its own keeps the readers, the schema and the
+# expansion (fracmap::study: the fuzz harness, the study tests) free of
+# SQLite. Edges: runner -> study -> engine, runner -> db -> engine.
+add_library(fracmap_runner cells.cpp estimate.cpp field_rows.cpp run_record.cpp runner.cpp slurm.cpp)
 add_library(fracmap::runner ALIAS fracmap_runner)
 target_link_libraries(fracmap_runner PUBLIC fracmap::study fracmap::db fracmap::engine TBB::tbb fmt::fmt)
 fracmap_set_warnings(fracmap_runner)

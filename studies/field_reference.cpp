@@ -5,7 +5,7 @@
 
 #include <fmt/format.h>
 
-#include "studies/input_detail.h"
+#include "studies/toml_read.h"
 #include "studies/presets.h"
 #include "field_records.h"  // generated: kFieldRecordFiles
 
