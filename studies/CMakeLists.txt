@@ -38,7 +38,7 @@ fracmap_set_warnings(fracmap_study)
 # runs); a library of its own keeps the readers, the schema and the
 # expansion (fracmap::study: the fuzz harness, the study tests) free of
 # SQLite. Edges: runner -> study -> engine, runner -> db -> engine.
-add_library(fracmap_runner cells.cpp estimate.cpp field_rows.cpp run_record.cpp runner.cpp slurm.cpp)
+add_library(fracmap_runner cells.cpp estimate.cpp field_rows.cpp run_record.cpp runner.cpp runner_lock.cpp slurm.cpp)
 add_library(fracmap::runner ALIAS fracmap_runner)
 target_link_libraries(fracmap_runner PUBLIC fracmap::study fracmap::db fracmap::engine TBB::tbb fmt::fmt)
 fracmap_set_warnings(fracmap_runner)

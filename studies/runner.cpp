@@ -1,6 +1,5 @@
 #include "studies/runner.h"
 
-#include <fcntl.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -21,7 +20,6 @@
 #include <fmt/format.h>
 #include <oneapi/tbb/task_arena.h>
 
-#include "db/band_trace.h"
 #include "db/reader.h"
 #include "db/run_queries.h"
 #include "studies/cells.h"
@@ -31,8 +29,8 @@
 #include "engine/simulation.h"
 #include "studies/build_info.h"
 #include "studies/canonical.h"
-#include "studies/estimate.h"
 #include "studies/run_record.h"
+#include "studies/runner_lock.h"
 
 namespace fracmap::study {
 
@@ -43,42 +41,6 @@ using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
-
-// One writer per database file: an open-file-description lock on one byte
-// of the database file itself, far past the bytes SQLite locks (its lock
-// bytes sit at 1 GiB), so it follows the inode through symlinks, hard links
-// and relative paths, never meets SQLite's own locks, and the kernel drops
-// it when the process dies (a killed runner never leaves the file locked).
-class RunnerLock {
- public:
-  explicit RunnerLock(const std::string& db_path) {
-    fd_ = ::open(db_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0) {
-      throw std::runtime_error(
-          fmt::format("cannot open database '{}' for writing: {}", db_path, std::strerror(errno)));
-    }
-    struct flock byte {};
-    byte.l_type = F_WRLCK;
-    byte.l_whence = SEEK_SET;
-    byte.l_start = kLockByte;
-    byte.l_len = 1;
-    if (::fcntl(fd_, F_OFD_SETLK, &byte) != 0) {
-      const int err = errno;
-      ::close(fd_);
-      if (err == EAGAIN || err == EACCES) {
-        throw std::runtime_error(fmt::format("another `fracmap run` is using database '{}'", db_path));
-      }
-      throw std::runtime_error(fmt::format("cannot lock database '{}': {}", db_path, std::strerror(err)));
-    }
-  }
-  ~RunnerLock() { ::close(fd_); }
-  RunnerLock(const RunnerLock&) = delete;
-  RunnerLock& operator=(const RunnerLock&) = delete;
-
- private:
-  static constexpr off_t kLockByte = off_t{1} << 62;
-  int fd_ = -1;
-};
 
 std::string host_name() {
   char buf[256] = {};
