@@ -38,11 +38,6 @@ add_subdirectory(engine)
 add_subdirectory(studies)
 add_subdirectory(db)
 add_subdirectory(report)
-# report/ reads the unit spellings (studies/units.h, figures.cpp) and the
-# field records (studies/field_reference.h, report.cpp): the edge is
-# report's own, no longer borrowed through db (which needs no studies code).
-# It belongs in report/CMakeLists.txt; set here until that file takes it.
-target_link_libraries(fracmap_report PUBLIC fracmap::study)
 add_subdirectory(cli)
 
 if(FRACMAP_BUILD_TESTS)

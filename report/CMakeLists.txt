@@ -11,5 +11,9 @@ add_library(fracmap_report
 )
 add_library(fracmap::report ALIAS fracmap_report)
 target_include_directories(fracmap_report PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(fracmap_report PUBLIC fracmap::db fracmap::engine fmt::fmt PRIVATE PkgConfig::CAIRO)
+# report/ reads the unit spellings (studies/units.h, figures.cpp) and the
+# field records (studies/field_reference.h, report.cpp): its own edge to
+# studies, not one borrowed through db (which needs no studies code).
+target_link_libraries(fracmap_report PUBLIC fracmap::db fracmap::study fracmap::engine fmt::fmt
+  PRIVATE PkgConfig::CAIRO)
 fracmap_set_warnings(fracmap_report)
