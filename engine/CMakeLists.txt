@@ -3,6 +3,7 @@ add_library(fracmap_engine
   bonds.cpp
   calibrate.cpp
   classify.cpp
+  crack_paths.cpp
   contacts.cpp
   energy.cpp
   field_metrics.cpp
