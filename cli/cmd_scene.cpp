@@ -158,13 +158,13 @@ int run_scene(const SceneArgs& a) {
           "\"dilation_time_s\":{},\"breakout_time_s\":{},\"arrest_time_s\":{},\"decision_time_s\":{},"
           "\"crossed_later\":{},\"settled\":{},\"front_plus_m\":{},\"front_minus_m\":{},"
           "\"away_pressure_Pa\":{},\"band_fluid_fraction\":{},\"band_shear_after_arrival\":{},"
-          "\"through_strands\":{},\"tip_strands\":{},\"front_needed_plus_m\":{},"
-          "\"front_needed_minus_m\":{},\"band_reading\":\"{}\"}},\"decided_at_s\":{}",
+          "\"through_strands\":{},\"tip_strands\":{},\"front_needed_m\":{},"
+          "\"band_reading\":\"{}\"}},\"decided_at_s\":{}",
           engine::kClassifyRules, num(m.arrival_volume), num(m.volume_after_arrival), opt(m.dilation_time),
           opt(m.breakout_time), opt(m.arrest_time), opt(m.decision_time), m.crossed_later, m.settled,
           num(m.front_plus), num(m.front_minus), num(m.away_pressure), opt(m.band_fluid_fraction),
-          m.band_shear_after_arrival, m.through_strands, m.tip_strands, num(m.front_needed_plus),
-          num(m.front_needed_minus), m.read_per_pore ? "pore" : "bin_mean", opt(r.decided_at));
+          m.band_shear_after_arrival, m.through_strands, m.tip_strands, num(m.front_needed),
+          m.read_per_pore ? "pore" : "bin_mean", opt(r.decided_at));
     }
     const engine::GutenbergRichter& gr = field.gutenberg_richter;
     out += fmt::format(

@@ -1,6 +1,7 @@
 #include "engine/classify.h"
 
 #include "engine/crack_paths.h"
+#include "engine/prefracture.h"
 
 #include <algorithm>
 #include <cmath>
@@ -86,8 +87,6 @@ BandSample band_sample(const std::vector<PressureSample>& field, const PreFractu
   BandSample out;
   const double lh = pf.half_length;
   if (!(lh > 0.0)) return out;
-  const double st = std::sin(pf.theta), ct = std::cos(pf.theta);
-  const double px = borehole_x + pf.distance, py = borehole_y;
   const double bin_len = std::max(th.bin_diameters * d, 1e-12);
   const std::size_t bins = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(2.0 * lh / bin_len)));
   out.pressure.assign(bins, 0.0);
@@ -96,9 +95,9 @@ BandSample band_sample(const std::vector<PressureSample>& field, const PreFractu
   out.peak.assign(bins, 0.0);
   const double reach_across = 0.5 * pf.thickness + th.band_margin_diameters * d;
   for (const PressureSample& s : field) {
-    double al = (s.x - px) * ct + (s.y - py) * st, ac = -(s.x - px) * st + (s.y - py) * ct;
-    if (std::fabs(al) > lh || std::fabs(ac) > reach_across) continue;
-    double f = (al + lh) / (2.0 * lh) * static_cast<double>(bins);
+    const BandPoint p = band_point(pf, borehole_x, borehole_y, s.x, s.y);
+    if (std::fabs(p.along) > lh || std::fabs(p.across) > reach_across) continue;
+    double f = (p.along + lh) / (2.0 * lh) * static_cast<double>(bins);
     std::size_t b = std::min(bins - 1, static_cast<std::size_t>(std::max(0.0, f)));
     out.peak[b] = out.volume[b] > 0.0 ? std::max(out.peak[b], s.pressure) : s.pressure;
     out.pressure[b] += s.pressure * s.volume;
@@ -227,10 +226,8 @@ PrefractureOutcome classify(const ClassifyInput& in, const ClassifyThresholds& t
     m.arrival_along = c.along[arrival];
     // The arrival crack is within link of the band's edge, maybe outside
     // its outline: the intersection is where its line along x (the
-    // fracture's direction) meets the mid-line, as the offset reads a
-    // straight path (0028). Near-parallel bands keep the arrival point.
-    const double raw = f.side * c.across[arrival];
-    m.intersection_along = std::fabs(f.st) >= 0.1 ? c.along[arrival] + raw * f.ct / f.st : c.along[arrival];
+    // fracture's direction) meets the mid-line (0028).
+    m.intersection_along = f.straight_shift(c.along[arrival], f.side * c.across[arrival]);
   }
   if (all.crossing()) {
     const std::size_t k = first_prefix(1, n, [&](std::size_t p) { return geometry(p).crossing(); });
@@ -240,11 +237,11 @@ PrefractureOutcome classify(const ClassifyInput& in, const ClassifyThresholds& t
     const std::size_t r = all.first_root;
     m.reinitiation_along = c.along[r];
     if (arrival < n) {
-      double dal = c.along[r] - c.along[arrival];
+      const double dal = c.along[r] - c.along[arrival];
       // Raw across (not side-flipped): a path parallel to x keeps
       // d(along) + d(across)*cot(theta) = 0.
-      double dac = f.side * (c.across[r] - c.across[arrival]);
-      m.offset = std::fabs(std::fabs(f.st) >= 0.1 ? dal + dac * f.ct / f.st : dal);
+      const double dac = f.side * (c.across[r] - c.across[arrival]);
+      m.offset = std::fabs(f.straight_shift(dal, dac));
     }
   }
 
@@ -287,7 +284,7 @@ PrefractureOutcome classify(const ClassifyInput& in, const ClassifyThresholds& t
     const double front_base = std::max(th.dilate_front_diameters * d, th.dilate_front_fraction * f.lh);
     const double h = 0.5 * pf.thickness + th.band_margin_diameters * d;
     const double passage = h * (std::fabs(f.st) >= 0.1 ? std::fabs(f.ct / f.st) : std::fabs(f.ct) / 0.1);
-    m.front_needed_plus = m.front_needed_minus = front_base + passage;
+    m.front_needed = front_base + passage;
     // The bins the intersection zone touches (the passage and one bin more
     // on each side): the front starts from a pressurised one of them.
     auto bin_of = [&](double al) {
@@ -326,7 +323,7 @@ PrefractureOutcome classify(const ClassifyInput& in, const ClassifyThresholds& t
       }
       m.front_plus = std::max(m.front_plus, plus);
       m.front_minus = std::max(m.front_minus, minus);
-      if (!m.dilation_time && (plus >= m.front_needed_plus || minus >= m.front_needed_minus) &&
+      if (!m.dilation_time && std::max(plus, minus) >= m.front_needed &&
           count_in(band_tensile_t, -kInf, s.time) >= th.dilate_min_tensile) {
         m.dilation_time = s.time;
       }

@@ -143,10 +143,10 @@ struct PrefractureMetrics {
   // m, farthest the pressure front (above sigma_n, from the intersection)
   // reached along +along and -along over the samples from arrival on.
   double front_plus = 0.0, front_minus = 0.0;
-  // m, the reach the front needs on each side: D plus the along-band
+  // m, the reach the front needs on either side: D plus the along-band
   // half-length of the fracture's own straight passage through the band's
   // outline, h |cot theta| (0028).
-  double front_needed_plus = 0.0, front_needed_minus = 0.0;
+  double front_needed = 0.0;
   // The bins carried their peak pore pressure (rules 3); false: the trace
   // predates it and the bin means were read.
   bool read_per_pore = false;

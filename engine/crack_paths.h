@@ -4,6 +4,7 @@
 // the link distance, the hydraulic fracture (paths at the borehole wall),
 // its arrival at the band, the far-side paths and the strands that cross
 // it or leave through its tips.
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -18,6 +19,11 @@ struct Frame {
   double lh = 0.0, half_t = 0.0, d = 0.0, link = 0.0;
   double along(double x, double y) const { return (x - px) * ct + (y - py) * st; }
   double across(double x, double y) const { return side * (-(x - px) * st + (y - py) * ct); }
+  // Along the band, the shift dal + dac cot(theta) that a straight path
+  // parallel to x keeps at 0 between two points (dac raw, not side-flipped):
+  // the offset of a re-initiation, and from the arrival crack to where its
+  // line meets the mid-line. Near-parallel bands (|sin| < 0.1) keep dal.
+  double straight_shift(double dal, double dac) const { return std::fabs(st) >= 0.1 ? dal + dac * ct / st : dal; }
 };
 
 // The injection cracks, time-ordered, in the frame.

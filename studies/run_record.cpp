@@ -51,12 +51,12 @@ std::string outcome_metrics_json(const engine::PrefractureOutcome& o, const engi
       "\"decision_time_s\":{},\"crossed_later\":{},\"settled\":{},\"front_plus_m\":{},\"front_minus_m\":{},"
       "\"away_pressure_Pa\":{},\"borehole_pressure_end_Pa\":{},\"band_fluid_fraction\":{},"
       "\"band_shear_after_arrival\":{},\"through_strands\":{},\"tip_strands\":{},\"decided_at_s\":{},"
-      "\"front_needed_plus_m\":{},\"front_needed_minus_m\":{},\"band_reading\":\"{}\"}}",
+      "\"front_needed_m\":{},\"band_reading\":\"{}\"}}",
       opt(m.arrival_along), m.arrival_volume, m.time_after_arrival, m.volume_after_arrival,
       opt(m.dilation_time), opt(m.breakout_time), opt(m.arrest_time), opt(m.decision_time),
       b(m.crossed_later), b(m.settled), m.front_plus, m.front_minus, m.away_pressure, m.borehole_pressure,
       opt(m.band_fluid_fraction), m.band_shear_after_arrival, m.through_strands, m.tip_strands,
-      opt(r.decided_at), m.front_needed_plus, m.front_needed_minus, m.read_per_pore ? "pore" : "bin_mean");
+      opt(r.decided_at), m.front_needed, m.read_per_pore ? "pore" : "bin_mean");
   return j;
 }
 

@@ -58,18 +58,6 @@ void line(fe::ClassifyInput& in, double x0, double y0, double x1, double y1, dou
 // vertical band (near edge 37.5 mm, link 6 mm) at 26 ms.
 void hydraulic(fe::ClassifyInput& in, double x_end) { line(in, 5.5, 0.0, x_end, 0.0, 0.0); }
 
-// Pores every 1 mm along a band's mid-line, in the middle of each 1 mm
-// from along a0 to a1 (mm), so none lies on a bin edge.
-std::vector<fe::PressureSample> pores(const fe::ClassifyInput& in, double a0, double a1, double p,
-                                      double volume = 1e-7) {
-  std::vector<fe::PressureSample> out;
-  const double c = std::cos(in.prefracture.theta), s = std::sin(in.prefracture.theta);
-  for (double a = a0 + 0.5; a < a1; a += 1.0) {
-    out.push_back({(40.0 + a * c) * kMm, a * s * kMm, p, volume, volume});
-  }
-  return out;
-}
-
 // Pores every 1 mm along a line `across` mm off the band's mid-line.
 std::vector<fe::PressureSample> pores_off(const fe::ClassifyInput& in, double a0, double a1, double across,
                                           double p, double volume) {
@@ -81,6 +69,13 @@ std::vector<fe::PressureSample> pores_off(const fe::ClassifyInput& in, double a0
   return out;
 }
 
+// Pores every 1 mm along a band's mid-line, in the middle of each 1 mm
+// from along a0 to a1 (mm), so none lies on a bin edge.
+std::vector<fe::PressureSample> pores(const fe::ClassifyInput& in, double a0, double a1, double p,
+                                      double volume = 1e-7) {
+  return pores_off(in, a0, a1, 0.0, p, volume);
+}
+
 // The band's closed rock: four rows of matrix pores (1e-7 m^2 each) at
 // across -2, -1, 1, 2 mm, pressure p.
 std::vector<fe::PressureSample> matrix(const fe::ClassifyInput& in, double p) {
@@ -90,6 +85,30 @@ std::vector<fe::PressureSample> matrix(const fe::ClassifyInput& in, double p) {
     out.insert(out.end(), row.begin(), row.end());
   }
   return out;
+}
+
+// theta 30: the fracture meets the band, runs along it (and one grain
+// beyond its far edge), and leaves through its end along x.
+fe::ClassifyInput tip_run() {
+  const double theta = kPi / 6.0;
+  const double c = std::cos(theta), s = std::sin(theta);
+  auto x_of = [&](double al, double ac) { return 40.0 + al * c - ac * s; };
+  auto y_of = [&](double al, double ac) { return al * s + ac * c; };
+  fe::ClassifyInput in = base(theta);
+  hydraulic(in, 34.0);
+  line(in, x_of(0, 0), y_of(0, 0), x_of(38, 0), y_of(38, 0), 0.04, fe::CrackType::tensile, true);
+  line(in, x_of(25, -3.5), y_of(25, -3.5), x_of(39.5, -3.5), y_of(39.5, -3.5), 0.08);
+  line(in, 77.5, 17.0, 107.5, 17.0, 0.1);  // past the end (along > 40 mm), along x
+  return in;
+}
+
+// theta 30: a straight path along x through the band.
+fe::ClassifyInput oblique_crossing() {
+  fe::ClassifyInput in = base(kPi / 6.0);
+  hydraulic(in, 34.0);
+  line(in, 36.0, 0.0, 44.0, 0.0, 0.04, fe::CrackType::tensile, true);
+  line(in, 46.0, 0.0, 85.0, 0.0, 0.05);
+  return in;
 }
 
 // The same trace read as rules 2 did: bin means, no peaks.
@@ -364,10 +383,7 @@ TEST(Classify, ObliqueStraightCrossingIsNotAnOffset) {
   // theta 30 deg: a path along x meets the band 10 mm apart (along it) on
   // its two sides; that shift is the geometry of a straight path.
   const double theta = kPi / 6.0;
-  fe::ClassifyInput in = base(theta);
-  hydraulic(in, 34.0);
-  line(in, 36.0, 0.0, 44.0, 0.0, 0.04, fe::CrackType::tensile, true);
-  line(in, 46.0, 0.0, 85.0, 0.0, 0.05);
+  fe::ClassifyInput in = oblique_crossing();
   fe::PrefractureOutcome o = fe::classify(in);
   EXPECT_EQ(o.cls, fe::InteractionClass::cross);
   EXPECT_EQ(o.subtype, fe::CrossSubtype::single);
@@ -378,18 +394,9 @@ TEST(Classify, ObliqueStraightCrossingIsNotAnOffset) {
 }
 
 TEST(Classify, FractureLeavingThroughTheBandsTipCrosses) {
-  // theta 30 deg: the fracture meets the band, runs along it (and one grain
-  // beyond its far edge), and leaves through its end along x: a crossing
-  // through the tip (the reference counts it among its crossing types).
-  const double theta = kPi / 6.0;
-  const double c = std::cos(theta), s = std::sin(theta);
-  auto x_of = [&](double al, double ac) { return 40.0 + al * c - ac * s; };
-  auto y_of = [&](double al, double ac) { return al * s + ac * c; };
-  fe::ClassifyInput in = base(theta);
-  hydraulic(in, 34.0);
-  line(in, x_of(0, 0), y_of(0, 0), x_of(38, 0), y_of(38, 0), 0.04, fe::CrackType::tensile, true);
-  line(in, x_of(25, -3.5), y_of(25, -3.5), x_of(39.5, -3.5), y_of(39.5, -3.5), 0.08);
-  line(in, 77.5, 17.0, 107.5, 17.0, 0.1);  // past the end (along > 40 mm), along x
+  // A crossing through the tip (the reference counts it among its
+  // crossing types).
+  fe::ClassifyInput in = tip_run();
   // sigma_n = 5.5 MPa; the band at 5 MPa: no dilation.
   sample(in, 0.0, pores(in, -40, 40, 1e6));
   sample(in, 0.05, pores(in, -40, 40, 5e6));
@@ -414,6 +421,9 @@ TEST(Classify, FractureLeavingThroughTheBandsTipCrosses) {
   EXPECT_EQ(o.cls, fe::InteractionClass::dilate);
   EXPECT_TRUE(o.metrics.crossed_later);
   // A strand through the band as well: multiple.
+  const double c = std::cos(kPi / 6.0), s = std::sin(kPi / 6.0);
+  auto x_of = [&](double al, double ac) { return 40.0 + al * c - ac * s; };
+  auto y_of = [&](double al, double ac) { return al * s + ac * c; };
   line(in, x_of(38, -4), y_of(38, -4), x_of(30, -20), y_of(30, -20), 0.2);
   o = fe::classify(in);
   EXPECT_EQ(o.cls, fe::InteractionClass::cross);
@@ -490,20 +500,11 @@ TEST(Classify, ReclassifiedWithOtherThresholds) {
 // Rules 3 (docs/decisions/0028): the band read pore by pore.
 
 TEST(Classify, FractureRunningAlongTheBandIsADilationReadPoreByPore) {
-  // theta 30: the fracture turns into the band, runs along it and leaves
-  // through its tip (the cracks of FractureLeavingThroughTheBandsTipCrosses).
-  // Its open pores (1e-8 m^2) on the mid-line hold 8 MPa > sigma_n = 5.5
-  // MPa among the band's closed matrix pores at 0.2 MPa: every bin's mean
-  // is below sigma_n, its most pressurised pore above.
-  const double theta = kPi / 6.0;
-  const double c = std::cos(theta), s = std::sin(theta);
-  auto x_of = [&](double al, double ac) { return 40.0 + al * c - ac * s; };
-  auto y_of = [&](double al, double ac) { return al * s + ac * c; };
-  fe::ClassifyInput in = base(theta);
-  hydraulic(in, 34.0);
-  line(in, x_of(0, 0), y_of(0, 0), x_of(38, 0), y_of(38, 0), 0.04, fe::CrackType::tensile, true);
-  line(in, x_of(25, -3.5), y_of(25, -3.5), x_of(39.5, -3.5), y_of(39.5, -3.5), 0.08);
-  line(in, 77.5, 17.0, 107.5, 17.0, 0.1);
+  // The fracture turns into the band, runs along it and leaves through
+  // its tip (tip_run). Its open pores (1e-8 m^2) on the mid-line hold 8 MPa
+  // > sigma_n = 5.5 MPa among the band's closed matrix pores at 0.2 MPa:
+  // every bin's mean is below sigma_n, its most pressurised pore above.
+  fe::ClassifyInput in = tip_run();
   sample(in, 0.0, matrix(in, 0.2e6));
   sample(in, 0.05, matrix(in, 0.2e6) + pores_off(in, -12, 38, 0.0, 8e6, 1e-8));
   sample(in, 0.2, matrix(in, 0.2e6) + pores_off(in, -12, 38, 0.0, 8e6, 1e-8));
@@ -516,7 +517,7 @@ TEST(Classify, FractureRunningAlongTheBandIsADilationReadPoreByPore) {
   ASSERT_TRUE(o.metrics.dilation_time.has_value());
   EXPECT_DOUBLE_EQ(*o.metrics.dilation_time, 0.05);
   EXPECT_TRUE(o.metrics.crossed_later);
-  EXPECT_GE(o.metrics.front_plus, o.metrics.front_needed_plus);
+  EXPECT_GE(o.metrics.front_plus, o.metrics.front_needed);
   EXPECT_DOUBLE_EQ(o.metrics.max_band_pressure, 8e6);
   // Read by the bins' means (rules 2) the band shows no front: cross/tip.
   o = fe::classify(by_bin_mean(in));
@@ -533,10 +534,7 @@ TEST(Classify, AnObliqueFractureOwnPassageThroughTheBandIsNoFront) {
   // Measured from the arrival crack's own bin (along -14 mm, outside the
   // outline), as rules 2 did, no front could ever start here.
   const double theta = kPi / 6.0;
-  fe::ClassifyInput in = base(theta);
-  hydraulic(in, 34.0);
-  line(in, 36.0, 0.0, 44.0, 0.0, 0.04, fe::CrackType::tensile, true);
-  line(in, 46.0, 0.0, 85.0, 0.0, 0.05);
+  fe::ClassifyInput in = oblique_crossing();
   std::vector<fe::PressureSample> path;
   for (double x = 30.25; x < 50.0; x += 0.5) path.push_back({x * kMm, 0.0, 8e6, 1e-8, 1e-8});
   sample(in, 0.0, matrix(in, 0.2e6));
@@ -549,8 +547,7 @@ TEST(Classify, AnObliqueFractureOwnPassageThroughTheBandIsNoFront) {
   EXPECT_NEAR(*o.metrics.intersection_along, 0.0, 1e-9);
   EXPECT_LT(*o.metrics.arrival_along, -10 * kMm);
   const double passage = 3.5 / std::tan(theta) * kMm;  // 6.1 mm each side
-  EXPECT_NEAR(o.metrics.front_needed_plus, 10 * kMm + passage, 1e-12);
-  EXPECT_NEAR(o.metrics.front_needed_minus, 10 * kMm + passage, 1e-12);
+  EXPECT_NEAR(o.metrics.front_needed, 10 * kMm + passage, 1e-12);
   // The passage's pressurised bins reach 8 mm each side (bins 4 mm), short
   // of D plus the passage: no dilation, the crossing decides.
   EXPECT_NEAR(o.metrics.front_plus, 8 * kMm, 1e-9);
@@ -565,7 +562,7 @@ TEST(Classify, AnObliqueFractureOwnPassageThroughTheBandIsNoFront) {
   sample(wet, 0.0, matrix(wet, 0.2e6));
   sample(wet, 0.045, matrix(wet, 0.2e6) + path + pores_off(wet, 0, 30, 0.0, 8e6, 1e-8));
   o = fe::classify(wet);
-  EXPECT_GE(o.metrics.front_plus, o.metrics.front_needed_plus);
+  EXPECT_GE(o.metrics.front_plus, o.metrics.front_needed);
   EXPECT_EQ(o.cls, fe::InteractionClass::dilate);
   EXPECT_TRUE(o.metrics.crossed_later);
 }
