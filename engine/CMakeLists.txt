@@ -7,7 +7,9 @@ add_library(fracmap_engine
   contacts.cpp
   energy.cpp
   field_metrics.cpp
+  fluid_clusters.cpp
   fluid_flow.cpp
+  fluid_forces.cpp
   fluid_graph.cpp
   fluid_network.cpp
   genesis.cpp

@@ -16,8 +16,11 @@
 // update is the mass form of dP = (K_f/V)(sum Q dt - dV).
 //
 // Files: fluid_graph.cpp (graph and faces), fluid_network.cpp (build,
-// rebuild and mass carry-over, geometry, permeability), fluid_flow.cpp
-// (apertures, clusters, flow, injection, pressure forces, time step).
+// rebuild and mass carry-over, geometry, permeability), fluid_clusters.cpp
+// (apertures, clusters), fluid_flow.cpp (flow, injection, the fluid step),
+// fluid_forces.cpp (pressure forces, the fluid's stiffness).
+#include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -86,7 +89,29 @@ struct FluidNetwork {
   std::vector<double> cluster_held;              // Pa, NaN where free
   std::vector<std::uint8_t> cluster_outer;       // 1: an open pipe reaches the outer boundary
   std::vector<std::uint32_t> cluster_fixed;      // clusters held or open to a drained boundary
+  // Pipes that leave cluster c (finite, to another cluster or a drained
+  // boundary): cluster_pipe[cluster_pipe_first[c] .. [c+1]), ascending.
+  std::vector<std::uint32_t> cluster_pipe_first, cluster_pipe;
   bool open_edge_lost = false;  // a broken pair moved past kOpenEdgeGap: rebuild
+  // The open pipes and holds update_clusters last grouped by; while they
+  // stay the same only the clusters' sums are renewed.
+  std::vector<std::uint8_t> grouped_open;
+  std::vector<double> grouped_held;
+  bool grouping_stale = true;    // pipes changed (build, rebuild)
+
+  // Gather indices, made with the domains and pipes, so that the parallel
+  // stages add in the order a serial loop over pipes or domain edges would
+  // (the same bits at any thread count, and as the serial code had).
+  // Pipes of domain d: domain_pipe[domain_pipe_first[d] .. [d+1]), ascending.
+  std::vector<std::uint32_t> domain_pipe_first, domain_pipe;
+  std::vector<std::uint32_t> outer_pipes;        // pipes with pipe_b -1, ascending
+  // Edge ends at particle i: particle_end[particle_end_first[i] .. [i+1]),
+  // ascending. End 2s is the start of edge s (vertex[s], to the next vertex
+  // of its domain), end 2s+1 that edge's far end.
+  std::vector<std::uint32_t> particle_end_first, particle_end;
+  std::vector<double> end_fx, end_fy;            // N, pressure force per edge end (work arrays)
+  std::vector<double> pipe_flux;                 // m^3, mass moved from pipe_a to pipe_b (work array)
+  std::vector<double> slot_stiffness;            // N/m, fluid stiffness per vertex slot (work array)
 
   // Bookkeeping, m^3 per metre at zero pressure.
   double injected = 0.0;        // into the borehole
@@ -101,6 +126,7 @@ struct FluidNetwork {
 
   std::size_t domain_count() const { return pressure.size(); }
   std::size_t cluster_count() const { return cluster_volume.size(); }
+  bool cluster_is_held(std::size_t c) const { return c < cluster_held.size() && !std::isnan(cluster_held[c]); }
   // Area the network covers, m^2: the sum of the domain polygons.
   double network_area() const;
   // Mechanical steps per fluid step. Stability does not depend on it (the
@@ -153,8 +179,12 @@ double pipe_length(const World& w, const FluidNetwork& net, std::size_t k);
 // Mean compressive normal force F over the pipes whose pair is pressed
 // (contact plus bond compression, as the aperture law reads it), N.
 double mean_pipe_force(const World& w, const FluidNetwork& net);
-// Pressure clusters from the open pipes; sums of volume per cluster.
-void update_clusters(FluidNetwork& net);
+// Pressure clusters from the open pipes; sums of volume per cluster. The
+// grouping is redone only when the open pipes or the holds changed.
+void update_clusters(FluidNetwork& net, int threads, std::size_t grain);
+// Pressure forces of every domain on its boundary particles, into
+// particles.ext_fx/ext_fy.
+void pressure_forces(World& w, FluidNetwork& net);
 // The fluid's contribution to the critical time step (add_fluid_stiffness)
 // and the fluid step: fluid_coupling.h, the world's only door to the fluid.
 

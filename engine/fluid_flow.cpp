@@ -1,6 +1,7 @@
-// Fluid network: apertures, pressure clusters, flow (explicit, sub-cycled
-// or implicit), injection, pressure forces and the fluid's share of the
-// critical step (PHYSICS.md 2).
+// Fluid network: flow between pressure clusters (explicit, sub-cycled or
+// implicit), injection, and the fluid step that runs the stages
+// (PHYSICS.md 2). Apertures and clusters: fluid_clusters.cpp; pressure
+// forces and the fluid's stiffness: fluid_forces.cpp.
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -9,7 +10,6 @@
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
 
-#include "engine/contacts.h"
 #include "engine/fluid.h"
 #include "engine/fluid_graph.h"
 #include "engine/parallel.h"
@@ -25,40 +25,6 @@ inline double pressure_of(double base_minus_volume, double excess, double volume
                           bool cavitation) {
   const double p = k * ((base_minus_volume + excess) / volume);
   return cavitation ? std::max(0.0, p) : p;
-}
-
-struct PairState {
-  double force = 0.0;    // N, normal compression: contact overlap plus bond compression
-  double opening = 0.0;  // m, extension of an intact bond in tension
-  double gap = 0.0;      // m, surface gap (< 0: overlap)
-  bool bonded = false;   // the pair's bond is intact
-};
-
-// The pair's state as the aperture law reads it. The opening of an intact
-// bond is its extension since it formed, -fn/k_n (bonds may form across a
-// small gap, so the surface gap itself would make the aperture jump by
-// that gap when the force changes sign).
-PairState pair_state(const World& w, std::uint32_t a, std::uint32_t b, std::int64_t bond) {
-  const Particles& p = w.particles;
-  PairState s;
-  double d = length(p.x[b] - p.x[a], p.y[b] - p.y[a]);
-  double ra = p.radius[a], rb = p.radius[b];
-  s.gap = d - ra - rb;
-  // The contact law's normal force (contacts.h) where the disks overlap.
-  double kn = contact_stiffness(ra, rb, w.settings.thickness, w.material.contact_modulus);
-  s.force = select(s.gap < 0.0, contact_normal_force(kn, -s.gap), 0.0);
-  if (bond >= 0 && w.bonds.intact[static_cast<std::size_t>(bond)]) {
-    auto k = static_cast<std::size_t>(bond);
-    s.bonded = true;
-    double fb = w.bonds.fn[k];
-    if (fb < 0.0) s.opening = -fb / w.bonds.stiff_n[k];
-    s.force += std::max(0.0, fb);
-  }
-  return s;
-}
-
-bool held_at(const std::vector<double>& held, std::size_t c) {
-  return c < held.size() && !std::isnan(held[c]);
 }
 
 // Sets every member of cluster c to pressure P; the mass this takes is
@@ -77,7 +43,7 @@ void hold_cluster(FluidNetwork& net, std::size_t c, double pressure, double& cou
 // boundary (P = 0 through an infinitely conductive pipe).
 void apply_holds(FluidNetwork& net) {
   for (std::uint32_t c : net.cluster_fixed) {
-    if (held_at(net.cluster_held, c)) {
+    if (net.cluster_is_held(c)) {
       hold_cluster(net, c, net.cluster_held[c], net.injected);
     } else if (net.params.drained && net.cluster_outer[c]) {
       double taken = 0.0;
@@ -87,53 +53,102 @@ void apply_holds(FluidNetwork& net) {
   }
 }
 
-void cluster_pressures(FluidNetwork& net) {
+// Loop width of the fluid stages: the world's threads and grain.
+struct Split {
+  int threads = 1;
+  std::size_t grain = kGrain;
+};
+
+void cluster_pressures(FluidNetwork& net, Split sp) {
   const double kf = net.params.bulk_modulus;
   const bool cav = net.params.cavitation;
-  for (std::size_t c = 0; c < net.cluster_count(); ++c) {
-    double m = 0.0;
-    for (std::uint32_t i = net.cluster_first[c]; i < net.cluster_first[c + 1]; ++i) {
-      m += net.mass[net.cluster_member[i]];
+  // Each cluster writes only its own slots.
+  parallel_for_range(net.cluster_count(), sp.threads, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t c = begin; c < end; ++c) {
+      double m = 0.0;
+      for (std::uint32_t i = net.cluster_first[c]; i < net.cluster_first[c + 1]; ++i) {
+        m += net.mass[net.cluster_member[i]];
+      }
+      net.cluster_mass[c] = m;
+      net.cluster_pressure[c] =
+          pressure_of(net.cluster_base_minus_volume[c], m, net.cluster_volume[c], kf, cav);
     }
-    net.cluster_mass[c] = m;
-    net.cluster_pressure[c] =
-        pressure_of(net.cluster_base_minus_volume[c], m, net.cluster_volume[c], kf, cav);
-  }
+  }, sp.grain);
 }
 
-// Moves mass along the finite pipes between clusters by the pressures `pc`.
-void move_mass(FluidNetwork& net, const std::vector<double>& pc, double h) {
-  for (std::size_t k = 0; k < net.pipe_p.size(); ++k) {
-    const auto a = static_cast<std::size_t>(net.pipe_a[k]);
-    const std::uint32_t ca = net.cluster_of[a];
-    if (net.pipe_b[k] >= 0) {
-      const auto b = static_cast<std::size_t>(net.pipe_b[k]);
-      const std::uint32_t cb = net.cluster_of[b];
-      if (ca == cb) continue;
-      double f = net.pipe_conductance[k] * (pc[ca] - pc[cb]) * h;
-      net.mass[a] -= f;
-      net.mass[b] += f;
-    } else if (net.params.drained && !net.pipe_open[k]) {
-      double f = net.pipe_conductance[k] * pc[ca] * h;
-      net.mass[a] -= f;
-      net.outflow += f;
+// Moves mass along the finite pipes between clusters by the pressures `pc`:
+// each pipe's flux (parallel), then per domain over its pipes in ascending
+// order (parallel), so each mass takes the additions of a serial loop over
+// pipes in their order. Internal pipes of a cluster carry +0.0, which
+// leaves a mass as it was (a mass of exactly -0.0 aside).
+void move_mass(FluidNetwork& net, const std::vector<double>& pc, double h, Split sp) {
+  const bool drained = net.params.drained;
+  if (sp.threads <= 1) {
+    // One thread: the plain loop over pipes (the same additions in the same
+    // order, without the gather's second pass).
+    for (std::size_t k = 0; k < net.pipe_p.size(); ++k) {
+      const auto a = static_cast<std::size_t>(net.pipe_a[k]);
+      const std::uint32_t ca = net.cluster_of[a];
+      if (net.pipe_b[k] >= 0) {
+        const auto b = static_cast<std::size_t>(net.pipe_b[k]);
+        const std::uint32_t cb = net.cluster_of[b];
+        if (ca == cb) continue;
+        const double f = net.pipe_conductance[k] * (pc[ca] - pc[cb]) * h;
+        net.mass[a] -= f;
+        net.mass[b] += f;
+      } else if (drained && !net.pipe_open[k]) {
+        const double f = net.pipe_conductance[k] * pc[ca] * h;
+        net.mass[a] -= f;
+        net.outflow += f;
+      }
     }
+    return;
   }
+  parallel_for_range(net.pipe_p.size(), sp.threads, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t k = begin; k < end; ++k) {
+      const std::uint32_t ca = net.cluster_of[static_cast<std::size_t>(net.pipe_a[k])];
+      double f = 0.0;
+      if (net.pipe_b[k] >= 0) {
+        const std::uint32_t cb = net.cluster_of[static_cast<std::size_t>(net.pipe_b[k])];
+        if (ca != cb) f = net.pipe_conductance[k] * (pc[ca] - pc[cb]) * h;
+      } else if (drained && !net.pipe_open[k]) {
+        f = net.pipe_conductance[k] * pc[ca] * h;
+      }
+      net.pipe_flux[k] = f;
+    }
+  }, sp.grain);
+  parallel_for_range(net.domain_count(), sp.threads, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t d = begin; d < end; ++d) {
+      double m = net.mass[d];
+      for (std::uint32_t i = net.domain_pipe_first[d]; i < net.domain_pipe_first[d + 1]; ++i) {
+        const std::uint32_t k = net.domain_pipe[i];
+        if (static_cast<std::size_t>(net.pipe_a[k]) == d) {
+          m -= net.pipe_flux[k];
+        } else {
+          m += net.pipe_flux[k];
+        }
+      }
+      net.mass[d] = m;
+    }
+  }, sp.grain);
+  if (!drained) return;
+  for (std::uint32_t k : net.outer_pipes) net.outflow += net.pipe_flux[k];
 }
 
 // Flow over h with pressures from the current masses (explicit step).
-void explicit_flow(FluidNetwork& net, double h) {
+void explicit_flow(FluidNetwork& net, double h, Split sp) {
   apply_holds(net);
-  cluster_pressures(net);
-  move_mass(net, net.cluster_pressure, h);
+  cluster_pressures(net, sp);
+  move_mass(net, net.cluster_pressure, h, sp);
 }
 
 // Backward-Euler flow over h, one unknown per cluster: solves for the end
 // pressures, then moves mass by the pipe fluxes of that solution (exactly
 // conservative).
-void implicit_flow(FluidNetwork& net, double h, double source) {
+// The sparse solve is serial (Eigen's SimplicialLDLT).
+void implicit_flow(FluidNetwork& net, double h, double source, Split sp) {
   const double kf = net.params.bulk_modulus;
-  cluster_pressures(net);
+  cluster_pressures(net, sp);
   const std::size_t n = net.cluster_count();
   std::vector<Eigen::Triplet<double>> trip;
   trip.reserve(n + 4 * net.pipe_p.size());
@@ -164,7 +179,7 @@ void implicit_flow(FluidNetwork& net, double h, double source) {
   // pressure mode, clusters open to a drained boundary.
   std::vector<double> known(n, std::numeric_limits<double>::quiet_NaN());
   for (std::size_t c = 0; c < n; ++c) {
-    if (held_at(net.cluster_held, c)) {
+    if (net.cluster_is_held(c)) {
       known[c] = net.cluster_held[c];
     } else if (net.params.drained && net.cluster_outer[c]) {
       known[c] = 0.0;
@@ -201,7 +216,7 @@ void implicit_flow(FluidNetwork& net, double h, double source) {
     double v = sol[static_cast<Eigen::Index>(c)];
     pres[c] = net.params.cavitation ? std::max(0.0, v) : v;
   }
-  move_mass(net, pres, h);
+  move_mass(net, pres, h, sp);
   net.implicit_steps += 1;
 }
 
@@ -217,212 +232,65 @@ void inject(FluidNetwork& net, double h) {
   }
 }
 
-// Every member of a cluster at the cluster's pressure, mass kept exactly
+// Every member of cluster c at the cluster's pressure, mass kept exactly
 // (the remainder of the round-off goes to the largest member); the
-// domains' pressures from their clusters.
-void settle_clusters(FluidNetwork& net) {
+// members' pressures from it. False when the pressure is not finite.
+bool settle_cluster(FluidNetwork& net, std::size_t c) {
   const double kf = net.params.bulk_modulus;
   const bool cav = net.params.cavitation;
-  for (std::size_t c = 0; c < net.cluster_count(); ++c) {
-    const std::uint32_t i0 = net.cluster_first[c], i1 = net.cluster_first[c + 1];
-    if (i1 - i0 == 1) {
-      const std::uint32_t d = net.cluster_member[i0];
-      net.pressure[d] = pressure_of(net.base[d] - net.volume[d], net.mass[d], net.volume[d], kf, cav);
-      continue;
-    }
-    double m = 0.0;
-    for (std::uint32_t i = i0; i < i1; ++i) m += net.mass[net.cluster_member[i]];
-    const double p = pressure_of(net.cluster_base_minus_volume[c], m, net.cluster_volume[c], kf, false);
-    double given = 0.0, largest = -1.0;
-    std::uint32_t big = net.cluster_member[i0];
-    for (std::uint32_t i = i0; i < i1; ++i) {
-      const std::uint32_t d = net.cluster_member[i];
-      net.mass[d] = (net.volume[d] - net.base[d]) + net.volume[d] * (p / kf);
-      given += net.mass[d];
-      if (net.volume[d] > largest) {
-        largest = net.volume[d];
-        big = d;
-      }
-    }
-    net.mass[big] += m - given;
-    const double shown = cav ? std::max(0.0, p) : p;
-    for (std::uint32_t i = i0; i < i1; ++i) net.pressure[net.cluster_member[i]] = shown;
+  const std::uint32_t i0 = net.cluster_first[c], i1 = net.cluster_first[c + 1];
+  if (i1 - i0 == 1) {
+    const std::uint32_t d = net.cluster_member[i0];
+    net.pressure[d] = pressure_of(net.base[d] - net.volume[d], net.mass[d], net.volume[d], kf, cav);
+    return std::isfinite(net.pressure[d]);
   }
+  double m = 0.0;
+  for (std::uint32_t i = i0; i < i1; ++i) m += net.mass[net.cluster_member[i]];
+  const double p = pressure_of(net.cluster_base_minus_volume[c], m, net.cluster_volume[c], kf, false);
+  double given = 0.0, largest = -1.0;
+  std::uint32_t big = net.cluster_member[i0];
+  for (std::uint32_t i = i0; i < i1; ++i) {
+    const std::uint32_t d = net.cluster_member[i];
+    net.mass[d] = (net.volume[d] - net.base[d]) + net.volume[d] * (p / kf);
+    given += net.mass[d];
+    if (net.volume[d] > largest) {
+      largest = net.volume[d];
+      big = d;
+    }
+  }
+  net.mass[big] += m - given;
+  const double shown = cav ? std::max(0.0, p) : p;
+  for (std::uint32_t i = i0; i < i1; ++i) net.pressure[net.cluster_member[i]] = shown;
+  return std::isfinite(shown);
 }
 
-// Pressure forces on the particles bounding each domain.
-void pressure_forces(World& w, FluidNetwork& net) {
-  Particles& p = w.particles;
-  std::fill(p.ext_fx.begin(), p.ext_fx.end(), 0.0);
-  std::fill(p.ext_fy.begin(), p.ext_fy.end(), 0.0);
-  const double t = w.settings.thickness;
-  for (std::size_t d = 0; d < net.domain_count(); ++d) {
-    double pr = net.pressure[d];
-    if (pr == 0.0) continue;
-    std::uint32_t b0 = net.first[d], b1 = net.first[d + 1];
-    std::uint32_t n = b1 - b0;
-    for (std::uint32_t k = 0; k < n; ++k) {
-      std::uint32_t v = net.vertex[b0 + k], wv = net.vertex[b0 + next_around(k, n)];
-      double ex = p.x[wv] - p.x[v], ey = p.y[wv] - p.y[v];
-      double len = std::sqrt(ex * ex + ey * ey);
-      if (!(len > 0.0)) continue;
-      ex /= len;
-      ey /= len;
-      // Outward normal of a counter-clockwise boundary: the right side.
-      double nx = ey, ny = -ex;
-      double gap = len - p.radius[v] - p.radius[wv];
-      double lv = std::clamp(p.radius[v] + 0.5 * gap, 0.0, len);
-      double lw = len - lv;
-      p.ext_fx[v] += pr * t * lv * nx;
-      p.ext_fy[v] += pr * t * lv * ny;
-      p.ext_fx[wv] += pr * t * lw * nx;
-      p.ext_fy[wv] += pr * t * lw * ny;
+// settle_cluster on every cluster; each writes only its members' slots.
+bool settle_clusters(FluidNetwork& net, Split sp) {
+  std::atomic<bool> finite{true};
+  parallel_for_range(net.cluster_count(), sp.threads, [&](std::size_t begin, std::size_t end) {
+    bool local = true;
+    for (std::size_t c = begin; c < end; ++c) local &= settle_cluster(net, c);
+    if (!local) finite.store(false, std::memory_order_relaxed);
+  }, sp.grain);
+  return finite.load();
+}
+
+// Sum of the finite pipe conductances leaving each cluster, over its
+// leaving pipes in ascending order: the additions of a serial loop over
+// pipes.
+void cluster_conductance(const FluidNetwork& net, std::vector<double>& csum, Split sp) {
+  parallel_for_range(net.cluster_count(), sp.threads, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t c = begin; c < end; ++c) {
+      double s = 0.0;
+      for (std::uint32_t i = net.cluster_pipe_first[c]; i < net.cluster_pipe_first[c + 1]; ++i) {
+        s += net.pipe_conductance[net.cluster_pipe[i]];
+      }
+      csum[c] = s;
     }
-  }
+  }, sp.grain);
 }
 
 }  // namespace
-
-double mean_pipe_force(const World& w, const FluidNetwork& net) {
-  double sum = 0.0;
-  std::size_t count = 0;
-  for (std::size_t k = 0; k < net.pipe_p.size(); ++k) {
-    PairState s = pair_state(w, net.pipe_p[k], net.pipe_q[k], net.pipe_bond[k]);
-    if (s.force > 0.0) {
-      sum += s.force;
-      ++count;
-    }
-  }
-  return count ? sum / static_cast<double>(count) : 1.0;
-}
-
-void update_conductances(const World& w, FluidNetwork& net) {
-  const double mu = net.params.viscosity;
-  const double f0 = net.params.aperture_force;
-  const double min_len = 1e-3 * net.params.min_radius;
-  const double lost_gap = kOpenEdgeGap * net.params.min_radius;
-  std::atomic<bool> lost{false};
-  // Each pipe writes only its own slots: parallel and deterministic.
-  parallel_for_range(net.pipe_p.size(), w.settings.threads, [&](std::size_t begin, std::size_t end) {
-    bool local_lost = false;
-    for (std::size_t k = begin; k < end; ++k) {
-      PairState s = pair_state(w, net.pipe_p[k], net.pipe_q[k], net.pipe_bond[k]);
-      const double w0 = net.pipe_w0[k];
-      const bool open = !s.bonded && s.gap > 0.0;
-      local_lost |= open && s.gap >= lost_gap;
-      double aperture;
-      if (open) {
-        aperture = w0 + s.gap;  // reported only: an open pair joins its pores
-      } else if (s.opening > 0.0) {
-        aperture = w0 + s.opening;
-      } else {
-        aperture = f0 > 0.0 ? w0 * f0 / (s.force + f0) : w0;
-      }
-      double len = std::max(pipe_length(w, net, k), min_len);
-      net.pipe_open[k] = open ? 1 : 0;
-      net.pipe_length[k] = len;
-      net.pipe_aperture[k] = aperture;
-      net.pipe_conductance[k] = aperture * aperture * aperture / (12.0 * mu * len);
-    }
-    if (local_lost) lost.store(true, std::memory_order_relaxed);
-  }, w.settings.grain);
-  if (lost.load()) net.open_edge_lost = true;
-}
-
-void update_clusters(FluidNetwork& net) {
-  const std::size_t nd = net.domain_count();
-  std::vector<std::uint32_t>& parent = net.cluster_of;  // union-find first, then ids
-  parent.resize(nd);
-  for (std::size_t d = 0; d < nd; ++d) parent[d] = static_cast<std::uint32_t>(d);
-  auto find = [&](std::uint32_t x) {
-    while (parent[x] != x) {
-      parent[x] = parent[parent[x]];
-      x = parent[x];
-    }
-    return x;
-  };
-  bool any_open = false;
-  for (std::size_t k = 0; k < net.pipe_p.size(); ++k) {
-    if (!net.pipe_open[k] || net.pipe_b[k] < 0) continue;
-    any_open = true;
-    std::uint32_t ra = find(static_cast<std::uint32_t>(net.pipe_a[k]));
-    std::uint32_t rb = find(static_cast<std::uint32_t>(net.pipe_b[k]));
-    if (ra == rb) continue;
-    // The smaller index is the root: ids follow the domains' order.
-    if (ra < rb) parent[rb] = ra; else parent[ra] = rb;
-  }
-  std::size_t nc = nd;
-  if (any_open) {
-    // A root is the smallest index of its cluster, so it is met first.
-    std::vector<std::uint32_t> id(nd, 0);
-    nc = 0;
-    for (std::size_t d = 0; d < nd; ++d) {
-      std::uint32_t r = find(static_cast<std::uint32_t>(d));
-      if (r == d) id[d] = static_cast<std::uint32_t>(nc++);
-      parent[d] = r;
-    }
-    for (std::size_t d = 0; d < nd; ++d) parent[d] = id[parent[d]];
-  }
-  net.cluster_first.assign(nc + 1, 0);
-  for (std::size_t d = 0; d < nd; ++d) net.cluster_first[net.cluster_of[d] + 1] += 1;
-  for (std::size_t c = 0; c < nc; ++c) net.cluster_first[c + 1] += net.cluster_first[c];
-  net.cluster_member.resize(nd);
-  {
-    std::vector<std::uint32_t> fill(net.cluster_first.begin(), net.cluster_first.end() - 1);
-    for (std::size_t d = 0; d < nd; ++d) net.cluster_member[fill[net.cluster_of[d]]++] = static_cast<std::uint32_t>(d);
-  }
-  net.cluster_volume.assign(nc, 0.0);
-  net.cluster_base_minus_volume.assign(nc, 0.0);
-  net.cluster_mass.assign(nc, 0.0);
-  net.cluster_pressure.assign(nc, 0.0);
-  net.cluster_outer.assign(nc, 0);
-  for (std::size_t d = 0; d < nd; ++d) {
-    const std::uint32_t c = net.cluster_of[d];
-    net.cluster_volume[c] += net.volume[d];
-    net.cluster_base_minus_volume[c] += net.base[d] - net.volume[d];
-  }
-  for (std::size_t k = 0; k < net.pipe_p.size(); ++k) {
-    if (net.pipe_open[k] && net.pipe_b[k] < 0) net.cluster_outer[net.cluster_of[static_cast<std::size_t>(net.pipe_a[k])]] = 1;
-  }
-  net.cluster_held.clear();
-  for (std::size_t d = 0; d < net.held.size() && d < nd; ++d) {
-    if (std::isnan(net.held[d])) continue;
-    if (net.cluster_held.empty()) net.cluster_held.assign(nc, std::numeric_limits<double>::quiet_NaN());
-    net.cluster_held[net.cluster_of[d]] = net.held[d];
-  }
-  // The few clusters whose pressure is set, so the substeps visit only them.
-  net.cluster_fixed.clear();
-  for (std::size_t c = 0; c < nc; ++c) {
-    if (held_at(net.cluster_held, c) || (net.params.drained && net.cluster_outer[c])) {
-      net.cluster_fixed.push_back(static_cast<std::uint32_t>(c));
-    }
-  }
-}
-
-void add_fluid_stiffness(const FluidNetwork& net, const Particles& p, double thickness,
-                         std::vector<double>& kt) {
-  const double kf = net.params.bulk_modulus;
-  const double t = thickness;
-  // Per domain, with the domain's own volume: a cluster's coherent mode
-  // (all its walls moving together) is about as stiff as one of its pores.
-  for (std::size_t d = 0; d < net.domain_count(); ++d) {
-    const std::uint32_t* vert = net.vertex.data() + net.first[d];
-    const std::uint32_t nv = net.first[d + 1] - net.first[d];
-    if (nv == 0) continue;
-    // Edge k joins vertices k and k+1; l_in of vertex k is edge k-1, the
-    // l_out of the vertex before it.
-    double prev = length(p.x[vert[0]] - p.x[vert[nv - 1]], p.y[vert[0]] - p.y[vert[nv - 1]]);
-    for (std::uint32_t k = 0; k < nv; ++k) {
-      std::uint32_t v = vert[k], x = vert[next_around(k, nv)];
-      const double edge = length(p.x[x] - p.x[v], p.y[x] - p.y[v]);
-      double lin = std::min(p.radius[v], prev);
-      double lout = std::min(p.radius[v], edge);
-      double arm = t * (lin + lout);
-      kt[v] += kf * arm * arm / net.volume[d];
-      prev = edge;
-    }
-  }
-}
 
 bool fluid_step(World& w, FluidNetwork& net, double dt_mech) {
   // The fluid advances every `interval` mechanical steps by their sum; the
@@ -440,47 +308,34 @@ bool fluid_step(World& w, FluidNetwork& net, double dt_mech) {
     w.clear_topology_changed();
     w.compute_timestep();
   }
+  const Split sp{w.settings.threads, w.settings.grain};
   update_conductances(w, net);
-  update_clusters(net);
+  update_clusters(net, sp.threads, sp.grain);
   const double kf = net.params.bulk_modulus;
   // Explicit limit: h K_f sum C / V <= 0.9 in every cluster.
   std::vector<double>& csum = net.scratch;  // reused: this runs every step
   csum.assign(net.cluster_count(), 0.0);
-  for (std::size_t k = 0; k < net.pipe_p.size(); ++k) {
-    const std::uint32_t ca = net.cluster_of[static_cast<std::size_t>(net.pipe_a[k])];
-    if (net.pipe_b[k] >= 0) {
-      const std::uint32_t cb = net.cluster_of[static_cast<std::size_t>(net.pipe_b[k])];
-      if (ca == cb) continue;
-      csum[ca] += net.pipe_conductance[k];
-      csum[cb] += net.pipe_conductance[k];
-    } else if (net.params.drained && !net.pipe_open[k]) {
-      csum[ca] += net.pipe_conductance[k];
-    }
-  }
+  cluster_conductance(net, csum, sp);
   double rate = 0.0;
   for (std::size_t c = 0; c < net.cluster_count(); ++c) rate = std::max(rate, kf * csum[c] / net.cluster_volume[c]);
   const double h_max = rate > 0.0 ? 0.9 / rate : dt;
   if (dt <= h_max) {
-    explicit_flow(net, dt);
+    explicit_flow(net, dt, sp);
     inject(net, dt);
     net.explicit_substeps += 1;
   } else if (dt <= 64.0 * h_max) {  // cheaper than a sparse solve up to ~64 substeps (measured)
     auto n = static_cast<int>(std::ceil(dt / h_max));
     double h = dt / n;
     for (int s = 0; s < n; ++s) {
-      explicit_flow(net, h);
+      explicit_flow(net, h, sp);
       inject(net, h);
     }
     net.explicit_substeps += static_cast<std::uint64_t>(n);
   } else {
-    implicit_flow(net, dt, net.params.rate);
+    implicit_flow(net, dt, net.params.rate, sp);
     inject(net, dt);
   }
-  settle_clusters(net);
-  bool finite = true;
-  for (std::size_t d = 0; d < net.domain_count(); ++d) {
-    if (!std::isfinite(net.pressure[d])) finite = false;
-  }
+  const bool finite = settle_clusters(net, sp);
   pressure_forces(w, net);
   w.update_fluid_timestep();
   return finite;

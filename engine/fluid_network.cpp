@@ -16,6 +16,53 @@ namespace {
 
 constexpr double kPi = 3.141592653589793;
 
+// The gather indices of FluidNetwork (fluid.h): per domain its pipes, per
+// particle its edge ends, each ascending, by counting sorts that keep the
+// serial order.
+void index_network(FluidNetwork& net, std::size_t particles) {
+  const std::size_t nd = net.domain_count(), np = net.pipe_p.size();
+  std::vector<std::uint32_t>& pf = net.domain_pipe_first;
+  pf.assign(nd + 1, 0);
+  net.outer_pipes.clear();
+  for (std::size_t k = 0; k < np; ++k) {
+    pf[static_cast<std::size_t>(net.pipe_a[k]) + 1] += 1;
+    if (net.pipe_b[k] >= 0) {
+      pf[static_cast<std::size_t>(net.pipe_b[k]) + 1] += 1;
+    } else {
+      net.outer_pipes.push_back(static_cast<std::uint32_t>(k));
+    }
+  }
+  for (std::size_t d = 0; d < nd; ++d) pf[d + 1] += pf[d];
+  net.domain_pipe.resize(pf[nd]);
+  std::vector<std::uint32_t> fill(pf.begin(), pf.end() - 1);
+  for (std::size_t k = 0; k < np; ++k) {
+    net.domain_pipe[fill[static_cast<std::size_t>(net.pipe_a[k])]++] = static_cast<std::uint32_t>(k);
+    if (net.pipe_b[k] >= 0) net.domain_pipe[fill[static_cast<std::size_t>(net.pipe_b[k])]++] = static_cast<std::uint32_t>(k);
+  }
+  // Edge ends: 2s at vertex[s], 2s+1 at the next vertex around s's domain.
+  const std::size_t slots = net.vertex.size();
+  std::vector<std::uint32_t> at(2 * slots);
+  for (std::size_t d = 0; d < nd; ++d) {
+    const std::uint32_t b0 = net.first[d], n = net.first[d + 1] - b0;
+    for (std::uint32_t k = 0; k < n; ++k) {
+      at[2 * (b0 + k)] = net.vertex[b0 + k];
+      at[2 * (b0 + k) + 1] = net.vertex[b0 + next_around(k, n)];
+    }
+  }
+  std::vector<std::uint32_t>& ef = net.particle_end_first;
+  ef.assign(particles + 1, 0);
+  for (std::uint32_t i : at) ef[i + 1] += 1;
+  for (std::size_t i = 0; i < particles; ++i) ef[i + 1] += ef[i];
+  net.particle_end.resize(at.size());
+  fill.assign(ef.begin(), ef.end() - 1);
+  for (std::size_t c = 0; c < at.size(); ++c) net.particle_end[fill[at[c]]++] = static_cast<std::uint32_t>(c);
+  net.end_fx.assign(2 * slots, 0.0);
+  net.end_fy.assign(2 * slots, 0.0);
+  net.slot_stiffness.assign(slots, 0.0);
+  net.pipe_flux.assign(np, 0.0);
+  net.grouping_stale = true;
+}
+
 using HalfEdgeMap = std::vector<std::pair<std::uint64_t, std::int64_t>>;
 
 // Builds domains and pipes from the current graph into `net` (pressures
@@ -81,6 +128,7 @@ HalfEdgeMap assemble(const World& w, FluidNetwork& net) {
   net.pipe_aperture.assign(np, 0.0);
   net.pipe_open.assign(np, 0);
   net.open_edge_lost = false;
+  index_network(net, p.size());
   update_geometry(w, net);
   HalfEdgeMap map;
   map.reserve(g.nbr.size());
@@ -246,7 +294,7 @@ void build_fluid_network(const World& w, double permeability, FluidNetwork& net)
   for (double b : net.base) net.initial_mass += b;
   net.injected = net.outflow = net.enclosed = net.at_walls = 0.0;
   update_conductances(w, net);
-  update_clusters(net);
+  update_clusters(net, w.settings.threads, w.settings.grain);
 }
 
 void rebuild_fluid_network(const World& w, FluidNetwork& net) {

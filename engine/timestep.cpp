@@ -68,7 +68,7 @@ void World::update_fluid_timestep() {
   kt = stiffness_mech_;
   // Pore fluid is a spring too (fluid.h); pores shrink and stiffen between
   // rebuilds, so this part is renewed at every fluid step.
-  if (fluid) add_fluid_stiffness(*fluid, particles, settings.thickness, kt);
+  if (fluid) add_fluid_stiffness(*fluid, particles, settings.thickness, settings.threads, settings.grain, kt);
   // The square root is monotonic and correctly rounded, so the root of the
   // smallest m/k is the smallest root: one instead of one per particle.
   double ratio = std::numeric_limits<double>::infinity();

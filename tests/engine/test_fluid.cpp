@@ -155,7 +155,7 @@ struct Injected {
   std::unique_ptr<fe::FluidNetwork> net;
 };
 
-Injected inject_and_fracture(int threads, std::size_t grain) {
+Injected inject_and_fracture(int threads, std::size_t grain, bool drained = false) {
   fe::SpecimenSpec s;
   s.width = s.height = 0.04;
   s.radius_min = 0.5e-3;
@@ -181,6 +181,7 @@ Injected inject_and_fracture(int threads, std::size_t grain) {
   net.params.rate = 2e-3;
   net.params.borehole_x = cx;
   net.params.borehole_y = cy;
+  net.params.drained = drained;
   build_fluid_network(w, 1e-15, net);
   w.fluid = &net;
   w.clear_topology_changed();
@@ -207,18 +208,25 @@ TEST(Fluid, MassIsConservedThroughFracturingAndRebuilds) {
   for (double p : net.pressure) EXPECT_TRUE(std::isfinite(p));
 }
 
-// The coupled step (the fluid loops included) gives the same bits at any
-// thread count; a small grain makes every parallel loop split.
+// The coupled step (the fluid stages included: flow, clusters, pressure
+// forces, fluid stiffness) gives the same bits at any thread count, sealed
+// and drained; a small grain makes every parallel loop split.
 TEST(Fluid, CoupledRunGivesSameBitsAtOneTwoAndFourThreads) {
-  Injected one = inject_and_fracture(1, 64);
-  ASSERT_GE(one.net->borehole, 0);
-  ASSERT_GE(one.world->cracks.size(), 10u);
-  for (int threads : {2, 4}) {
-    Injected other = inject_and_fracture(threads, 64);
-    EXPECT_EQ(other.world->steps, one.world->steps) << threads;
-    EXPECT_EQ(other.world->state_hash(), one.world->state_hash()) << threads;
-    EXPECT_EQ(other.net->mass, one.net->mass) << threads;
-    EXPECT_EQ(other.net->pressure, one.net->pressure) << threads;
+  for (bool drained : {false, true}) {
+    Injected one = inject_and_fracture(1, 64, drained);
+    ASSERT_GE(one.net->borehole, 0) << drained;
+    ASSERT_GE(one.world->cracks.size(), 10u) << drained;
+    if (drained) {
+      EXPECT_GT(one.net->outflow, 0.0);
+    }
+    for (int threads : {2, 4}) {
+      Injected other = inject_and_fracture(threads, 64, drained);
+      EXPECT_EQ(other.world->steps, one.world->steps) << threads << " drained " << drained;
+      EXPECT_EQ(other.world->state_hash(), one.world->state_hash()) << threads << " drained " << drained;
+      EXPECT_EQ(other.net->mass, one.net->mass) << threads << " drained " << drained;
+      EXPECT_EQ(other.net->pressure, one.net->pressure) << threads << " drained " << drained;
+      EXPECT_EQ(other.net->outflow, one.net->outflow) << threads << " drained " << drained;
+    }
   }
 }
 
