@@ -1,6 +1,7 @@
 add_library(fracmap_db
   band_trace.cpp
   export.cpp
+  vtk_export.cpp
   json_text.cpp
   merge.cpp
   query.cpp

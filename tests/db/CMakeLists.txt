@@ -6,3 +6,4 @@ target_compile_definitions(test_db_cli PRIVATE FRACMAP_EXE="$<TARGET_FILE:fracma
 add_dependencies(test_db_cli fracmap)
 fracmap_test(test_db_cells test_cells.cpp LIBS fracmap::db)
 fracmap_test(test_db_band_trace test_band_trace.cpp LIBS fracmap::db)
+fracmap_test(test_db_export test_export.cpp LIBS fracmap::db)

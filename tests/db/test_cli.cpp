@@ -269,14 +269,14 @@ TEST(DbCli, StatusAndQueryWorkWhileTheWriterCommits) {
   EXPECT_NE(ic.out.find("ok"), std::string::npos);
 }
 
-TEST(DbCli, ExportWritesSixFiles) {
+TEST(DbCli, ExportWritesNineFiles) {
   TempDir dir;
   make_db(dir);
   Result r = fracmap(dir, "export --csv out");
   EXPECT_EQ(r.rc, 0) << r.err;
-  EXPECT_EQ(lines(r.out), 6u) << r.out;
-  for (const char* f : {"runs.csv", "run_results.csv", "outcomes.csv", "events.csv", "map.csv",
-                        "cells.csv"}) {
+  EXPECT_EQ(lines(r.out), 9u) << r.out;  // no field results: no field_*.csv
+  for (const char* f : {"runs.csv", "run_results.csv", "outcomes.csv", "points.csv", "map.csv",
+                        "cells.csv", "timeseries.csv", "cracks.csv", "events.csv"}) {
     EXPECT_TRUE(std::filesystem::exists(dir.file(std::string("out/") + f))) << f;
   }
   // The map carries every axis as a column.
@@ -291,6 +291,16 @@ TEST(DbCli, ExportWritesSixFiles) {
   EXPECT_EQ(std::count(events.begin(), events.end(), '\n'), 1 + 2 * 2);  // header + 2 runs x 2
   Result missing_arg = fracmap(dir, "export");
   EXPECT_EQ(missing_arg.rc, 2);
+  // --study: the study's files; an unknown one is an input error naming the studies there.
+  Result study = fracmap(dir, "export --csv only --study cli");
+  EXPECT_EQ(study.rc, 0) << study.err;
+  EXPECT_EQ(std::count(study.out.begin(), study.out.end(), '\n'), 9);
+  Result unknown = fracmap(dir, "export --csv none --study zhou");
+  EXPECT_EQ(unknown.rc, 2);
+  EXPECT_NE(unknown.err.find("study 'zhou' is not in 'fracmap.db'; its studies: cli"), std::string::npos)
+      << unknown.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("none")));
+  EXPECT_EQ(fracmap(dir, "export --study cli").rc, 2);  // --study needs --csv
 }
 
 }  // namespace

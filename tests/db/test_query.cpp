@@ -287,7 +287,7 @@ TEST(DbQuery, ExportWritesQuotedCsv) {
   std::string out = dir.file("csv");
   std::vector<std::string> files = export_csv(path, out);
   EXPECT_EQ(state_of(path), before);
-  ASSERT_EQ(files.size(), 6u);  // and map.csv, cells.csv (DbCli.ExportWritesSixFiles)
+  ASSERT_EQ(files.size(), 9u);  // the rest: DbCli.ExportWritesNineFiles, DbExport.*
   std::string runs = read_bytes(out + "/runs.csv");
   std::string results = read_bytes(out + "/run_results.csv");
   std::string outcomes = read_bytes(out + "/outcomes.csv");

@@ -42,8 +42,9 @@ TEST(ReportCli, ReportAndVtkExport) {
   EXPECT_EQ(fracmap(dir, "report --db missing.db"), 2);
   EXPECT_EQ(fracmap(dir, fmt::format("export --db s.db --vtk vtk --run {}", point_run_id(0))), 0)
       << db::test::read_bytes(dir.file("err.txt"));
-  EXPECT_TRUE(fs::is_regular_file(dir.file("vtk/particles_0001.vtk")));
-  EXPECT_TRUE(fs::is_regular_file(dir.file("vtk/cracks.vtk")));
+  EXPECT_TRUE(fs::is_regular_file(dir.file("vtk/particles_0001.vtp")));  // db/vtk_export.h
+  EXPECT_TRUE(fs::is_regular_file(dir.file("vtk/cracks.vtp")));
+  EXPECT_TRUE(fs::is_regular_file(dir.file("vtk/run.pvd")));
   EXPECT_EQ(fracmap(dir, "export --db s.db --vtk vtk"), 2);
   EXPECT_EQ(fracmap(dir, "export --db s.db --vtk vtk --run unknown"), 2);
 }
