@@ -33,6 +33,14 @@
 
 namespace fracmap::cli {
 
+std::string duration_text(double s) {
+  if (!std::isfinite(s) || s < 0) return "--";
+  const auto total = static_cast<long long>(std::llround(s));
+  if (total < 60) return fmt::format("{}s", total);
+  if (total < 3600) return fmt::format("{}m{:02}s", total / 60, total % 60);
+  return fmt::format("{}h{:02}m", total / 3600, total / 60 % 60);
+}
+
 namespace {
 
 inline constexpr int kExitInterrupted = 130;  // 128 + SIGINT, as shells report it
@@ -78,13 +86,6 @@ class SigintGuard {
   struct sigaction old_ {};
 };
 
-std::string duration_text(double s) {
-  if (!std::isfinite(s) || s < 0) return "--";
-  const auto total = static_cast<long long>(std::llround(s));
-  if (total < 60) return fmt::format("{}s", total);
-  if (total < 3600) return fmt::format("{}m{:02}s", total / 60, total % 60);
-  return fmt::format("{}h{:02}m", total / 3600, total / 60 % 60);
-}
 
 std::string progress_text(const study::RunProgress& p) {
   std::string s = fmt::format("done {}/{}  running {}  failed {}  pending {}", p.done, p.total,

@@ -23,6 +23,9 @@ struct Outcome {
   int exit_code = kExitOk;
 };
 
+// "42s", "3m05s", "2h10m"; "--" for a negative or non-finite time (cmd_run.cpp).
+std::string duration_text(double s);
+
 // Prints the version block of `fracmap --version`.
 void print_version();
 

@@ -41,4 +41,18 @@ RunnerLock::RunnerLock(const std::string& db_path) {
 
 RunnerLock::~RunnerLock() { ::close(fd_); }
 
+std::optional<bool> runner_holds(const std::string& db_path) {
+  const int fd = ::open(db_path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return std::nullopt;
+  struct flock byte {};
+  byte.l_type = F_WRLCK;
+  byte.l_whence = SEEK_SET;
+  byte.l_start = kLockByte;
+  byte.l_len = 1;
+  const int rc = ::fcntl(fd, F_OFD_GETLK, &byte);
+  ::close(fd);
+  if (rc != 0) return std::nullopt;
+  return byte.l_type != F_UNLCK;
+}
+
 }  // namespace fracmap::study

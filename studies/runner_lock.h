@@ -1,6 +1,7 @@
 #pragma once
 // The runner's hold on its database file (`fracmap run`: one writer per
 // database).
+#include <optional>
 #include <string>
 
 namespace fracmap::study {
@@ -22,5 +23,9 @@ class RunnerLock {
  private:
   int fd_ = -1;
 };
+
+// Whether a `fracmap run` holds the database now (its lock, tested without
+// taking it: `fracmap status`). nullopt: the file cannot be opened to test.
+std::optional<bool> runner_holds(const std::string& db_path);
 
 }  // namespace fracmap::study

@@ -28,3 +28,8 @@ add_test(NAME slurm_cluster
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_cluster.sh $<TARGET_FILE:fracmap>
           ${PROJECT_SOURCE_DIR}/tests/scenes/tiny_lab.toml)
 set_tests_properties(slurm_cluster PROPERTIES TIMEOUT 600)
+
+# `fracmap status` (issue 20): elapsed, ETA and the running points from a hand-built database.
+fracmap_test(test_status_cli test_status_cli.cpp LIBS fracmap::runner fracmap::study fracmap::db TIMEOUT 60)
+target_compile_definitions(test_status_cli PRIVATE FRACMAP_EXE="$<TARGET_FILE:fracmap>")
+add_dependencies(test_status_cli fracmap)
