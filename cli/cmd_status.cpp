@@ -72,6 +72,7 @@ struct Status {
   db::StatusReport counts;
   std::optional<bool> runner;  // a `fracmap run` holds the database
   std::map<std::string, StudyTiming> timing;
+  std::int64_t schema = 0;  // the file's version
 };
 
 // Estimated particle-steps of each run of the study (studies/estimate.h),
@@ -123,6 +124,10 @@ Status read_status(const std::string& path, db::Reader& reader) {
   st.runner = study::runner_holds(path);
   db::Connection& db = reader.connection();
   st.counts = reader.status();  // its own read transaction
+  // Points gained their cells in schema 6; an older file (read, never
+  // upgraded, by status) gets its counts alone.
+  st.schema = db.query_int("PRAGMA user_version");
+  if (st.schema < 6) return st;
   db.exec("BEGIN");  // one snapshot for the rest
   try {
     // Running points: the run's study is the one it runs under (runs.study).
@@ -203,6 +208,11 @@ void print_status(const Status& st) {
     line += fmt::format("  {} {}", db::to_string(s), r.runs[static_cast<std::size_t>(s)]);
   }
   fmt::print("{}\n", line);
+  if (st.schema < 6) {
+    fmt::print("schema version {}: elapsed, ETA and the running points need version 6 or later "
+               "(`fracmap run` upgrades the file)\n",
+               st.schema);
+  }
   const std::int64_t running = r.runs[static_cast<std::size_t>(db::RunStatus::running)];
   if (running > 0 && st.runner && !*st.runner) {
     fmt::print("no `fracmap run` holds the database: its {} running run(s) were left by a runner that "

@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "db/schema.h"
 #include "db/writer.h"
 #include "studies/estimate.h"
 #include "studies/run_record.h"
@@ -141,6 +142,23 @@ TEST(StatusCli, NothingRunningHasNoEta) {
   EXPECT_NE(j.out.find("\"running\":[]"), std::string::npos) << j.out;
   // Elapsed: from the registration to the last run's end.
   EXPECT_GE(json_number(j.out, "elapsed_s"), 0.0) << j.out;
+}
+
+// A file of schema 5 (before points had cells), read and never upgraded by
+// status: its counts, and a line saying what needs version 6.
+TEST(StatusCli, OlderSchemaGivesTheCountsAlone) {
+  TempDir dir;
+  db::open_for_write(dir.file("fracmap.db"), {10000, 5});
+  Result t = fracmap(dir, "status");
+  ASSERT_EQ(t.rc, 0) << t.err;
+  EXPECT_NE(t.out.find("runs: 0  done 0"), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("schema version 5: elapsed, ETA and the running points need version 6"),
+            std::string::npos)
+      << t.out;
+  EXPECT_EQ(db::test::count(dir.file("fracmap.db"), "PRAGMA user_version"), 5);
+  Result j = fracmap(dir, "status --json");
+  ASSERT_EQ(j.rc, 0) << j.err;
+  EXPECT_NE(j.out.find("\"studies\":[]"), std::string::npos) << j.out;
 }
 
 }  // namespace
