@@ -168,9 +168,15 @@ Status read_status(const std::string& path, db::Reader& reader) {
       const study::Rate rate = study::particle_step_rate(costs, t.running.front().threads, est);
       double mean = 0.0;
       for (const auto& [id, e] : est) mean += e / static_cast<double>(est.size());
-      auto left = db::run_query(db, "SELECT DISTINCT p.run_id, r.status FROM points p JOIN runs r ON "
-                                    "r.run_id = p.run_id WHERE p.study = " + lit +
-                                    " AND r.status IN ('pending', 'running', 'interrupted')");
+      // Left: what the invocation runs and has not finished. It takes every
+      // run not done when it starts, so a run that failed or was interrupted
+      // before it (stale `running` rows are marked interrupted before the
+      // study is registered) is still to run; one that ended since is not.
+      auto left = db::run_query(
+          db, "SELECT DISTINCT p.run_id FROM points p JOIN runs r ON r.run_id = p.run_id "
+              "JOIN studies s ON s.name = p.study WHERE p.study = " + lit +
+              " AND (r.status IN ('pending', 'running') OR (r.status IN ('failed', 'interrupted') "
+              "AND (r.finished_utc IS NULL OR r.finished_utc < s.updated_utc)))");
       std::map<std::string, double> running_for;
       for (const Running& x : t.running) running_for[x.run_id] = x.running_s;
       double remaining = 0.0;

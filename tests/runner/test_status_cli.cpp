@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <regex>
+#include <thread>
 #include <string>
 
 #include <fmt/format.h>
@@ -63,6 +64,12 @@ TEST(StatusCli, ElapsedEtaAndTheRunningPoint) {
   {
     db::Writer w(path);
     w.register_study(study::study_record(s)).get();
+    // Point 3 failed in an earlier invocation: this one (registered again
+    // after it) runs it again, so it is left.
+    w.mark_running(s.points[3].run_id, "mon", 1).get();
+    w.mark_failed(s.points[3].run_id, "earlier").get();
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));  // utc stamps have ms
+    w.register_study(study::study_record(s)).get();
     // Points 0 and 1 done in 2 s and 4 s at one thread: the study's rate.
     for (int i = 0; i < 2; ++i) {
       db::RunRecord r;
@@ -73,12 +80,12 @@ TEST(StatusCli, ElapsedEtaAndTheRunningPoint) {
       w.mark_running(r.run_id, "mon", 1).get();
       w.write_run(std::move(r)).get();
     }
-    w.mark_running(s.points[2].run_id, "mon", 1).get();  // point 3 stays pending
+    w.mark_running(s.points[2].run_id, "mon", 1).get();
     w.close();
   }
   // The four points share one estimate (theta does not enter it): each run
-  // left costs the mean of the two measured, 3 s; the running one less what
-  // it has run.
+  // left (2 running, 3 failed before) costs the mean of the two measured,
+  // 3 s; the running one less what it has run.
   for (std::size_t i = 1; i < 4; ++i) {
     ASSERT_EQ(study::estimated_particle_steps(s.points[i].scene),
               study::estimated_particle_steps(s.points[0].scene));
@@ -87,7 +94,8 @@ TEST(StatusCli, ElapsedEtaAndTheRunningPoint) {
   const double waited =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   ASSERT_EQ(j.rc, 0) << j.err;
-  EXPECT_NE(j.out.find("\"runs\":{\"total\":4,\"done\":2,\"running\":1,\"pending\":1,"), std::string::npos)
+  EXPECT_NE(j.out.find("\"runs\":{\"total\":4,\"done\":2,\"running\":1,\"pending\":0,\"failed\":1,"),
+            std::string::npos)
       << j.out;
   EXPECT_NE(j.out.find("\"runner_active\":false"), std::string::npos) << j.out;
   const double eta = json_number(j.out, "eta_s");
@@ -106,12 +114,27 @@ TEST(StatusCli, ElapsedEtaAndTheRunningPoint) {
   // that no runner holds the file (the running row was left behind).
   Result t = fracmap(dir, "status");
   ASSERT_EQ(t.rc, 0) << t.err;
-  EXPECT_NE(t.out.find("runs: 4  done 2  running 1  pending 1"), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("runs: 4  done 2  running 1  pending 0  failed 1"), std::string::npos) << t.out;
   EXPECT_NE(t.out.find("elapsed       ETA"), std::string::npos) << t.out;
   EXPECT_NE(t.out.find(fmt::format("running: point 2 (cell 2, seed 1) run {}", s.points[2].run_id)),
             std::string::npos)
       << t.out;
   EXPECT_NE(t.out.find("no `fracmap run` holds the database"), std::string::npos) << t.out;
+
+  // Point 3 fails again in this invocation: no longer left, the ETA is the
+  // running run's alone.
+  {
+    db::Writer w(path);
+    w.mark_running(s.points[3].run_id, "mon", 1).get();
+    w.mark_failed(s.points[3].run_id, "again").get();
+    w.close();
+  }
+  Result k = fracmap(dir, "status --json");
+  const double waited_k = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  const double eta_k = json_number(k.out, "eta_s");
+  EXPECT_LE(eta_k, 3.0) << k.out;
+  EXPECT_GE(eta_k, 3.0 - waited_k - 1.0) << k.out;
+  EXPECT_NE(k.out.find("1 run(s) left, 1 running now"), std::string::npos) << k.out;
 
   // With the runner's lock held (as `fracmap run` holds it), status says so.
   {
