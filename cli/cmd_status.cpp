@@ -19,6 +19,7 @@
 #include "db/query.h"
 #include "db/reader.h"
 #include "db/run_queries.h"
+#include "db/scene_json.h"
 #include "studies/canonical.h"
 #include "studies/estimate.h"
 #include "studies/runner_lock.h"
@@ -84,8 +85,9 @@ std::map<std::string, double> run_estimates(db::Connection& db, const std::strin
   const std::string lit = db::sql_literal(study);
   auto txt = db::run_query(db, "SELECT t.text FROM studies s JOIN study_texts t ON "
                                "t.text_id = s.text_id WHERE s.name = " + lit);
-  auto fid = db::run_query(db, "SELECT DISTINCT json_extract(r.scene_json, '$.fidelity') FROM points p "
-                               "JOIN runs r ON r.run_id = p.run_id WHERE p.study = " + lit);
+  auto fid = db::run_query(db, fmt::format("SELECT DISTINCT json_extract(r.scene_json, '{}') FROM "
+                                           "points p JOIN runs r ON r.run_id = p.run_id WHERE p.study = {}",
+                                           db::scene_json::kFidelity, lit));
   if (txt.rows.empty()) {
     why_not = "the study text is not stored";
     return {};
@@ -102,7 +104,7 @@ std::map<std::string, double> run_estimates(db::Connection& db, const std::strin
   // cell key (the scene without its seed) -> estimate, through SQLite's json_remove,
   // the function that made the stored cell keys.
   std::map<std::string, double> by_key;
-  db::Statement key(db, "SELECT json_remove(?1, '$.specimen.seed')");
+  db::Statement key(db, fmt::format("SELECT json_remove(?1, '{}')", db::scene_json::kSeed));
   for (const study::StudyPoint& p : s.points) {
     key.bind(1, p.canonical_json);
     if (key.step()) by_key[key.column_text(0)] = study::estimated_particle_steps(p.scene);
@@ -132,10 +134,10 @@ Status read_status(const std::string& path, db::Reader& reader) {
   try {
     // Running points: the run's study is the one it runs under (runs.study).
     auto run = db::run_query(
-        db, "SELECT r.study, min(p.idx), p.cell, CAST(json_extract(r.scene_json, '$.specimen.seed') "
+        db, fmt::format("SELECT r.study, min(p.idx), p.cell, CAST(json_extract(r.scene_json, '{}') "
             "AS INTEGER), r.run_id, r.started_utc, (julianday('now') - julianday(r.started_utc)) * 86400.0, "
             "COALESCE(r.threads, 1) FROM runs r JOIN points p ON p.run_id = r.run_id AND p.study = r.study "
-            "WHERE r.status = 'running' GROUP BY r.run_id ORDER BY r.study, min(p.idx)");
+            "WHERE r.status = 'running' GROUP BY r.run_id ORDER BY r.study, min(p.idx)", db::scene_json::kSeed));
     for (const auto& r : run.rows) {
       Running x;
       x.point = static_cast<std::int64_t>(num(r[1]));
