@@ -92,7 +92,9 @@ std::vector<MapRow> ReportData::map(const std::string& study) {
 std::vector<RunInfo> ReportData::runs(const std::string& study) {
   constexpr const char* kCols =
       "r.run_id, r.status, r.reason, r.attempts, r.study, r.wall_s, r.simulated_time_s, r.steps, "
-      "r.particles, r.model_version, r.git_commit, r.compiler, r.libraries_json, r.host, "
+      "r.particles, r.model_version, r.git_commit, r.compiler, "
+      "(SELECT group_concat(j.key || ' ' || j.value, ', ') FROM json_each(r.libraries_json) j) AS libraries, "
+      "r.host, "
       "r.threads, r.peak_memory_bytes, r.created_utc, r.started_utc, r.finished_utc";
   auto r = db::run_query(
       db_, fmt::format(
@@ -105,7 +107,9 @@ std::vector<RunInfo> ReportData::runs(const std::string& study) {
                "json_extract(r.scene_json, '$.specimen.width'), "
                "json_extract(r.scene_json, '$.specimen.height'), "
                "json_extract(r.scene_json, '$.sigma_H'), json_extract(r.scene_json, '$.sigma_h'), "
-               "json_array_length(r.scene_json, '$.prefractures') "
+               "json_array_length(r.scene_json, '$.prefractures'), "
+               "json_extract(r.scene_json, '$.numerics.time_scale'), "
+               "(SELECT group_concat(j.value, ', ') FROM json_each(r.scene_json, '$.outputs.snapshot_times') j) "
                "FROM runs r JOIN (SELECT run_id, min(idx) AS first FROM points WHERE study = {} "
                "GROUP BY run_id) p ON p.run_id = r.run_id ORDER BY p.first",
                kCols, sql_quote(study)));
@@ -131,6 +135,8 @@ std::vector<RunInfo> ReportData::runs(const std::string& study) {
     s.height = value_double(v[nprov + 6], nan);
     s.sigma_H = value_double(v[nprov + 7], nan);
     s.sigma_h = value_double(v[nprov + 8], nan);
+    s.time_scale = value_double(v[nprov + 10], 1.0);
+    s.snapshot_times = value_text(v[nprov + 11]);
     std::int64_t npf = value_int(v[nprov + 9], 0);
     for (std::int64_t k = 0; k < npf; ++k) {
       auto pf = db::run_query(
@@ -237,12 +243,63 @@ std::optional<std::string> ReportData::run_status(const std::string& run_id) {
   return value_text(r.rows[0][0]);
 }
 
-db::QueryResult ReportData::outcomes(const std::string& study) {
-  return db::run_query(
-      db_, fmt::format("SELECT o.* FROM outcomes o JOIN (SELECT run_id, min(idx) AS first FROM "
+std::vector<OutcomeRow> ReportData::outcome_rows(const std::string& study) {
+  auto r = db::run_query(
+      db_, fmt::format("SELECT o.run_id, o.prefracture, o.class, o.subtype, o.induced_cracks_beyond, "
+                       "o.reach_beyond_m, o.strands, o.offset_m, o.pressurised_fraction, o.fluid_volume_m3, "
+                       "o.band_tensile_cracks, o.band_shear_cracks, o.slip_m, o.reach_time_s, "
+                       "o.breakdown_pressure_Pa, o.max_pressure_Pa, o.injected_volume_m3, o.mass_balance_error, "
+                       "o.energy_balance_error, o.cracks_tensile, o.cracks_shear "
+                       "FROM outcomes o JOIN (SELECT run_id, min(idx) AS first FROM "
                        "points WHERE study = {} GROUP BY run_id) p ON p.run_id = o.run_id "
                        "ORDER BY p.first, o.prefracture",
                        sql_quote(study)));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<OutcomeRow> out;
+  for (const auto& v : r.rows) {
+    OutcomeRow o;
+    o.run_id = value_text(v[0]);
+    o.prefracture = value_int(v[1]);
+    o.cls = value_text(v[2]);
+    o.subtype = value_text(v[3]);
+    o.induced_cracks_beyond = value_int(v[4]);
+    o.reach_beyond_m = value_double(v[5], nan);
+    o.strands = value_int(v[6]);
+    o.offset_m = value_double(v[7], nan);
+    o.pressurised_fraction = value_double(v[8], nan);
+    o.fluid_volume_m3 = value_double(v[9], nan);
+    o.band_tensile_cracks = value_int(v[10]);
+    o.band_shear_cracks = value_int(v[11]);
+    o.slip_m = value_double(v[12], nan);
+    o.reach_time_s = value_double(v[13], nan);
+    o.breakdown_pressure_Pa = value_double(v[14], nan);
+    o.max_pressure_Pa = value_double(v[15], nan);
+    o.injected_volume_m3 = value_double(v[16], nan);
+    o.mass_balance_error = value_double(v[17], nan);
+    o.energy_balance_error = value_double(v[18], nan);
+    o.cracks_tensile = value_int(v[19]);
+    o.cracks_shear = value_int(v[20]);
+    out.push_back(std::move(o));
+  }
+  return out;
+}
+
+std::vector<std::pair<std::string, std::string>> ReportData::outcome_metrics(const std::string& run_id,
+                                                                             std::int64_t prefracture) {
+  // metrics_json's members in stored order; text as text, numbers in full,
+  // true/false and null as SQLite's json_each gives them (1/0, NULL -> "").
+  auto r = db::run_query(
+      db_, fmt::format("SELECT j.key, j.value, j.type FROM outcomes o, json_each(o.metrics_json) j "
+                       "WHERE o.run_id = {} AND o.prefracture = {} ORDER BY j.id",
+                       sql_quote(run_id), prefracture));
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const auto& v : r.rows) {
+    const std::string type = value_text(v[2]);
+    std::string value = value_text(v[1]);
+    if (type == "true" || type == "false") value = type;
+    out.emplace_back(value_text(v[0]), value);
+  }
+  return out;
 }
 
 std::string ReportData::study_text(const std::string& study) {

@@ -46,6 +46,8 @@ struct SceneParams {
   double bond_tensile_mean = 0.0, bond_shear_mean = 0.0, contact_modulus = 0.0;
   double borehole_radius = 0.0, width = 0.0, height = 0.0;
   double sigma_H = 0.0, sigma_h = 0.0;
+  double time_scale = 1.0;  // numerics.time_scale: injected s per mechanical s (decision 0009)
+  std::string snapshot_times;  // outputs.snapshot_times as "4, 8, 12" (s since injection start)
   std::vector<PrefractureGeometry> prefractures;
 };
 
@@ -89,6 +91,18 @@ struct FieldRow {
   double time_scale = 1.0;       // numerics.time_scale of its scene
 };
 
+// One outcomes row (SI; NaN where NULL).
+struct OutcomeRow {
+  std::string run_id;
+  std::int64_t prefracture = 0;
+  std::string cls, subtype;
+  std::int64_t induced_cracks_beyond = 0, strands = 0, band_tensile_cracks = 0, band_shear_cracks = 0;
+  std::int64_t cracks_tensile = 0, cracks_shear = 0;
+  double reach_beyond_m = 0.0, offset_m = 0.0, pressurised_fraction = 0.0, fluid_volume_m3 = 0.0, slip_m = 0.0;
+  double reach_time_s = 0.0, breakdown_pressure_Pa = 0.0, max_pressure_Pa = 0.0, injected_volume_m3 = 0.0;
+  double mass_balance_error = 0.0, energy_balance_error = 0.0;
+};
+
 struct MagnitudeRow {
   double mw = 0.0;
   std::int64_t count = 0, cumulative = 0;
@@ -115,8 +129,12 @@ class ReportData {
   std::vector<db::StateSnapshot> state_snapshots(const std::string& run_id);
   std::vector<engine::Crack> cracks(const std::string& run_id);
   std::optional<std::string> run_status(const std::string& run_id);
-  // outcomes rows of the study's runs (all columns).
-  db::QueryResult outcomes(const std::string& study);
+  // outcomes rows of the study's runs, in point order, then pre-fracture.
+  std::vector<OutcomeRow> outcome_rows(const std::string& study);
+  // The members of one outcome's metrics_json: name and value as text
+  // (true/false as words, null as "").
+  std::vector<std::pair<std::string, std::string>> outcome_metrics(const std::string& run_id,
+                                                                   std::int64_t prefracture);
   // The study file's text as registered (empty when unknown).
   std::string study_text(const std::string& study);
   // field_runs rows of the study, done runs only, in point order (one per run).

@@ -89,15 +89,17 @@ struct Field {
   double legend_x() const { return ax.left + ax.width + 20; }
 };
 
-Field make_field(const Frame& f, const std::string& title) {
-  const double size = 440.0;
+// `size`: the plot's longer side; `legend`: the width kept right of it;
+// `below`: the height kept under the x label (a compact panel's key).
+Field make_field(const Frame& f, const std::string& title, double size = 440.0, double legend = 220.0,
+                 double below = 0.0) {
   double wx = f.x1 - f.x0, wy = f.y1 - f.y0;
   double ppm = std::min(size / wx, size / wy);
   double pw = wx * ppm, ph = wy * ppm;
   const double left = 72, top = 40;
   // Metres once the frame is a metre or more across (ticks of 10^5 mm read badly).
   const double unit = std::max(wx, wy) >= 1.0 ? 1.0 : 1e3;
-  Field fld{Drawing(left + pw + 220, top + ph + 58), {}, ppm, unit};
+  Field fld{Drawing(left + pw + legend, top + ph + 58 + below), {}, ppm, unit};
   fld.ax = Axes::make(left, top, pw, ph, f.x0 * unit, f.x1 * unit, f.y0 * unit, f.y1 * unit);
   const char* u = unit == 1.0 ? "m" : "mm";
   draw_axes(fld.d, fld.ax, fmt::format("x ({})", u), fmt::format("y ({})", u), title, false);
@@ -615,226 +617,6 @@ Drawing map_figure(const MapPanel& panel, const CriteriaInputs& in, bool lab) {
   return d;
 }
 
-// --- per run ----------------------------------------------------------------
-
-std::optional<Drawing> crack_field_figure(const RunInfo& run, const RunDetail& d) {
-  auto frame = field_frame(d);
-  if (!frame || (d.cracks.empty() && !d.snapshot)) return std::nullopt;
-  Field fld = make_field(*frame, "Cracks");
-  if (d.snapshot) {
-    const auto& s = d.snapshot->state;
-    const bool outlines = s.x.size() <= 30000;
-    Style band = fill_style(kLightGrey, kLightGrey, 0.3);
-    Style plain = stroke_style(Rgb{225, 225, 225}, 0.4);
-    for (std::size_t i = 0; i < s.x.size(); ++i) {
-      if (s.in_band[i]) {
-        fld.d.circle(fld.X(s.x[i]), fld.Y(s.y[i]), fld.R(s.radius[i]), band);
-      } else if (outlines) {
-        fld.d.circle(fld.X(s.x[i]), fld.Y(s.y[i]), fld.R(s.radius[i]), plain);
-      }
-    }
-  }
-  draw_context(fld, run, *frame);
-  const Style tensile = stroke_style(kBlue, 1.6);
-  const Style shear_line = stroke_style(kVermilion, 1.6);
-  const Style shear_box = fill_style(kVermilion, kVermilion, 0.5);
-  std::int64_t nt = 0, ns = 0;
-  for (const auto& c : d.cracks) {
-    double half = std::max(0.5 * fld.R(c.size), 2.0);
-    double x = fld.X(c.x), y = fld.Y(c.y);
-    double dx = half * std::cos(c.angle), dy = -half * std::sin(c.angle);
-    if (c.type == engine::CrackType::shear) {
-      ++ns;
-      fld.d.line(x - dx, y - dy, x + dx, y + dy, shear_line);
-      fld.d.rect(x - 2, y - 2, 4, 4, shear_box);
-    } else {
-      ++nt;
-      fld.d.line(x - dx, y - dy, x + dx, y + dy, tensile);
-    }
-  }
-  double ly = fld.ax.top + 8, lx = fld.legend_x();
-  fld.d.line(lx, ly, lx + 16, ly, tensile);
-  ly = legend_row(fld, ly - 4, fmt::format("tensile crack ({})", nt)) + 4;
-  fld.d.line(lx, ly, lx + 16, ly, shear_line);
-  fld.d.rect(lx + 6, ly - 2, 4, 4, shear_box);
-  ly = legend_row(fld, ly - 4, fmt::format("shear crack ({})", ns)) + 4;
-  fld.d.circle(lx + 8, ly, 5, fill_style(kLightGrey, kLightGrey, 0.3));
-  ly = legend_row(fld, ly - 4, "pre-fracture particle") + 4;
-  fld.d.line(lx, ly, lx + 16, ly, stroke_style(kDarkGrey, 1.0, {5.0, 3.0}));
-  ly = legend_row(fld, ly - 4, "pre-fracture band") + 4;
-  fld.d.circle(lx + 8, ly, 5, fill_style(kWhite, kBlack, 1.5));
-  ly = legend_row(fld, ly - 4, "borehole");
-  if (d.snapshot) {
-    legend_row(fld, ly + 6, fmt::format("particles at t = {:.3g} s", d.snapshot->state.time));
-  }
-  return std::move(fld.d);
-}
-
-std::optional<Drawing> pressure_field_figure(const RunInfo& run, const RunDetail& d) {
-  if (!d.snapshot) return std::nullopt;
-  const auto& s = d.snapshot->state;
-  double pmax = 0.0, rmean = 0.0;
-  std::size_t np = 0;
-  for (std::size_t i = 0; i < s.x.size(); ++i) {
-    rmean += s.radius[i];
-    if (s.pressure[i] > 0.0) {
-      ++np;
-      pmax = std::max(pmax, s.pressure[i]);
-    }
-  }
-  if (np == 0 || !std::isfinite(pmax)) return std::nullopt;
-  rmean /= static_cast<double>(s.x.size());
-  auto frame = field_frame(d);
-  if (!frame) return std::nullopt;
-  Field fld = make_field(*frame, fmt::format("Fluid pressure at t = {:.3g} s", s.time));
-  const double rmax_px = std::max(1.3 * fld.R(rmean), 3.0);
-  Style dot = fill_style(kBlue, kBlue, 0.0);
-  dot.stroke = false;
-  dot.opacity = 0.6;
-  std::size_t stride = np > 30000 ? np / 30000 + 1 : 1, k = 0;
-  for (std::size_t i = 0; i < s.x.size(); ++i) {
-    if (!(s.pressure[i] > 0.0)) continue;
-    if (k++ % stride != 0) continue;
-    fld.d.circle(fld.X(s.x[i]), fld.Y(s.y[i]), rmax_px * std::sqrt(s.pressure[i] / pmax), dot);
-  }
-  draw_context(fld, run, *frame);
-  double ly = fld.ax.top + 10, lx = fld.legend_x();
-  fld.d.text(Text{lx, ly, "pressure (area ∝ p)", 12, Anchor::start, 0.0, true, kBlack});
-  ly += 22;
-  for (double f : {1.0, 0.5, 0.1}) {
-    fld.d.circle(lx + 8, ly - 4, rmax_px * std::sqrt(f), dot);
-    ly = legend_row(fld, ly - 4, fmt::format("{} MPa", mpa(f * pmax / 1e6))) + 6;
-  }
-  legend_row(fld, ly, fmt::format("{} pressurised particles", np));
-  return std::move(fld.d);
-}
-
-std::optional<Drawing> events_figure(const RunInfo& run, const RunDetail& d) {
-  if (d.events.empty()) return std::nullopt;
-  auto frame = field_frame(d);
-  if (!frame) return std::nullopt;
-  Field fld = make_field(*frame, "Seismic events");
-  draw_context(fld, run, *frame);
-  double t0 = d.events.front().time_s, t1 = t0, m0 = d.events.front().mw, m1 = m0;
-  for (const auto& e : d.events) {
-    t0 = std::min(t0, e.time_s);
-    t1 = std::max(t1, e.time_s);
-    m0 = std::min(m0, e.mw);
-    m1 = std::max(m1, e.mw);
-  }
-  auto radius = [&](double mw) { return m1 > m0 ? 3.0 + 9.0 * (mw - m0) / (m1 - m0) : 6.0; };
-  // Largest first so small events stay visible on top.
-  std::vector<const EventRow*> order;
-  for (const auto& e : d.events) order.push_back(&e);
-  std::stable_sort(order.begin(), order.end(),
-                   [](const EventRow* a, const EventRow* b) { return a->mw > b->mw; });
-  for (const EventRow* e : order) {
-    double t = t1 > t0 ? (e->time_s - t0) / (t1 - t0) : 0.5;
-    Style s = fill_style(viridis(t), kBlack, 0.8);
-    s.opacity = 0.85;
-    fld.d.circle(fld.X(e->x_m), fld.Y(e->y_m), radius(e->mw), s);
-  }
-  double lx = fld.legend_x();
-  draw_colour_bar(fld.d, lx + 30, fld.ax.top + 10, 14, 150, t0, t1, "time (s)");
-  double ly = fld.ax.top + 190;
-  fld.d.text(Text{lx, ly, "magnitude Mw", 12, Anchor::start, 0.0, true, kBlack});
-  ly += 24;
-  for (double mw : {m1, 0.5 * (m0 + m1), m0}) {
-    fld.d.circle(lx + 10, ly - 4, radius(mw), stroke_style(kBlack));
-    fld.d.text(lx + 30, ly, fmt::format("{:.2f}", mw), 12);
-    ly += 30;
-    if (m1 == m0) break;
-  }
-  legend_row(fld, ly, fmt::format("{} events", d.events.size()));
-  return std::move(fld.d);
-}
-
-std::optional<Drawing> moment_tensor_figure(const RunInfo& run, const RunDetail& d) {
-  if (d.events.empty()) return std::nullopt;
-  auto frame = field_frame(d);
-  if (!frame) return std::nullopt;
-  Field fld = make_field(*frame, "Moment tensors (principal axes)");
-  draw_context(fld, run, *frame);
-  double vmax = 0.0;
-  for (const auto& e : d.events) {
-    for (const PrincipalAxis& a : principal_axes(e)) vmax = std::max(vmax, std::fabs(a.value));
-  }
-  const double lmax = 26.0;
-  const Style tension = stroke_style(kBlue, 1.8);
-  const Style compression = stroke_style(kVermilion, 1.8, {4.0, 2.0});
-  for (const auto& e : d.events) {
-    for (const PrincipalAxis& a : principal_axes(e)) {
-      if (!(vmax > 0.0) || a.value == 0.0) continue;
-      draw_principal_axis(fld.d, fld.X(e.x_m), fld.Y(e.y_m), a,
-                          std::max(lmax * std::fabs(a.value) / vmax, 3.0), tension, compression);
-    }
-  }
-  double lx = fld.legend_x(), ly = fld.ax.top + 10;
-  draw_arrow(fld.d, lx, ly, lx + 18, ly, tension);
-  ly = legend_row(fld, ly - 4, "tension (T) axis") + 6;
-  draw_arrow(fld.d, lx + 18, ly, lx, ly, compression);
-  ly = legend_row(fld, ly - 4, "compression (P) axis") + 6;
-  ly = legend_row(fld, ly, "length ∝ |eigenvalue|");
-  legend_row(fld, ly, fmt::format("max {:.3g} N·m/m", vmax));
-  return std::move(fld.d);
-}
-
-std::optional<Drawing> history_figure(const RunDetail& d) {
-  if (d.timeseries.size() < 2) return std::nullopt;
-  Drawing dr(920, 360);
-  double t1 = 0.0, t0 = d.timeseries.front().t_s, pmax = 0.0, cmax = 0.0;
-  for (const auto& s : d.timeseries) {
-    t0 = std::min(t0, s.t_s);
-    t1 = std::max(t1, s.t_s);
-    pmax = std::max(pmax, s.injection_pressure_Pa / 1e6);
-    cmax = std::max(cmax, static_cast<double>(s.cracks_tensile + s.cracks_shear));
-  }
-  double tl = t0, th = t1, plo = 0.0, phi = std::max(pmax * 1.1, 0.1), clo = 0.0,
-         chi = std::max(cmax * 1.1, 1.0);
-  nice_range(tl, th);
-  nice_range(plo, phi);
-  nice_range(clo, chi);
-  Axes ap = Axes::make(72, 40, 330, 260, tl, th, 0.0, phi);
-  Axes ac = Axes::make(72 + 330 + 90, 40, 330, 260, tl, th, 0.0, chi);
-  draw_axes(dr, ap, "time t (s)", "injection pressure (MPa)", "Injection pressure");
-  draw_axes(dr, ac, "time t (s)", "cumulative cracks (-)", "Cracks");
-  auto series = [&](const Axes& a, auto value, const Style& s, Marker m) {
-    std::vector<std::pair<double, double>> pts;
-    for (const auto& row : d.timeseries) pts.emplace_back(a.x(row.t_s), a.y(value(row)));
-    dr.polyline(pts, false, s);
-    std::size_t step = std::max<std::size_t>(1, pts.size() / 12);
-    for (std::size_t i = 0; i < pts.size(); i += step) {
-      draw_marker(dr, m, pts[i].first, pts[i].second, 7.0, s.stroke_colour,
-                  m == Marker::circle);
-    }
-  };
-  series(ap, [](const TimeRow& r) { return r.injection_pressure_Pa / 1e6; },
-         stroke_style(kBlack, 1.8), Marker::circle);
-  const Style st = stroke_style(kBlue, 1.8), ss = stroke_style(kVermilion, 1.8, {6.0, 3.0}),
-              sa = stroke_style(kDarkGrey, 1.4, {2.0, 2.0});
-  series(ac, [](const TimeRow& r) { return static_cast<double>(r.cracks_tensile); }, st,
-         Marker::circle);
-  series(ac, [](const TimeRow& r) { return static_cast<double>(r.cracks_shear); }, ss,
-         Marker::square);
-  series(ac,
-         [](const TimeRow& r) { return static_cast<double>(r.cracks_tensile + r.cracks_shear); },
-         sa, Marker::triangle);
-  double lx = ac.left + 10, ly = ac.top + 16;
-  auto entry = [&](const Style& s, Marker m, const std::string& label) {
-    Style bg = fill_style(kWhite, kWhite, 0.0);
-    bg.stroke = false;
-    dr.rect(lx - 4, ly - 12, 120, 17, bg);
-    dr.line(lx, ly - 4, lx + 20, ly - 4, s);
-    draw_marker(dr, m, lx + 10, ly - 4, 7.0, s.stroke_colour, m == Marker::circle);
-    dr.text(lx + 26, ly, label, 12);
-    ly += 17;
-  };
-  entry(st, Marker::circle, "tensile");
-  entry(ss, Marker::square, "shear");
-  entry(sa, Marker::triangle, "total");
-  return dr;
-}
-
 // --- field figures (issue 21; the reference's Fig. 12-14) --------------------
 
 namespace {
@@ -915,6 +697,271 @@ double type_legend(Field& fld, double ly, const RunDetail& d) {
 }
 
 }  // namespace
+
+// --- per run (side by side on the run's page) ---------------------------------
+
+namespace {
+
+// A compact panel of a run's block: the plot's longer side 340 px, no legend
+// column, two rows of key under the x label, so three fit across a page.
+constexpr double kPanel = 340.0, kPanelRight = 18.0, kPanelKey = 44.0;
+
+Field make_panel(const Frame& f, const std::string& title) {
+  return make_field(f, title, kPanel, kPanelRight, kPanelKey);
+}
+
+// Key entries under a compact panel: row 0 or 1, from the left edge of the plot.
+struct PanelKey {
+  Field& fld;
+  double x = 0.0;
+  int row = -1;
+  double y() const { return fld.d.height() - kPanelKey + 4 + 20.0 * row; }
+  // Starts row `r`; returns the baseline y of its entries.
+  double start(int r) {
+    row = r;
+    x = fld.ax.left - 40;
+    return y();
+  }
+  // The text of an entry whose symbol (drawn by the caller at x0..x0+18) is before it.
+  void entry(const std::string& text, double width) {
+    fld.d.text(x + 22, y() + 4, text, 12);
+    x += width;
+  }
+};
+
+Style crack_style(engine::CrackType t) {
+  return t == engine::CrackType::shear ? stroke_style(kVermilion, 1.6) : stroke_style(Rgb{0, 60, 130}, 1.6);
+}
+
+void draw_crack(Field& fld, const engine::Crack& c, const Style& s, bool box) {
+  double half = std::max(0.5 * fld.R(c.size), 2.0);
+  double x = fld.X(c.x), y = fld.Y(c.y);
+  double dx = half * std::cos(c.angle), dy = -half * std::sin(c.angle);
+  fld.d.line(x - dx, y - dy, x + dx, y + dy, s);
+  if (box) fld.d.rect(x - 2, y - 2, 4, 4, fill_style(s.stroke_colour, s.stroke_colour, 0.5));
+}
+
+// Mean particle radius of a state (0 when empty).
+double mean_radius(const db::StateSnapshot& s) {
+  double sum = 0.0;
+  for (double r : s.state.radius) sum += r;
+  return s.state.radius.empty() ? 0.0 : sum / static_cast<double>(s.state.radius.size());
+}
+
+}  // namespace
+
+double pressure_scale(const std::vector<db::StateSnapshot>& states) {
+  double pmax = 0.0;
+  for (const auto& s : states) {
+    for (double p : s.state.pressure) {
+      if (std::isfinite(p)) pmax = std::max(pmax, p);
+    }
+  }
+  return pmax;
+}
+
+std::optional<Drawing> snapshot_figure(const RunInfo& run, const RunDetail& d, const db::StateSnapshot& snap,
+                                       double p_scale) {
+  const auto& s = snap.state;
+  if (s.x.empty()) return std::nullopt;
+  auto frame = field_frame(d);
+  if (!frame) return std::nullopt;
+  Field fld = make_panel(*frame, fmt::format("Cracks and pressure at t = {:.3g} s", s.time));
+  // Pre-fracture particles grey, then the pressure (a disc per pressurised
+  // particle, area ∝ p on the run's one scale), then the cracks on top.
+  const Style band = fill_style(kLightGrey, kLightGrey, 0.3);
+  for (std::size_t i = 0; i < s.x.size(); ++i) {
+    if (s.in_band[i]) fld.d.circle(fld.X(s.x[i]), fld.Y(s.y[i]), fld.R(s.radius[i]), band);
+  }
+  Style dot = fill_style(Rgb{110, 160, 215}, kBlack, 0.0);
+  dot.stroke = false;
+  dot.opacity = 0.55;
+  const double rmax_px = std::max(1.3 * fld.R(mean_radius(snap)), 3.0);
+  std::size_t np = 0;
+  if (p_scale > 0.0) {
+    std::size_t pressurised = 0;
+    for (double p : s.pressure) pressurised += p > 0.0;
+    const std::size_t stride = pressurised > 30000 ? pressurised / 30000 + 1 : 1;
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+      if (!(s.pressure[i] > 0.0)) continue;
+      if (np++ % stride != 0) continue;
+      fld.d.circle(fld.X(s.x[i]), fld.Y(s.y[i]), rmax_px * std::sqrt(std::min(s.pressure[i] / p_scale, 1.0)), dot);
+    }
+  }
+  draw_context(fld, run, *frame);
+  // The cracks are stored in time order and the state counts those made by its time.
+  const std::size_t made = std::min<std::size_t>(static_cast<std::size_t>(s.cracks), d.cracks.size());
+  std::int64_t nt = 0, ns = 0;
+  for (std::size_t i = 0; i < made; ++i) {
+    const engine::Crack& c = d.cracks[i];
+    const bool shear = c.type == engine::CrackType::shear;
+    (shear ? ns : nt) += 1;
+    draw_crack(fld, c, crack_style(c.type), shear);
+  }
+  PanelKey key{fld};
+  double y = key.start(0);
+  fld.d.line(key.x, y, key.x + 18, y, crack_style(engine::CrackType::tensile));
+  key.entry(fmt::format("tensile crack ({})", nt), 150);
+  fld.d.line(key.x, y, key.x + 18, y, crack_style(engine::CrackType::shear));
+  fld.d.rect(key.x + 7, y - 2, 4, 4, fill_style(kVermilion, kVermilion, 0.5));
+  key.entry(fmt::format("shear crack ({})", ns), 150);
+  y = key.start(1);
+  if (p_scale > 0.0) {
+    fld.d.circle(key.x + 9, y, rmax_px, dot);
+    key.entry(fmt::format("{} MPa (run's largest); area ∝ p", mpa(p_scale / 1e6)), 300);
+  } else {
+    key.entry("no fluid pressure stored", 300);
+  }
+  return std::move(fld.d);
+}
+
+std::optional<Drawing> event_tensor_figure(const RunInfo& run, const RunDetail& d) {
+  if (d.events.empty()) return std::nullopt;
+  auto frame = field_frame(d);
+  if (!frame) return std::nullopt;
+  Field fld = make_panel(*frame, "Events and their moment tensors");
+  draw_cracks(fld, d, *frame, true);
+  draw_context(fld, run, *frame);
+  double vmax = 0.0, m0 = d.events.front().mw, m1 = m0;
+  for (const auto& e : d.events) {
+    for (const PrincipalAxis& a : principal_axes(e)) vmax = std::max(vmax, std::fabs(a.value));
+    m0 = std::min(m0, e.mw);
+    m1 = std::max(m1, e.mw);
+  }
+  auto size = [&](double mw) { return m1 > m0 ? 6.0 + 8.0 * (mw - m0) / (m1 - m0) : 9.0; };
+  const double lmax = 22.0;
+  // Each event: its source type's marker (open, size by Mw) at the centroid
+  // and its tensor's principal axes on top.
+  for (const auto& e : d.events) {
+    const Rgb c = type_colour(e.type);
+    const double x = fld.X(e.x_m), y = fld.Y(e.y_m);
+    draw_marker(fld.d, type_marker(e.type), x, y, size(e.mw), c, false);
+    const Style tension = stroke_style(c, 1.5), compression = stroke_style(c, 1.5, {4.0, 2.0});
+    for (const PrincipalAxis& a : principal_axes(e)) {
+      if (!(vmax > 0.0) || a.value == 0.0) continue;
+      draw_principal_axis(fld.d, x, y, a, std::max(lmax * std::fabs(a.value) / vmax, 3.0), tension, compression);
+    }
+  }
+  PanelKey key{fld};
+  double y = key.start(0);
+  for (const char* t : kEventTypes) {
+    const auto n = std::count_if(d.events.begin(), d.events.end(), [&](const EventRow& e) { return e.type == t; });
+    draw_marker(fld.d, type_marker(t), key.x + 9, y, 9.0, type_colour(t), false);
+    key.entry(fmt::format("{} ({})", t, n), 118);
+  }
+  y = key.start(1);
+  draw_arrow(fld.d, key.x, y, key.x + 18, y, stroke_style(kDarkGrey, 1.5));
+  key.entry("T axis", 80);
+  draw_arrow(fld.d, key.x + 18, y, key.x, y, stroke_style(kDarkGrey, 1.5, {4.0, 2.0}));
+  key.entry("P axis", 80);
+  fld.d.text(key.x, y + 4,
+             m1 > m0 ? fmt::format("Mw {:.2f} to {:.2f}", m0, m1) : fmt::format("Mw {:.2f}", m0), 12);
+  return std::move(fld.d);
+}
+
+std::optional<double> breakdown_time(const std::vector<TimeRow>& ts, double breakdown_Pa) {
+  if (!(breakdown_Pa > 0.0)) return std::nullopt;
+  // The engine's rule (simulation.cpp) read on the samples: the highest
+  // sample before the pressure first falls below 90 % of the breakdown
+  // pressure after reaching it.
+  std::optional<std::size_t> best;
+  for (std::size_t i = 0; i < ts.size(); ++i) {
+    const double p = ts[i].injection_pressure_Pa;
+    if (best && p < 0.9 * breakdown_Pa) break;
+    if (p >= 0.9 * breakdown_Pa && (!best || p > ts[*best].injection_pressure_Pa)) best = i;
+  }
+  if (!best) return std::nullopt;
+  return ts[*best].t_s;
+}
+
+std::optional<Drawing> pressure_time_figure(const RunDetail& d, const PressureMarks& marks) {
+  if (d.timeseries.size() < 2) return std::nullopt;
+  double t0 = d.timeseries.front().t_s, t1 = t0, pmax = 0.0;
+  for (const auto& s : d.timeseries) {
+    t0 = std::min(t0, s.t_s);
+    t1 = std::max(t1, s.t_s);
+    pmax = std::max(pmax, s.injection_pressure_Pa / 1e6);
+  }
+  if (marks.breakdown_Pa) pmax = std::max(pmax, *marks.breakdown_Pa / 1e6);
+  double tl = t0, th = t1, plo = 0.0, phi = std::max(pmax * 1.1, 0.1);
+  nice_range(tl, th);
+  nice_range(plo, phi);
+  const double left = 72, top = 40, w = kPanel, h = kPanel * 0.75;
+  const std::size_t rows = 1 + (marks.breakdown_Pa ? 1 : 0) + marks.arrivals.size() + (marks.snapshot_times.empty() ? 0 : 1);
+  Drawing dr(left + w + kPanelRight + 40, top + h + 58 + 20.0 * static_cast<double>(rows));
+  Axes a = Axes::make(left, top, w, h, tl, th, 0.0, phi);
+  draw_axes(dr, a, "time since injection start t (s)", "borehole pressure (MPa)", "Pressure against time");
+  const Style line = stroke_style(kBlack, 1.8), bd = stroke_style(kVermilion, 1.4, {2.0, 3.0}),
+              arr = stroke_style(kBlue, 1.6, {6.0, 3.0}), snap = stroke_style(kGrey, 1.0, {1.0, 3.0});
+  // Snapshot times: faint verticals, so the panels beside read against the curve.
+  for (double t : marks.snapshot_times) {
+    if (t >= tl && t <= th) dr.line(a.x(t), a.top, a.x(t), a.top + a.height, snap);
+  }
+  std::vector<std::pair<double, double>> pts;
+  for (const auto& row : d.timeseries) pts.emplace_back(a.x(row.t_s), a.y(row.injection_pressure_Pa / 1e6));
+  dr.polyline(pts, false, line);
+  double ky = a.top + a.height + 58 + 4;
+  auto key = [&](const Style& s, const std::string& text) {
+    dr.line(left - 40, ky, left - 22, ky, s);
+    dr.text(left - 16, ky + 4, text, 12);
+    ky += 20;
+  };
+  key(line, "borehole (injection) pressure");
+  if (marks.breakdown_Pa) {
+    const double pb = *marks.breakdown_Pa / 1e6;
+    dr.line(a.left, a.y(pb), a.left + a.width, a.y(pb), bd);
+    std::string text = fmt::format("breakdown {} MPa", mpa(pb));
+    if (auto tb = breakdown_time(d.timeseries, *marks.breakdown_Pa)) {
+      draw_marker(dr, Marker::diamond, a.x(*tb), a.y(pb), 10.0, kVermilion, true);
+      text += fmt::format(" at t ≈ {:.3g} s", *tb);
+      dr.polyline({{left - 31, ky - 6}, {left - 25, ky}, {left - 31, ky + 6}, {left - 37, ky}}, true,
+                  fill_style(kVermilion, kBlack, 1.0));
+    }
+    key(bd, text);
+  }
+  for (const auto& [k, t] : marks.arrivals) {
+    if (t >= tl && t <= th) dr.line(a.x(t), a.top, a.x(t), a.top + a.height, arr);
+    key(arr, marks.arrivals.size() > 1 ? fmt::format("arrival at pre-fracture {}, t = {:.3g} s", k, t)
+                                       : fmt::format("arrival at the pre-fracture, t = {:.3g} s", t));
+  }
+  if (!marks.snapshot_times.empty()) key(snap, "time of a crack-and-pressure panel");
+  return dr;
+}
+
+std::optional<Drawing> crack_count_figure(const RunDetail& d) {
+  if (d.timeseries.size() < 2) return std::nullopt;
+  double t0 = d.timeseries.front().t_s, t1 = t0, cmax = 0.0;
+  for (const auto& s : d.timeseries) {
+    t0 = std::min(t0, s.t_s);
+    t1 = std::max(t1, s.t_s);
+    cmax = std::max(cmax, static_cast<double>(s.cracks_tensile + s.cracks_shear));
+  }
+  double tl = t0, th = t1, clo = 0.0, chi = std::max(cmax * 1.1, 1.0);
+  nice_range(tl, th);
+  nice_range(clo, chi);
+  const double left = 72, top = 40, w = kPanel, h = kPanel * 0.75;
+  Drawing dr(left + w + kPanelRight + 40, top + h + 58 + 24);
+  Axes a = Axes::make(left, top, w, h, tl, th, 0.0, chi);
+  draw_axes(dr, a, "time since injection start t (s)", "cumulative cracks (-)", "Cracks against time");
+  const Style st = stroke_style(Rgb{0, 60, 130}, 1.8), ss = stroke_style(kVermilion, 1.8, {6.0, 3.0}),
+              sa = stroke_style(kDarkGrey, 1.4, {2.0, 2.0});
+  auto series = [&](auto value, const Style& s) {
+    std::vector<std::pair<double, double>> pts;
+    for (const auto& row : d.timeseries) pts.emplace_back(a.x(row.t_s), a.y(value(row)));
+    dr.polyline(pts, false, s);
+  };
+  series([](const TimeRow& r) { return static_cast<double>(r.cracks_tensile); }, st);
+  series([](const TimeRow& r) { return static_cast<double>(r.cracks_shear); }, ss);
+  series([](const TimeRow& r) { return static_cast<double>(r.cracks_tensile + r.cracks_shear); }, sa);
+  double kx = left - 40;
+  const double ky = a.top + a.height + 58 + 4;
+  for (const auto& [s, label] : {std::pair{st, "tensile"}, std::pair{ss, "shear"}, std::pair{sa, "total"}}) {
+    dr.line(kx, ky, kx + 18, ky, s);
+    dr.text(kx + 24, ky + 4, label, 12);
+    kx += 110;
+  }
+  return dr;
+}
 
 std::optional<Drawing> field_events_figure(const RunInfo& run, const RunDetail& d, double injection_start_s) {
   if (d.events.empty()) return std::nullopt;

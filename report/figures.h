@@ -1,5 +1,6 @@
 #pragma once
 // The report's figures, each drawn once into a Drawing.
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <utility>
@@ -62,12 +63,35 @@ Drawing map_figure(const MapPanel& panel, const CriteriaInputs& in, bool lab = f
 // the matrix (theta 30/60/90, the four stress pairs).
 std::optional<std::string> lab_class(double theta_deg, double sigma_H_MPa, double sigma_h_MPa);
 
-// Per-run figures; nullopt when the run has nothing to show for it.
-std::optional<Drawing> crack_field_figure(const RunInfo& run, const RunDetail& d);
-std::optional<Drawing> pressure_field_figure(const RunInfo& run, const RunDetail& d);
-std::optional<Drawing> events_figure(const RunInfo& run, const RunDetail& d);
-std::optional<Drawing> moment_tensor_figure(const RunInfo& run, const RunDetail& d);
-std::optional<Drawing> history_figure(const RunDetail& d);
+// Per-run figures, compact panels (about 430 px wide) that the run's page
+// sets side by side; nullopt when the run has nothing to show for it.
+//
+// The largest pore pressure of a run's states (its panels share one scale).
+double pressure_scale(const std::vector<db::StateSnapshot>& states);
+// The cracks made by the time of one stored state (the first
+// `snap.state.cracks` of d.cracks, which are in time order) over its fluid
+// pressure, disc area ∝ p / p_scale; pre-fracture particles grey.
+std::optional<Drawing> snapshot_figure(const RunInfo& run, const RunDetail& d, const db::StateSnapshot& snap,
+                                       double p_scale);
+// Each event at its centroid: its source type's marker (size by Mw) and its
+// moment tensor's principal axes, over the run's cracks (faint).
+std::optional<Drawing> event_tensor_figure(const RunInfo& run, const RunDetail& d);
+// What the pressure-time plot marks (times in s since injection start).
+struct PressureMarks {
+  std::optional<double> breakdown_Pa;                       // outcomes.breakdown_pressure_Pa
+  std::vector<std::pair<std::int64_t, double>> arrivals;     // pre-fracture, outcomes.reach_time_s
+  std::vector<double> snapshot_times;                       // the stored states drawn beside
+};
+// The time of the breakdown on the sampled series: the highest sample
+// before the pressure first falls below 90 % of breakdown_Pa after reaching
+// it (the engine's rule, read on every step, simulation.cpp); nullopt when
+// no sample reaches 90 % of it.
+std::optional<double> breakdown_time(const std::vector<TimeRow>& ts, double breakdown_Pa);
+// Borehole pressure against time with the breakdown (level and time), each
+// arrival at a pre-fracture and the snapshot times marked.
+std::optional<Drawing> pressure_time_figure(const RunDetail& d, const PressureMarks& marks);
+// Cumulative tensile, shear and all cracks against time.
+std::optional<Drawing> crack_count_figure(const RunDetail& d);
 
 // The field section's figures (issue 21, the reference's Fig. 12-14); axes
 // in metres for a field slice. Events over the cracks and the fluid pressure

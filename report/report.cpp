@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -24,7 +25,8 @@ namespace fs = std::filesystem;
 
 constexpr const char* kCss = R"css(
 body { font-family: "DejaVu Sans", Verdana, sans-serif; color: #111; background: #fff;
-       margin: 1.5em auto; max-width: 1200px; padding: 0 1em; line-height: 1.4; }
+       margin: 1.5em auto; max-width: 1360px; padding: 0 1em; line-height: 1.4; }
+p, figcaption, summary, li { overflow-wrap: break-word; }
 h1 { font-size: 1.6em; } h2 { font-size: 1.35em; border-bottom: 2px solid #444; margin-top: 2em; }
 h3 { font-size: 1.15em; margin-top: 1.6em; } h4 { font-size: 1.02em; margin-top: 1.2em; }
 figure { margin: 1em 0; } figcaption { font-size: 0.9em; color: #333; max-width: 900px; }
@@ -33,6 +35,10 @@ table { border-collapse: collapse; font-size: 0.82em; margin: 0.5em 0 1em 0; }
 th, td { border: 1px solid #bbb; padding: 2px 6px; text-align: right; vertical-align: top; }
 th { background: #eee; } td.t { text-align: left; }
 .scroll { overflow-x: auto; max-width: 100%; }
+.run-figures { display: grid; gap: 0.6em 1.2em; align-items: start;
+               grid-template-columns: repeat(auto-fill, minmax(min(100%, 380px), 1fr)); }
+.run-figures figure { margin: 0.4em 0; min-width: 0; }
+.run-figures figcaption { font-size: 0.84em; }
 details { margin: 0.6em 0; border: 1px solid #ccc; padding: 0.3em 0.8em; }
 summary { cursor: pointer; font-weight: bold; }
 code { font-size: 0.95em; }
@@ -55,13 +61,137 @@ std::string cell(const std::string& text, bool is_text) {
   return fmt::format("<td{}>{}</td>", is_text ? " class=\"t\"" : "", esc(text));
 }
 
-bool looks_numeric(const db::Value& v) {
-  return std::holds_alternative<double>(v) || std::holds_alternative<std::int64_t>(v);
-}
 
 std::string run_link(const std::string& run_id) {
   return fmt::format("<td class=\"t\"><a href=\"#run-{}\"><code>{}</code></a></td>", slug(run_id),
                      esc(run_id));
+}
+
+// Three significant digits, fixed notation where that reads (1e-3 to 1e6),
+// "—" for a missing value.
+std::string sig(double v) {
+  if (!std::isfinite(v)) return "—";
+  if (v == 0.0) return "0";
+  const double a = std::fabs(v);
+  if (a < 1e-3 || a >= 1e6) return fmt::format("{:.2e}", v);
+  const int decimals = std::max(0, 2 - static_cast<int>(std::floor(std::log10(a))));
+  return fmt::format("{:.{}f}", v, decimals);
+}
+
+// The tables' engineering units: mm and mL per metre of thickness for a
+// laboratory block, m and m³/m for a field slice (a metre or more across,
+// as the figures' axes switch).
+struct Units {
+  bool field = false;
+  std::string length() const { return field ? "m" : "mm"; }
+  double len(double m) const { return field ? m : 1e3 * m; }
+  std::string volume() const { return field ? "m³/m" : "mL/m"; }
+  double vol(double m3) const { return field ? m3 : 1e6 * m3; }
+};
+
+Units units_of(const std::vector<RunInfo>& runs) {
+  Units u;
+  for (const auto& r : runs) u.field = u.field || r.scene.width >= 1.0;
+  return u;
+}
+
+// ", injected time: the mechanical time × numerics.time_scale = 3000
+// (docs/decisions/0009)" for the scales of the study's runs.
+std::string time_scale_note(const std::vector<RunInfo>& runs) {
+  std::set<double> scales;
+  for (const auto& r : runs) scales.insert(r.scene.time_scale);
+  if (scales.empty() || (scales.size() == 1 && *scales.begin() == 1.0)) return {};
+  std::string list;
+  for (double s : scales) list += fmt::format("{}{:g}", list.empty() ? "" : " or ", s);
+  return fmt::format(" (injected time: the model's mechanical time × numerics.time_scale = {}, "
+                     "docs/decisions/0009)",
+                     list);
+}
+
+// One metrics_json member as a table row shows it: the name without its
+// unit suffix, the value in the tables' units, the unit.
+struct Quantity {
+  std::string name, value, unit;
+  bool numeric = false;
+};
+
+Quantity quantity(const std::string& key, const std::string& value, const Units& u) {
+  Quantity q;
+  auto ends = [&](std::string_view suffix) { return key.size() > suffix.size() && key.ends_with(suffix); };
+  std::string base = key;
+  double factor = 1.0;
+  if (ends("_Pa")) {
+    base.resize(key.size() - 3), factor = 1e-6, q.unit = "MPa";
+  } else if (ends("_m3")) {
+    base.resize(key.size() - 3), factor = u.vol(1.0), q.unit = u.volume();
+  } else if (ends("_m")) {
+    base.resize(key.size() - 2), factor = u.len(1.0), q.unit = u.length();
+  } else if (ends("_s")) {
+    base.resize(key.size() - 2), q.unit = "s";
+  } else if (key.find("fraction") != std::string::npos) {
+    factor = 100.0, q.unit = "%";
+  } else {
+    q.unit = "-";
+  }
+  std::replace(base.begin(), base.end(), '_', ' ');
+  q.name = base;
+  if (value.empty()) {
+    q.value = "—";
+    q.numeric = true;  // a number's column, without the number
+  } else if (value == "true" || value == "false") {
+    q.value = value == "true" ? "yes" : "no";
+    q.unit = "-";
+  } else {
+    char* end = nullptr;
+    const double v = std::strtod(value.c_str(), &end);
+    q.numeric = end != value.c_str() && *end == '\0';
+    const bool integer = q.numeric && value.find_first_of(".eE") == std::string::npos;
+    if (!q.numeric) {
+      q.value = value;
+      q.unit = "-";
+    } else {
+      q.value = integer && factor == 1.0 ? value : sig(v * factor);
+    }
+  }
+  return q;
+}
+
+// The provenance table's columns in words and units.
+std::string provenance_header(const std::string& column) {
+  static const std::map<std::string, std::string> names = {
+      {"run_id", "run"}, {"wall_s", "wall (s)"}, {"simulated_time_s", "simulated time (s, mechanical)"},
+      {"model_version", "model"}, {"git_commit", "commit"}, {"peak_memory_bytes", "peak memory (MiB)"},
+      {"created_utc", "created (UTC)"}, {"started_utc", "started (UTC)"}, {"finished_utc", "finished (UTC)"}};
+  auto it = names.find(column);
+  return it == names.end() ? column : it->second;
+}
+
+bool provenance_numeric(const std::string& column) {
+  for (const char* c : {"attempts", "wall_s", "simulated_time_s", "steps", "particles", "threads",
+                        "peak_memory_bytes"}) {
+    if (column == c) return true;
+  }
+  return false;
+}
+
+// "2026-12-21T16:44:16.716Z" -> "2026-12-21 16:44:16" (the header says UTC).
+std::string utc_text(const std::string& value) {
+  if (value.size() < 19 || value[10] != 'T') return value;
+  std::string out = value.substr(0, 19);
+  out[10] = ' ';
+  return out;
+}
+
+std::string provenance_value(const std::string& column, const std::string& value) {
+  if (value.empty()) return "—";
+  if (column.ends_with("_utc")) return utc_text(value);
+  char* end = nullptr;
+  const double v = std::strtod(value.c_str(), &end);
+  if (end == value.c_str() || *end != '\0') return value;
+  if (column == "wall_s") return fmt::format("{:.1f}", v);
+  if (column == "simulated_time_s") return sig(v);
+  if (column == "peak_memory_bytes") return fmt::format("{:.0f}", v / (1024.0 * 1024.0));
+  return value;
 }
 
 class Builder {
@@ -380,31 +510,53 @@ void study_section(Builder& b, ReportData& data, const std::string& study,
 
   field_section(b, data, study, runs);
 
-  // Metrics per run.
-  db::QueryResult oc = data.outcomes(study);
+  // Metrics per run, in engineering units.
+  const Units u = units_of(runs);
+  const std::vector<OutcomeRow> oc = data.outcome_rows(study);
+  std::map<std::string, std::vector<const OutcomeRow*>> outcomes_of;
+  for (const auto& o : oc) outcomes_of[o.run_id].push_back(&o);
   h += "<h3>Metrics per run</h3>\n";
-  if (oc.rows.empty()) {
+  if (oc.empty()) {
     h += "<p>No outcomes stored yet.</p>\n";
   } else {
-    h += "<p>Every column of the <code>outcomes</code> table (SI units).</p>\n"
-         "<div class=\"scroll\"><table>\n<tr>";
-    for (const auto& c : oc.columns) h += fmt::format("<th>{}</th>", esc(c));
+    h += fmt::format(
+        "<p>One row per run and pre-fracture (table <code>outcomes</code>; each run's page lists the "
+        "rest of its metrics). Pressures in MPa, lengths in {0}, fluid volumes in {1} of out-of-plane "
+        "thickness (2D), times in s of injected time since injection start{2}.</p>\n"
+        "<div class=\"scroll\"><table class=\"metrics\">\n<tr>",
+        u.length(), esc(u.volume()), esc(time_scale_note(runs)));
+    for (const std::string& c :
+         {std::string("run"), std::string("pre-fracture"), std::string("class"), std::string("arrival t_a (s)"),
+          std::string("breakdown p_b (MPa)"), std::string("max pressure (MPa)"),
+          fmt::format("injected ({})", u.volume()), std::string("cracks tensile"), std::string("cracks shear"),
+          std::string("band cracks tensile"), std::string("band cracks shear"),
+          fmt::format("band slip ({})", u.length()), std::string("band pressurised (%)"),
+          fmt::format("band pore volume ({})", u.volume()), std::string("cracks beyond"),
+          fmt::format("reach beyond ({})", u.length()), std::string("strands"),
+          fmt::format("offset ({})", u.length()), std::string("mass balance error (%)"),
+          std::string("energy balance error (%)")}) {
+      h += fmt::format("<th>{}</th>", esc(c));
+    }
     h += "</tr>\n";
-    for (const auto& row : oc.rows) {
-      h += "<tr>";
-      for (std::size_t i = 0; i < row.size(); ++i) {
-        if (oc.columns[i] == "run_id") {
-          h += run_link(value_text(row[i]));
-        } else {
-          h += cell(value_text(row[i]), !looks_numeric(row[i]));
-        }
-      }
-      h += "</tr>\n";
+    for (const OutcomeRow& o : oc) {
+      h += "<tr>" + run_link(o.run_id) + cell(std::to_string(o.prefracture), false) +
+           cell(o.subtype.empty() ? o.cls : o.cls + "/" + o.subtype, true) + cell(sig(o.reach_time_s), false) +
+           cell(sig(o.breakdown_pressure_Pa / 1e6), false) + cell(sig(o.max_pressure_Pa / 1e6), false) +
+           cell(sig(u.vol(o.injected_volume_m3)), false) + cell(std::to_string(o.cracks_tensile), false) +
+           cell(std::to_string(o.cracks_shear), false) + cell(std::to_string(o.band_tensile_cracks), false) +
+           cell(std::to_string(o.band_shear_cracks), false) + cell(sig(u.len(o.slip_m)), false) +
+           cell(sig(100.0 * o.pressurised_fraction), false) + cell(sig(u.vol(o.fluid_volume_m3)), false) +
+           cell(std::to_string(o.induced_cracks_beyond), false) + cell(sig(u.len(o.reach_beyond_m)), false) +
+           cell(std::to_string(o.strands), false) + cell(sig(u.len(o.offset_m)), false) +
+           cell(sig(100.0 * o.mass_balance_error), false) + cell(sig(100.0 * o.energy_balance_error), false) +
+           "</tr>\n";
     }
     h += "</table></div>\n";
   }
 
-  // Per-run figures.
+  // Per-run pages: the heading names the cell and class; the figures side
+  // by side, as the reference's are (the cracks over the pressure at each
+  // snapshot time, the events with their tensors, pressure against time).
   h += "<h3>Runs</h3>\n";
   std::map<std::string, std::string> classes, where;
   for (const auto& r : rows) {
@@ -437,33 +589,77 @@ void study_section(Builder& b, ReportData& data, const std::string& study,
                      esc(run.run_id));
     if (!run.reason.empty()) h += fmt::format("<p>Reason: {}</p>\n", esc(run.reason));
     RunDetail d = data.detail(run.run_id);
-    h += fmt::format("<p>{} cracks, {} events, {} time samples, {} snapshots stored.</p>\n",
-                     d.cracks.size(), d.events.size(), d.timeseries.size(), d.snapshots);
+    const std::vector<db::StateSnapshot> states = data.state_snapshots(run.run_id);
+    const std::string clocks =
+        run.scene.time_scale == 1.0
+            ? std::string("Times are s since injection start (<code>numerics.time_scale</code> = 1: not scaled).")
+            : fmt::format(
+                  "Times are injected time since injection start: the model injects {0:g} times faster "
+                  "(rate × {0:g}, viscosity ÷ {0:g}: <code>numerics.time_scale</code>, docs/decisions/0009) "
+                  "and reports its clocks multiplied back, so one second here is {1:.3g} s of simulated "
+                  "(mechanical) time; event durations are mechanical.",
+                  run.scene.time_scale, 1.0 / run.scene.time_scale);
+    h += fmt::format("<p>{} cracks, {} events, {} time samples, {} snapshots stored ({} of the particles' "
+                     "state). {}</p>\n",
+                     d.cracks.size(), d.events.size(), d.timeseries.size(), d.snapshots, states.size(), clocks);
     const std::string stem = slug(run.run_id);
     int shown = 0;
-    auto add = [&](const std::optional<Drawing>& fig, const char* what, const char* label,
+    std::string grid;
+    auto add = [&](const std::optional<Drawing>& fig, const std::string& what, const std::string& label,
                    const std::string& caption) {
       if (!fig) return;
       ++shown;
-      h += b.figure(*fig, fmt::format("{}-{}", stem, what), fmt::format("{} of run {}", label, run.run_id),
-                    caption);
+      grid += b.figure(*fig, fmt::format("{}-{}", stem, what), fmt::format("{} of run {}", label, run.run_id),
+                       caption);
     };
-    add(crack_field_figure(run, d), "cracks", "Crack field",
-        "Tensile cracks as blue lines along the crack, shear cracks as vermilion lines with a "
-        "square; particles of the pre-fracture band shaded grey, band outline dashed, borehole "
-        "white.");
-    add(pressure_field_figure(run, d), "pressure", "Fluid pressure field",
-        "Fluid pressure next to each particle: circle area proportional to the pressure.");
-    add(moment_tensor_figure(run, d), "moment-tensors", "Moment tensors",
-        "Principal axes of each event's moment tensor at its largest M0: solid outward arrows "
-        "for tension, dashed inward arrows for compression, length proportional to the "
-        "eigenvalue.");
-    add(events_figure(run, d), "events", "Seismic events",
-        "Events at their centroids: circle size by moment magnitude Mw, colour by time.");
-    add(history_figure(d), "history", "Injection history",
-        "Borehole injection pressure and cumulative crack counts against time since injection "
-        "start.");
-    if (shown == 0) h += "<p>Nothing stored to draw for this run yet.</p>\n";
+    const double p_scale = pressure_scale(states);
+    PressureMarks marks;
+    for (std::size_t si = 0; si < states.size(); ++si) {
+      const double t = states[si].state.time;
+      marks.snapshot_times.push_back(t);
+      add(snapshot_figure(run, d, states[si], p_scale), fmt::format("snapshot-{}", si),
+          fmt::format("Cracks and pressure at t = {:.3g} s", t),
+          fmt::format("Snapshot {} of {}{}: the cracks made by t = {:.3g} s (tensile blue, shear vermilion "
+                      "with a square) over the fluid pressure next to each particle (disc area ∝ p, one "
+                      "scale for the run's panels); pre-fracture particles grey, its band dashed, the "
+                      "borehole white.",
+                      si + 1, states.size(),
+                      run.scene.snapshot_times.empty()
+                          ? std::string()
+                          : fmt::format(" (the study asked for t = {} s)", esc(run.scene.snapshot_times)),
+                      t));
+    }
+    add(event_tensor_figure(run, d), "events", "Events and moment tensors",
+        "Each event at its centroid: its source type by marker and colour (size by Mw), its moment "
+        "tensor's principal axes at its largest M0 (tension outward, compression inward dashed, "
+        "length ∝ |eigenvalue|), over the run's cracks (faint).");
+    for (const OutcomeRow* o : outcomes_of[run.run_id]) {
+      if (std::isfinite(o->breakdown_pressure_Pa)) marks.breakdown_Pa = o->breakdown_pressure_Pa;
+      if (std::isfinite(o->reach_time_s)) marks.arrivals.emplace_back(o->prefracture, o->reach_time_s);
+    }
+    add(pressure_time_figure(d, marks), "pressure-time", "Pressure against time",
+        "Borehole pressure; the breakdown pressure (the peak before the first 10 % fall that comes "
+        "with new cracks) dotted, its time on the samples as a diamond; the fracture's arrival at each "
+        "pre-fracture dashed; the snapshot panels' times faint.");
+    add(crack_count_figure(d), "cracks", "Cracks against time", "Cumulative tensile, shear and all cracks.");
+    if (shown == 0) {
+      h += "<p>Nothing stored to draw for this run yet.</p>\n";
+    } else {
+      h += "<div class=\"run-figures\">\n" + grid + "</div>\n";
+    }
+    for (const OutcomeRow* o : outcomes_of[run.run_id]) {
+      const auto metrics = data.outcome_metrics(run.run_id, o->prefracture);
+      if (metrics.empty()) continue;
+      h += fmt::format("<details class=\"run-metrics\"><summary>Every metric of pre-fracture {} "
+                       "(<code>outcomes.metrics_json</code>)</summary>\n<div class=\"scroll\"><table>\n"
+                       "<tr><th>metric</th><th>value</th><th>unit</th></tr>\n",
+                       o->prefracture);
+      for (const auto& [name, value] : metrics) {
+        const Quantity q = quantity(name, value, u);
+        h += "<tr>" + cell(q.name, true) + cell(q.value, !q.numeric) + cell(q.unit, true) + "</tr>\n";
+      }
+      h += "</table></div></details>\n";
+    }
     h += "</details>\n";
   }
 
@@ -472,13 +668,19 @@ void study_section(Builder& b, ReportData& data, const std::string& study,
   if (runs.empty()) {
     h += "<p>No runs.</p>\n";
   } else {
-    h += "<div class=\"scroll\"><table>\n<tr>";
-    for (const auto& c : runs.front().provenance_columns) h += fmt::format("<th>{}</th>", esc(c));
+    h += "<p>Simulated time: the mechanical time of every phase (confinement included), not scaled "
+         "by the time scale.</p>\n<div class=\"scroll\"><table class=\"provenance\">\n<tr>";
+    for (const auto& c : runs.front().provenance_columns) h += fmt::format("<th>{}</th>", esc(provenance_header(c)));
     h += "</tr>\n";
     for (const auto& run : runs) {
       h += "<tr>";
       for (std::size_t i = 0; i < run.provenance.size(); ++i) {
-        h += i == 0 ? run_link(run.provenance[i]) : cell(run.provenance[i], true);
+        const std::string& col = run.provenance_columns[i];
+        if (i == 0) {
+          h += run_link(run.provenance[i]);
+        } else {
+          h += cell(provenance_value(col, run.provenance[i]), !provenance_numeric(col));
+        }
       }
       h += "</tr>\n";
     }

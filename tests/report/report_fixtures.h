@@ -132,6 +132,8 @@ inline db::RunRecord make_run_record(std::size_t i, const Cell& c, const std::st
     o.energy_balance_error = 2e-3;
     o.cracks_tensile = 31;
     o.cracks_shear = 9;
+    o.metrics_json = R"({"rules":"3","reached":true,"far_cracks":3,"normal_stress_Pa":9.5e6,)"
+                     R"("arrival_along_m":0.012,"dilation_time_s":null,"final_pressurised_fraction":0.25})";
     r.outcomes.push_back(o);
   }
   const std::size_t ncracks = res == "failed" ? 6 : 40;

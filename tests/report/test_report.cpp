@@ -7,6 +7,7 @@
 #include <cctype>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -263,8 +264,12 @@ TEST(Report, HtmlIsWellFormedWithEveryFigureAndOneSymbolPerRun) {
     EXPECT_EQ(read_bytes(f.string()).substr(1, 3), "PNG") << f;
   }
   EXPECT_EQ(refs, b.summary.figures);
-  // map panels (2: alpha 0.5 and 1) + per-run figures of 8 runs with data.
-  EXPECT_GE(b.summary.figures, 2u + 8u * 5u);
+  // Map panels (2: alpha 0.5 and 1); 8 runs with outcomes: two snapshot
+  // panels, events, pressure and cracks against time; the failed run (no
+  // snapshot): events, pressure and cracks against time.
+  EXPECT_EQ(b.summary.figures, 2u + 8u * 5u + 3u);
+  // Each run with something to draw sets its figures side by side.
+  EXPECT_EQ(count_of(b.html, "<div class=\"run-figures\">"), 9u);
 
   // One symbol per stored run, each class marked, failed and pending distinct.
   EXPECT_EQ(count_of(b.html, "class=\"map-symbol\""), b.runs);
@@ -286,11 +291,44 @@ TEST(Report, HtmlIsWellFormedWithEveryFigureAndOneSymbolPerRun) {
                         "data-criterion=\"renshaw-pollard\"", "data-criterion=\"wt-opening\"",
                         "data-criterion=\"wt-slip\"", "Δσ = σH − σh (MPa)",
                         "approach angle θ (deg)", "The map as a table", "Metrics per run",
-                        "Provenance", "breakdown_pressure_Pa", "4cc1181",
-                        "numerical: particle velocity above limit", "x (mm)", "time (s)",
-                        "injection pressure (MPa)", "measured T of calibrated set lab/fast"}) {
+                        "Provenance", "4cc1181", "numerical: particle velocity above limit", "x (mm)",
+                        "time since injection start t (s)", "borehole pressure (MPa)",
+                        "measured T of calibrated set lab/fast"}) {
     EXPECT_NE(b.html.find(s), std::string::npos) << s;
   }
+  // The per-run figures: the cracks over the pressure at each stored state
+  // (each state's 40 cracks: 30 tensile, 10 shear), the events with their
+  // tensors, the pressure-time plot with the breakdown and the arrival
+  // marked. Per run with outcomes (8), the failed run (events, no state, no
+  // outcome) and the run that never reached its pre-fracture (no arrival);
+  // a panel's title is also its figure's label.
+  for (const auto& [s, n] : std::vector<std::pair<const char*, std::size_t>>{
+           {"Cracks and pressure at t = 0.4 s", 8u * 2u},
+           {"Cracks and pressure at t = 0.8 s", 8u * 2u},
+           {"tensile crack (30)", 8u * 2u},
+           {"shear crack (10)", 8u * 2u},
+           {"Events and their moment tensors", 9u},
+           {"breakdown 14.2 MPa at t ≈ 0.4 s", 8u},
+           {"arrival at the pre-fracture, t = 0.35 s", 7u}}) {
+    EXPECT_EQ(count_of(b.html, s), n) << s;
+  }
+  // Tables in engineering units, numbers with three significant digits, no
+  // JSON in a cell.
+  for (const char* s : {"<th>breakdown p_b (MPa)</th>", "<th>arrival t_a (s)</th>", "<th>injected (mL/m)</th>",
+                        "<th>reach beyond (mm)</th>", "<th>wall (s)</th>", "<th>peak memory (MiB)</th>",
+                        "<td>14.2</td><td>14.9</td><td>0.800</td>", "<td>0.350</td>",
+                        "<td class=\"t\">SQLite 3.40.1, cairo 1.16.0</td>", "<td>200</td>",
+                        "<td class=\"t\">normal stress</td><td>9.50</td><td class=\"t\">MPa</td>",
+                        "<td class=\"t\">arrival along</td><td>12.0</td><td class=\"t\">mm</td>",
+                        "<td class=\"t\">final pressurised fraction</td><td>25.0</td><td class=\"t\">%</td>",
+                        "<td class=\"t\">dilation time</td><td>—</td><td class=\"t\">s</td>",
+                        "<td class=\"t\">reached</td><td class=\"t\">yes</td>",
+                        "<td class=\"t\">far cracks</td><td>3</td>"}) {
+    EXPECT_NE(b.html.find(s), std::string::npos) << s;
+  }
+  static const std::regex json_cell(R"(<td[^>]*>[^<]*[{\[][^<]*</td>)");
+  std::smatch jm;
+  EXPECT_FALSE(std::regex_search(b.html, jm, json_cell)) << jm.str();
   if (have("xmllint")) {
     EXPECT_EQ(run_shell(fmt::format("xmllint --noout '{}'", b.summary.index_html)), 0)
         << "xmllint (XML parser) rejects index.html";
@@ -339,6 +377,19 @@ TEST(Report, CellsAreOneGlyphAndEveryAxisHasPanels) {
                       "viscosity = 135 mPa·s, seed 2 — <b>cross</b>"),
             std::string::npos);
   EXPECT_NE(html.find("seed 3 — <b>pending</b>"), std::string::npos);
+}
+
+// The breakdown's time on the samples: the highest before the first fall
+// below 90 % of the breakdown pressure; a later, higher peak is not it.
+TEST(Report, BreakdownTimeIsThePeakBeforeTheFirstFall) {
+  std::vector<TimeRow> ts;
+  const std::vector<std::pair<double, double>> samples = {{0.0, 0.0}, {1.0, 5e6},  {2.0, 10e6}, {3.0, 9.6e6},
+                                                          {4.0, 10.5e6}, {5.0, 8e6}, {6.0, 12e6}};
+  for (const auto& [t, p] : samples) ts.push_back({t, p, 0.0, 0, 0, 0});
+  EXPECT_EQ(breakdown_time(ts, 10.5e6), 4.0);
+  EXPECT_EQ(breakdown_time(ts, 20e6), std::nullopt);  // no sample reaches 90 % of it
+  EXPECT_EQ(breakdown_time(ts, 0.0), std::nullopt);
+  EXPECT_EQ(breakdown_time({}, 10e6), std::nullopt);
 }
 
 TEST(Report, AxisLabelsReadTheUnitSuffix) {
@@ -519,18 +570,27 @@ TEST(Report, LeavesTheDatabaseBytesAlone) {
 
 // --- headless Chromium ----------------------------------------------------------
 
-// What a page shows in headless Chromium: a screenshot, then the DOM after
-// load with a probe that records script, resource and console errors.
+// The widths every page is checked at: a desktop window and a phone's.
+constexpr int kDesktopWidth = 1400, kPhoneWidth = 390;
+
+// What a page shows in headless Chromium at one width: a screenshot, then
+// the DOM after load with a probe that records script, resource and console
+// errors, and, with every <details> opened (each run's page), the page's
+// width against the viewport's and the run headings' text.
 struct Probe {
   std::size_t errors = 0, svgs = 0, symbols = 0, headings = 0;
   std::size_t multi = 0;  // glyphs of cells with several runs
+  long inner = 0, client = 0, scroll = 0;  // window.innerWidth, documentElement clientWidth / scrollWidth
+  std::string wide;  // elements reaching past the viewport outside a scroll box
+  std::vector<std::string> heading_texts;
   std::string messages;
 };
 
-Probe probe_in_chromium(const TempDir& tmp, const fs::path& index_html) {
+// Chromium's headless window is at least 500 px wide, so the page is framed:
+// an iframe of exactly `width` px holds it, and the probe inside posts its
+// findings to the frame's parent, which writes them into the DOM dumped.
+Probe probe_in_chromium(const TempDir& tmp, const fs::path& index_html, int width) {
   Probe out;
-  // A copy beside index.html with a probe that records script, resource and
-  // console errors and writes them into the DOM once the page has loaded.
   const std::string probe = R"(<script>
 window.__errors = [];
 window.addEventListener('error', function (e) {
@@ -541,14 +601,32 @@ window.addEventListener('error', function (e) {
   window.__errors.push('console.error: ' + Array.prototype.join.call(arguments, ' '));
   ce.apply(console, arguments); }; })();
 window.addEventListener('load', function () {
-  var p = document.createElement('pre'); p.id = 'fracmap-probe';
-  p.textContent = 'loaded errors=' + window.__errors.length + ' svgs=' +
+  var headings = Array.prototype.map.call(
+    document.querySelectorAll('details > summary.run-heading'),
+    function (s) { return s.textContent.replace(/\s+/g, ' ').trim(); });
+  document.querySelectorAll('details').forEach(function (d) { d.open = true; });
+  var de = document.documentElement, vw = de.clientWidth, wide = [];
+  document.querySelectorAll('body *').forEach(function (e) {
+    var r = e.getBoundingClientRect();
+    if (r.width === 0 || (r.right <= vw + 0.5 && r.left >= -0.5)) return;
+    for (var a = e.parentElement; a && a !== document.body; a = a.parentElement) {
+      var ox = getComputedStyle(a).overflowX;
+      if (ox === 'auto' || ox === 'scroll' || ox === 'hidden') return;  // scrolls in its own box
+    }
+    wide.push(e.tagName.toLowerCase() + (e.id ? '#' + e.id : '') +
+              (typeof e.className === 'string' && e.className ? '.' + e.className : '') +
+              '@' + Math.round(r.left) + '..' + Math.round(r.right));
+  });
+  var text = 'loaded errors=' + window.__errors.length + ' svgs=' +
     document.querySelectorAll('svg').length + ' symbols=' +
     document.querySelectorAll('g.map-symbol').length + ' multi=' +
     document.querySelectorAll('g.map-symbol:not([data-runs="1"])').length + ' headings=' +
-    document.querySelectorAll('details > summary.run-heading').length + ' ' +
-    window.__errors.join(' | ');
-  document.body.appendChild(p); });
+    headings.length + ' inner=' + window.innerWidth + ' client=' + vw + ' scroll=' + de.scrollWidth +
+    ' wide=[' + wide.slice(0, 8).join(' ') + '] ' + window.__errors.join(' | ') +
+    '\nheading: ' + headings.join('\nheading: ') + '\nend\n';
+  var p = document.createElement('pre'); p.id = 'fracmap-probe'; p.textContent = text;
+  document.body.appendChild(p);
+  if (window.parent !== window) window.parent.postMessage(text, '*'); });
 </script>
 )";
   std::string html = read_bytes(index_html.string());
@@ -557,18 +635,25 @@ window.addEventListener('load', function () {
   if (at == std::string::npos) return out;
   html.insert(at + 24, probe);
   const fs::path dir = index_html.parent_path();
-  fs::path probe_html = dir / "probe.html";
+  const fs::path probe_html = dir / "probe.html", frame_html = dir / fmt::format("frame-{}.html", width);
   std::ofstream(probe_html) << html;
+  std::ofstream(frame_html) << fmt::format(
+      "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"/><style>body {{ margin: 0; }}</style></head>"
+      "<body><iframe src=\"probe.html\" style=\"border: 0; width: {}px; height: 1600px\"></iframe>"
+      "<pre id=\"fracmap-frame\"></pre><script>window.addEventListener('message', function (e) {{"
+      " document.getElementById('fracmap-frame').textContent = e.data; }});</script></body></html>\n",
+      width);
 
   const std::string flags = fmt::format(
-      "--headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
+      "--headless --no-sandbox --disable-gpu --disable-quic --no-first-run --hide-scrollbars "
       "--disable-background-networking --disable-component-update --disable-sync "
-      "--enable-logging=stderr --v=0 --window-size=1280,1600");
-  fs::path shot = dir / "shot.png", dom = dir / "dom.html", err1 = dir / "shot.log",
-           err2 = dir / "dom.log";
+      "--enable-logging=stderr --v=0 --window-size={},1600",
+      std::max(width, 500) + 20);
+  const fs::path shot = dir / fmt::format("shot-{}.png", width), dom = dir / fmt::format("dom-{}.html", width),
+                 err1 = dir / fmt::format("shot-{}.log", width), err2 = dir / fmt::format("dom-{}.log", width);
   int rc = run_shell(fmt::format(
       "timeout 90 chromium {} --user-data-dir='{}' --screenshot='{}' 'file://{}' >/dev/null 2>'{}'",
-      flags, tmp.file("profile1"), shot.string(), fs::absolute(index_html).string(),
+      flags, tmp.file(fmt::format("profile1-{}", width)), shot.string(), fs::absolute(frame_html).string(),
       err1.string()));
   EXPECT_EQ(rc, 0) << read_bytes(err1.string());
   EXPECT_TRUE(fs::is_regular_file(shot)) << read_bytes(err1.string());
@@ -579,22 +664,36 @@ window.addEventListener('load', function () {
   rc = run_shell(fmt::format(
       "timeout 90 chromium {} --user-data-dir='{}' --virtual-time-budget=5000 --dump-dom "
       "'file://{}' >'{}' 2>'{}'",
-      flags, tmp.file("profile2"), fs::absolute(probe_html).string(), dom.string(),
+      flags, tmp.file(fmt::format("profile2-{}", width)), fs::absolute(frame_html).string(), dom.string(),
       err2.string()));
   EXPECT_EQ(rc, 0) << read_bytes(err2.string());
-  std::string text = read_bytes(dom.string());
+  const std::string text = read_bytes(dom.string());
   std::smatch m;
   std::regex result(
-      R"(loaded errors=(\d+) svgs=(\d+) symbols=(\d+) multi=(\d+) headings=(\d+)([^<]*))");
+      R"(loaded errors=(\d+) svgs=(\d+) symbols=(\d+) multi=(\d+) headings=(\d+) inner=(\d+) client=(\d+) )"
+      R"(scroll=(\d+) wide=\[([^\]]*)\]([^<\n]*)\n((?:heading: [^\n]*\n)*)end)");
   const bool found = std::regex_search(text, m, result);
-  EXPECT_TRUE(found) << "probe did not report; stderr:\n" << read_bytes(err2.string());
+  EXPECT_TRUE(found) << "probe did not report at width " << width << "; stderr:\n" << read_bytes(err2.string());
   if (found) {
     out.errors = std::stoul(m[1].str());
     out.svgs = std::stoul(m[2].str());
     out.symbols = std::stoul(m[3].str());
     out.multi = std::stoul(m[4].str());
     out.headings = std::stoul(m[5].str());
-    out.messages = m[6].str();
+    out.inner = std::stol(m[6].str());
+    out.client = std::stol(m[7].str());
+    out.scroll = std::stol(m[8].str());
+    out.wide = m[9].str();
+    out.messages = m[10].str();
+    std::istringstream lines(m[11].str());
+    for (std::string line; std::getline(lines, line);) {
+      // The DOM dump escapes the text as HTML.
+      std::string t = line.substr(std::string("heading: ").size());
+      for (const auto& [entity, c] : {std::pair{"&amp;", "&"}, std::pair{"&lt;", "<"}, std::pair{"&gt;", ">"}}) {
+        for (auto p = t.find(entity); p != std::string::npos; p = t.find(entity, p + 1)) t.replace(p, std::strlen(entity), c);
+      }
+      out.heading_texts.push_back(t);
+    }
   }
   // Console messages from the page itself (not Chromium's own noise).
   for (const fs::path& log : {err1, err2}) {
@@ -608,22 +707,44 @@ window.addEventListener('load', function () {
   return out;
 }
 
+// At `width`: the viewport is that wide and nothing reaches past it (tables
+// scroll inside their own box, figures shrink, text wraps), with every run's
+// page open; each run's heading names its point, cell, coordinates, seed and class.
+void expect_fits_and_headings_name_cells(const Probe& p, int width, std::size_t runs) {
+  EXPECT_EQ(p.inner, width) << "the frame did not give the page the width asked for";
+  EXPECT_EQ(p.client, width);
+  EXPECT_LE(p.scroll, p.client) << "at " << width << " px the page is " << p.scroll
+                                << " px wide; past the viewport: " << p.wide;
+  EXPECT_TRUE(p.wide.empty()) << "at " << width << " px: " << p.wide;
+  ASSERT_EQ(p.heading_texts.size(), runs);
+  static const std::regex heading(
+      "point [0-9]+, cell [0-9]+: θ = [-0-9.e+]+°, σH = [-0-9.e+]+ MPa, σh = [-0-9.e+]+ MPa, "
+      "α = [-0-9.e+]+, β = [-0-9.e+]+(, [^—]+)?, seed [0-9]+ — "
+      "(cross|dilate|arrest|undecided|not_reached|pending|running|failed|interrupted)(/[a-z_]+)?"
+      "(, (cross|dilate|arrest|undecided|not_reached)(/[a-z_]+)?)*( \\([a-z]+\\))? run [0-9a-zA-Z_-]+");
+  for (const std::string& t : p.heading_texts) EXPECT_TRUE(std::regex_match(t, heading)) << t;
+}
+
 TEST(ReportBrowser, RendersInHeadlessChromiumWithoutErrors) {
   if (!have("chromium")) {
     GTEST_SKIP() << "chromium is not installed (scripts/install_deps.sh --with-browser installs it)";
   }
   TempDir tmp;
   Built b = build(tmp);
-  const Probe p = probe_in_chromium(tmp, b.summary.index_html);
-  EXPECT_EQ(p.errors, 0u) << "page errors:" << p.messages;
-  EXPECT_EQ(p.svgs, b.summary.figures);
-  EXPECT_EQ(p.symbols, b.runs);  // one seed per cell: one marker per run, as before cells
-  EXPECT_EQ(p.multi, 0u);
-  EXPECT_EQ(p.headings, b.runs);
+  for (int width : {kDesktopWidth, kPhoneWidth}) {
+    SCOPED_TRACE(fmt::format("width {} px", width));
+    const Probe p = probe_in_chromium(tmp, b.summary.index_html, width);
+    EXPECT_EQ(p.errors, 0u) << "page errors:" << p.messages;
+    EXPECT_EQ(p.svgs, b.summary.figures);
+    EXPECT_EQ(p.symbols, b.runs);  // one seed per cell: one marker per run, as before cells
+    EXPECT_EQ(p.multi, 0u);
+    EXPECT_EQ(p.headings, b.runs);
+    expect_fits_and_headings_name_cells(p, width, b.runs);
+  }
 }
 
 // Three seeds per cell and a viscosity axis: four cell glyphs of three runs
-// each over two panels, a heading per run.
+// each over two panels, a heading per run naming its cell.
 TEST(ReportBrowser, CellGlyphsAndRunHeadingsRender) {
   if (!have("chromium")) {
     GTEST_SKIP() << "chromium is not installed (scripts/install_deps.sh --with-browser installs it)";
@@ -636,12 +757,16 @@ TEST(ReportBrowser, CellGlyphsAndRunHeadingsRender) {
   o.out_dir = tmp.file("out");
   o.png_scale = 1.0;
   const ReportSummary summary = build_report(o);
-  const Probe p = probe_in_chromium(tmp, summary.index_html);
-  EXPECT_EQ(p.errors, 0u) << "page errors:" << p.messages;
-  EXPECT_EQ(p.svgs, summary.figures);
-  EXPECT_EQ(p.symbols, 4u);
-  EXPECT_EQ(p.multi, 4u);
-  EXPECT_EQ(p.headings, runs);
+  for (int width : {kDesktopWidth, kPhoneWidth}) {
+    SCOPED_TRACE(fmt::format("width {} px", width));
+    const Probe p = probe_in_chromium(tmp, summary.index_html, width);
+    EXPECT_EQ(p.errors, 0u) << "page errors:" << p.messages;
+    EXPECT_EQ(p.svgs, summary.figures);
+    EXPECT_EQ(p.symbols, 4u);
+    EXPECT_EQ(p.multi, 4u);
+    EXPECT_EQ(p.headings, runs);
+    expect_fits_and_headings_name_cells(p, width, runs);
+  }
 }
 
 // --- VTK ----------------------------------------------------------------------------
