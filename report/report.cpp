@@ -639,8 +639,9 @@ void study_section(Builder& b, ReportData& data, const std::string& study,
     }
     add(pressure_time_figure(d, marks), "pressure-time", "Pressure against time",
         "Borehole pressure; the breakdown pressure (the peak before the first 10 % fall that comes "
-        "with new cracks) dotted, its time on the samples as a diamond; the fracture's arrival at each "
-        "pre-fracture dashed; the snapshot panels' times faint.");
+        "with new cracks, read on every step, so it can stand above the sampled curve) dotted, its time "
+        "on the samples as a diamond; the fracture's arrival at each pre-fracture dashed; the snapshot "
+        "panels' times faint.");
     add(crack_count_figure(d), "cracks", "Cracks against time", "Cumulative tensile, shear and all cracks.");
     if (shown == 0) {
       h += "<p>Nothing stored to draw for this run yet.</p>\n";
