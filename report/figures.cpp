@@ -750,6 +750,14 @@ double mean_radius(const db::StateSnapshot& s) {
 
 }  // namespace
 
+std::string time_text(double t_s) {
+  if (!std::isfinite(t_s)) return "—";
+  if (std::fabs(t_s) < 1000.0) return fmt::format("{:.3g} s", t_s);
+  std::string out = fmt::format("{:.0f} s", t_s);
+  if (std::fabs(t_s) >= 3600.0) out += fmt::format(" ({:.3g} h)", t_s / 3600.0);
+  return out;
+}
+
 double pressure_scale(const std::vector<db::StateSnapshot>& states) {
   double pmax = 0.0;
   for (const auto& s : states) {
@@ -766,7 +774,7 @@ std::optional<Drawing> snapshot_figure(const RunInfo& run, const RunDetail& d, c
   if (s.x.empty()) return std::nullopt;
   auto frame = field_frame(d);
   if (!frame) return std::nullopt;
-  Field fld = make_panel(*frame, fmt::format("Cracks and pressure at t = {:.3g} s", s.time));
+  Field fld = make_panel(*frame, fmt::format("Cracks and pressure at t = {}", time_text(s.time)));
   // Pre-fracture particles grey, then the pressure (a disc per pressurised
   // particle, area ∝ p on the run's one scale), then the cracks on top.
   const Style band = fill_style(kLightGrey, kLightGrey, 0.3);
@@ -913,7 +921,7 @@ std::optional<Drawing> pressure_time_figure(const RunDetail& d, const PressureMa
     std::string text = fmt::format("breakdown {} MPa", mpa(pb));
     if (auto tb = breakdown_time(d.timeseries, *marks.breakdown_Pa)) {
       draw_marker(dr, Marker::diamond, a.x(*tb), a.y(pb), 10.0, kVermilion, true);
-      text += fmt::format(" at t ≈ {:.3g} s", *tb);
+      text += fmt::format(" at t ≈ {}", time_text(*tb));
       dr.polyline({{left - 31, ky - 6}, {left - 25, ky}, {left - 31, ky + 6}, {left - 37, ky}}, true,
                   fill_style(kVermilion, kBlack, 1.0));
     }
@@ -921,8 +929,8 @@ std::optional<Drawing> pressure_time_figure(const RunDetail& d, const PressureMa
   }
   for (const auto& [k, t] : marks.arrivals) {
     if (t >= tl && t <= th) dr.line(a.x(t), a.top, a.x(t), a.top + a.height, arr);
-    key(arr, marks.arrivals.size() > 1 ? fmt::format("arrival at pre-fracture {}, t = {:.3g} s", k, t)
-                                       : fmt::format("arrival at the pre-fracture, t = {:.3g} s", t));
+    key(arr, marks.arrivals.size() > 1 ? fmt::format("arrival at pre-fracture {}, t = {}", k, time_text(t))
+                                       : fmt::format("arrival at the pre-fracture, t = {}", time_text(t)));
   }
   if (!marks.snapshot_times.empty()) key(snap, "time of a crack-and-pressure panel");
   return dr;

@@ -66,6 +66,8 @@ std::optional<std::string> lab_class(double theta_deg, double sigma_H_MPa, doubl
 // Per-run figures, compact panels (about 430 px wide) that the run's page
 // sets side by side; nullopt when the run has nothing to show for it.
 //
+// A time for a title or key: "0.35 s", "10800 s (3 h)" (no exponent).
+std::string time_text(double t_s);
 // The largest pore pressure of a run's states (its panels share one scale).
 double pressure_scale(const std::vector<db::StateSnapshot>& states);
 // The cracks made by the time of one stored state (the first

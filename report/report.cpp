@@ -618,8 +618,8 @@ void study_section(Builder& b, ReportData& data, const std::string& study,
       const double t = states[si].state.time;
       marks.snapshot_times.push_back(t);
       add(snapshot_figure(run, d, states[si], p_scale), fmt::format("snapshot-{}", si),
-          fmt::format("Cracks and pressure at t = {:.3g} s", t),
-          fmt::format("Snapshot {} of {}{}: the cracks made by t = {:.3g} s (tensile blue, shear vermilion "
+          fmt::format("Cracks and pressure at t = {}", time_text(t)),
+          fmt::format("Snapshot {} of {}{}: the cracks made by t = {} (tensile blue, shear vermilion "
                       "with a square) over the fluid pressure next to each particle (disc area ∝ p, one "
                       "scale for the run's panels); pre-fracture particles grey, its band dashed, the "
                       "borehole white.",
@@ -627,7 +627,7 @@ void study_section(Builder& b, ReportData& data, const std::string& study,
                       run.scene.snapshot_times.empty()
                           ? std::string()
                           : fmt::format(" (the study asked for t = {} s)", esc(run.scene.snapshot_times)),
-                      t));
+                      time_text(t)));
     }
     add(event_tensor_figure(run, d), "events", "Events and moment tensors",
         "Each event at its centroid: its source type by marker and colour (size by Mw), its moment "

@@ -392,6 +392,14 @@ TEST(Report, BreakdownTimeIsThePeakBeforeTheFirstFall) {
   EXPECT_EQ(breakdown_time({}, 10e6), std::nullopt);
 }
 
+// Times in titles and keys read without an exponent; hours beside long ones.
+TEST(Report, TimesReadWithoutExponents) {
+  EXPECT_EQ(time_text(0.35), "0.35 s");
+  EXPECT_EQ(time_text(12.0), "12 s");
+  EXPECT_EQ(time_text(1500.0), "1500 s");
+  EXPECT_EQ(time_text(10800.0), "10800 s (3 h)");
+}
+
 TEST(Report, AxisLabelsReadTheUnitSuffix) {
   EXPECT_EQ(axis_label("viscosity_mPa_s", "10"), "viscosity = 10 mPa·s");
   EXPECT_EQ(axis_label("injection.rate_mL_s", "2"), "injection.rate = 2 mL/s");
