@@ -8,6 +8,7 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <string_view>
 
 #include <fmt/format.h>
 
@@ -60,7 +61,6 @@ std::string slug(std::string_view s) {
 std::string cell(const std::string& text, bool is_text) {
   return fmt::format("<td{}>{}</td>", is_text ? " class=\"t\"" : "", esc(text));
 }
-
 
 std::string run_link(const std::string& run_id) {
   return fmt::format("<td class=\"t\"><a href=\"#run-{}\"><code>{}</code></a></td>", slug(run_id),
@@ -117,21 +117,32 @@ struct Quantity {
 
 Quantity quantity(const std::string& key, const std::string& value, const Units& u) {
   Quantity q;
-  auto ends = [&](std::string_view suffix) { return key.size() > suffix.size() && key.ends_with(suffix); };
+  // The unit suffixes of outcome_metrics_json (studies/run_record.cpp), SI.
+  struct Suffix {
+    std::string_view suffix;
+    double factor;
+    std::string unit;
+  };
+  const Suffix suffixes[] = {{"_Pa", 1e-6, "MPa"},
+                             {"_m3", u.vol(1.0), u.volume()},
+                             {"_m", u.len(1.0), u.length()},
+                             {"_s", 1.0, "s"}};
   std::string base = key;
   double factor = 1.0;
-  if (ends("_Pa")) {
-    base.resize(key.size() - 3), factor = 1e-6, q.unit = "MPa";
-  } else if (ends("_m3")) {
-    base.resize(key.size() - 3), factor = u.vol(1.0), q.unit = u.volume();
-  } else if (ends("_m")) {
-    base.resize(key.size() - 2), factor = u.len(1.0), q.unit = u.length();
-  } else if (ends("_s")) {
-    base.resize(key.size() - 2), q.unit = "s";
-  } else if (key.find("fraction") != std::string::npos) {
-    factor = 100.0, q.unit = "%";
-  } else {
-    q.unit = "-";
+  q.unit = "-";
+  bool matched = false;
+  for (const Suffix& x : suffixes) {
+    if (key.size() > x.suffix.size() && key.ends_with(x.suffix)) {
+      base.resize(key.size() - x.suffix.size());
+      factor = x.factor;
+      q.unit = x.unit;
+      matched = true;
+      break;
+    }
+  }
+  if (!matched && key.find("fraction") != std::string::npos) {
+    factor = 100.0;
+    q.unit = "%";
   }
   std::replace(base.begin(), base.end(), '_', ' ');
   q.name = base;
