@@ -7,7 +7,6 @@ add_library(fracmap_report
   figures.cpp
   plot.cpp
   report.cpp
-  vtk.cpp
 )
 add_library(fracmap::report ALIAS fracmap_report)
 target_include_directories(fracmap_report PUBLIC ${PROJECT_SOURCE_DIR})

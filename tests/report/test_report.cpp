@@ -22,7 +22,6 @@
 #include "report/criteria.h"
 #include "report/figures.h"
 #include "report/report.h"
-#include "report/vtk.h"
 #include "tests/report/report_fixtures.h"
 
 namespace fracmap::report::test {
@@ -775,127 +774,6 @@ TEST(ReportBrowser, CellGlyphsAndRunHeadingsRender) {
     EXPECT_EQ(p.headings, runs);
     expect_fits_and_headings_name_cells(p, width, runs);
   }
-}
-
-// --- VTK ----------------------------------------------------------------------------
-
-// Parses a legacy ASCII POLYDATA file and checks every count against its header.
-struct VtkCounts {
-  std::size_t points = 0, vertices = 0, lines = 0, point_arrays = 0, cell_arrays = 0;
-};
-
-VtkCounts parse_vtk(const std::string& path) {
-  std::istringstream in(read_bytes(path));
-  VtkCounts c;
-  std::string line;
-  std::getline(in, line);
-  EXPECT_EQ(line, "# vtk DataFile Version 3.0") << path;
-  std::getline(in, line);  // title
-  std::getline(in, line);
-  EXPECT_EQ(line, "ASCII");
-  std::getline(in, line);
-  EXPECT_EQ(line, "DATASET POLYDATA");
-  std::string word;
-  std::size_t data_n = 0, cells = 0;
-  bool in_point_data = false;
-  auto numbers = [&](std::size_t n) {
-    for (std::size_t i = 0; i < n; ++i) {
-      std::string tok;
-      if (!(in >> tok)) {
-        ADD_FAILURE() << path << ": ran out of values";
-        return;
-      }
-      char* end = nullptr;
-      std::strtod(tok.c_str(), &end);
-      if (*end != '\0') ADD_FAILURE() << path << ": not a number: " << tok;
-    }
-  };
-  while (in >> word) {
-    if (word == "POINTS") {
-      std::string type;
-      in >> c.points >> type;
-      EXPECT_EQ(type, "double");
-      numbers(3 * c.points);
-    } else if (word == "VERTICES" || word == "LINES") {
-      std::size_t n = 0, size = 0;
-      in >> n >> size;
-      std::size_t per = word == "VERTICES" ? 2 : 3;
-      EXPECT_EQ(size, per * n) << path;
-      for (std::size_t i = 0; i < n; ++i) {
-        std::size_t k = 0;
-        in >> k;
-        EXPECT_EQ(k, per - 1);
-        for (std::size_t j = 0; j < k; ++j) {
-          std::size_t idx = c.points;
-          in >> idx;
-          EXPECT_LT(idx, c.points) << path;
-        }
-      }
-      (word == "VERTICES" ? c.vertices : c.lines) = n;
-      cells += n;
-    } else if (word == "POINT_DATA" || word == "CELL_DATA") {
-      in >> data_n;
-      in_point_data = word == "POINT_DATA";
-      EXPECT_EQ(data_n, in_point_data ? c.points : cells) << path;
-    } else if (word == "SCALARS") {
-      std::string name, type, one, lut, def;
-      in >> name >> type >> one >> lut >> def;
-      EXPECT_EQ(lut, "LOOKUP_TABLE");
-      numbers(data_n);
-      ++(in_point_data ? c.point_arrays : c.cell_arrays);
-    } else if (word == "VECTORS") {
-      std::string name, type;
-      in >> name >> type;
-      numbers(3 * data_n);
-      ++(in_point_data ? c.point_arrays : c.cell_arrays);
-    } else {
-      ADD_FAILURE() << path << ": unexpected '" << word << "'";
-      break;
-    }
-  }
-  return c;
-}
-
-TEST(Vtk, ExportedFilesParseAndCountsMatch) {
-  TempDir tmp;
-  std::string db_path = tmp.file("study.db");
-  write_study(db_path);
-  // Run 3 has bonds and fluid domains in its snapshots; run 8 failed (cracks only).
-  auto files = export_vtk(db_path, point_run_id(3), tmp.file("vtk"));
-  std::set<std::string> names;
-  for (const auto& f : files) names.insert(fs::path(f).filename().string());
-  for (const char* n : {"particles_0000.vtk", "particles_0001.vtk", "bonds_0000.vtk",
-                        "bonds_0001.vtk", "fluid_0000.vtk", "fluid_0001.vtk", "cracks.vtk"}) {
-    EXPECT_TRUE(names.count(n)) << n;
-  }
-  engine::Snapshot s = make_snapshot(0.4, 60.0 * kPi / 180.0, 1.2e7);
-  db::SnapshotExtras ex = make_extras(s, true);
-  VtkCounts p = parse_vtk(tmp.file("vtk/particles_0000.vtk"));
-  EXPECT_EQ(p.points, s.x.size());
-  EXPECT_EQ(p.vertices, s.x.size());
-  EXPECT_EQ(p.point_arrays, 4u);  // radius, velocity, pressure, in_band
-  VtkCounts bo = parse_vtk(tmp.file("vtk/bonds_0001.vtk"));
-  EXPECT_EQ(bo.lines, ex.bonds.size());
-  VtkCounts fl = parse_vtk(tmp.file("vtk/fluid_0000.vtk"));
-  EXPECT_EQ(fl.points, ex.domains.size());
-  EXPECT_EQ(fl.point_arrays, 2u);
-  VtkCounts cr = parse_vtk(tmp.file("vtk/cracks.vtk"));
-  EXPECT_EQ(cr.lines, 40u);
-  EXPECT_EQ(cr.points, 80u);
-  EXPECT_EQ(cr.cell_arrays, 5u);
-
-  // A run without extras: fluid falls back to the pressurised particles.
-  export_vtk(db_path, point_run_id(0), tmp.file("vtk0"));
-  std::size_t pressurised = 0;
-  for (double v : s.pressure) pressurised += v > 0.0;
-  EXPECT_EQ(parse_vtk(tmp.file("vtk0/fluid_0000.vtk")).points, pressurised);
-  EXPECT_FALSE(fs::exists(tmp.file("vtk0/bonds_0000.vtk")));
-  // The failed run has cracks only; a pending run has nothing; unknown run.
-  auto failed = export_vtk(db_path, point_run_id(8), tmp.file("vtk8"));
-  EXPECT_EQ(failed.size(), 1u);
-  EXPECT_EQ(parse_vtk(tmp.file("vtk8/cracks.vtk")).lines, 6u);
-  EXPECT_THROW(export_vtk(db_path, point_run_id(9), tmp.file("vtk9")), ReportError);
-  EXPECT_THROW(export_vtk(db_path, "nope", tmp.file("vtkx")), ReportError);
 }
 
 }  // namespace
