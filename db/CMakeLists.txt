@@ -1,5 +1,6 @@
 add_library(fracmap_db
   band_trace.cpp
+  crack_rows.cpp
   export.cpp
   vtk_export.cpp
   json_text.cpp

@@ -11,6 +11,7 @@
 
 #include <fmt/format.h>
 
+#include "db/crack_rows.h"
 #include "db/export.h"
 #include "db/query.h"
 #include "db/schema.h"
@@ -111,32 +112,6 @@ class VtpFile {
   std::vector<std::array<std::uint32_t, 2>> lines_;
   std::string point_data_, cell_data_;
 };
-
-std::vector<engine::Crack> read_cracks(Connection& db, const std::string& run_id) {
-  auto r = run_query(db, "SELECT time_s, x_m, y_m, angle_rad, size_m, energy_J, type, in_band "
-                         "FROM cracks WHERE run_id = " + sql_literal(run_id) + " ORDER BY seq");
-  std::vector<engine::Crack> out;
-  out.reserve(r.rows.size());
-  auto num = [](const Value& x) {
-    if (const auto* d = std::get_if<double>(&x)) return *d;
-    if (const auto* i = std::get_if<std::int64_t>(&x)) return static_cast<double>(*i);
-    return 0.0;
-  };
-  for (const auto& row : r.rows) {
-    engine::Crack c{};
-    c.time = num(row[0]);
-    c.x = num(row[1]);
-    c.y = num(row[2]);
-    c.angle = num(row[3]);
-    c.size = num(row[4]);
-    c.energy = num(row[5]);
-    c.type = std::get<std::string>(row[6]) == "shear" ? engine::CrackType::shear
-                                                       : engine::CrackType::tensile;
-    c.in_band = num(row[7]) != 0.0 ? 1 : 0;
-    out.push_back(c);
-  }
-  return out;
-}
 
 // The simulated time at which the injection began, as the run stored it
 // (its outcomes' metrics, or its field results); none when not stored.

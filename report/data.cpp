@@ -6,6 +6,8 @@
 
 #include <fmt/format.h>
 
+#include "db/crack_rows.h"
+
 namespace fracmap::report {
 
 std::string sql_quote(const std::string& s) {
@@ -160,28 +162,7 @@ std::vector<RunInfo> ReportData::runs(const std::string& study) {
 }
 
 std::vector<engine::Crack> ReportData::cracks(const std::string& run_id) {
-  auto r = db::run_query(
-      db_, fmt::format("SELECT time_s, x_m, y_m, angle_rad, size_m, energy_J, type, in_band, a, b, "
-                       "bond FROM cracks WHERE run_id = {} ORDER BY seq",
-                       sql_quote(run_id)));
-  std::vector<engine::Crack> out;
-  out.reserve(r.rows.size());
-  for (const auto& v : r.rows) {
-    engine::Crack c{};
-    c.time = value_double(v[0]);
-    c.x = value_double(v[1]);
-    c.y = value_double(v[2]);
-    c.angle = value_double(v[3]);
-    c.size = value_double(v[4]);
-    c.energy = value_double(v[5]);
-    c.type = value_text(v[6]) == "shear" ? engine::CrackType::shear : engine::CrackType::tensile;
-    c.in_band = value_int(v[7]) != 0 ? 1 : 0;
-    c.a = static_cast<std::uint32_t>(value_int(v[8]));
-    c.b = static_cast<std::uint32_t>(value_int(v[9]));
-    c.bond = static_cast<std::uint32_t>(value_int(v[10]));
-    out.push_back(c);
-  }
-  return out;
+  return db::read_cracks(db_, run_id);
 }
 
 std::vector<db::StateSnapshot> ReportData::state_snapshots(const std::string& run_id) {
