@@ -13,7 +13,8 @@ std::string band_trace_json(std::size_t prefracture, const std::vector<engine::B
   const std::size_t bins = trace.empty() ? 0 : trace.front().pressure.size();
   const bool fluid = !trace.empty() && trace.front().fluid.size() == bins;
   const bool peak = !trace.empty() && trace.front().peak.size() == bins;
-  std::string t, v, p, vol, fl, bh, pk;
+  const bool sides = !trace.empty() && trace.front().slip.size() == bins && trace.front().opening.size() == bins;
+  std::string t, v, p, vol, fl, bh, pk, sl, op;
   auto add = [](std::string& out, double x) {
     if (!std::isfinite(x)) throw Error("band_trace: a value is not finite");
     if (!out.empty()) out += ',';
@@ -21,7 +22,7 @@ std::string band_trace_json(std::size_t prefracture, const std::vector<engine::B
   };
   for (const engine::BandSample& s : trace) {
     if (s.pressure.size() != bins || s.volume.size() != bins || (fluid && s.fluid.size() != bins) ||
-        (peak && s.peak.size() != bins)) {
+        (peak && s.peak.size() != bins) || (sides && (s.slip.size() != bins || s.opening.size() != bins))) {
       throw Error("band_trace: samples have different bin counts");
     }
     add(t, s.time);
@@ -32,12 +33,17 @@ std::string band_trace_json(std::size_t prefracture, const std::vector<engine::B
       add(vol, s.volume[b]);
       if (fluid) add(fl, s.fluid[b]);
       if (peak) add(pk, s.peak[b]);
+      if (sides) {
+        add(sl, s.slip[b]);
+        add(op, s.opening[b]);
+      }
     }
   }
   return fmt::format(
       "{{\"prefracture\":{},\"bins\":{},\"samples\":{},\"t_s\":[{}],\"injected_m3\":[{}],"
-      "\"borehole_Pa\":[{}],\"pressure_Pa\":[{}],\"volume_m3\":[{}],\"fluid_m3\":[{}],\"peak_Pa\":[{}]}}",
-      prefracture, bins, trace.size(), t, v, bh, p, vol, fl, pk);
+      "\"borehole_Pa\":[{}],\"pressure_Pa\":[{}],\"volume_m3\":[{}],\"fluid_m3\":[{}],\"peak_Pa\":[{}],"
+      "\"slip_m\":[{}],\"opening_m\":[{}]}}",
+      prefracture, bins, trace.size(), t, v, bh, p, vol, fl, pk, sl, op);
 }
 
 std::vector<engine::BandSample> read_band_trace(Connection& guarded, const std::string& run_id,
@@ -77,11 +83,13 @@ std::vector<engine::BandSample> read_band_trace(Connection& guarded, const std::
   const std::vector<double> inj = array("injected_m3"), bh = array("borehole_Pa");
   const std::vector<double> p = array("pressure_Pa"), vol = array("volume_m3"), fl = array("fluid_m3");
   const std::vector<double> pk = array("peak_Pa", true);  // rules 3 on (model 8)
+  const std::vector<double> sl = array("slip_m", true), op = array("opening_m", true);  // model 9 on
   const std::size_t samples = head.size();
   const std::size_t bins = samples > 0 ? p.size() / samples : 0;
   if (inj.size() != samples || bh.size() != samples || p.size() != samples * bins ||
       vol.size() != samples * bins || (!fl.empty() && fl.size() != samples * bins) ||
-      (!pk.empty() && pk.size() != samples * bins)) {
+      (!pk.empty() && pk.size() != samples * bins) || sl.size() != op.size() ||
+      (!sl.empty() && sl.size() != samples * bins)) {
     throw bad("array sizes do not match");
   }
   out.resize(samples);
@@ -95,6 +103,10 @@ std::vector<engine::BandSample> read_band_trace(Connection& guarded, const std::
     b.volume.assign(vol.begin() + from, vol.begin() + to);
     if (!fl.empty()) b.fluid.assign(fl.begin() + from, fl.begin() + to);
     if (!pk.empty()) b.peak.assign(pk.begin() + from, pk.begin() + to);
+    if (!sl.empty()) {
+      b.slip.assign(sl.begin() + from, sl.begin() + to);
+      b.opening.assign(op.begin() + from, op.begin() + to);
+    }
   }
   return out;
 }

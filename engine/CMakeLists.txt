@@ -1,5 +1,6 @@
 # The simulator core: pure computation (no files, TOML, SQLite or printing).
 add_library(fracmap_engine
+  band_sides.cpp
   bonds.cpp
   calibrate.cpp
   classify.cpp

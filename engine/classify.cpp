@@ -123,6 +123,33 @@ double pressurised_fraction(const BandSample& s, double normal_stress) {
   return static_cast<double>(above) / static_cast<double>(s.pressure.size());
 }
 
+namespace {
+
+// The largest slip and opening of a bin since arrival (time ta): the side
+// motion of each later sample against that of the last sample at or before
+// ta (the first one when none is). Left as they are when the trace holds no
+// side motion.
+void side_motion_since(const std::vector<BandSample>& trace, double ta, PrefractureMetrics& m) {
+  const BandSample* at = nullptr;
+  for (const BandSample& s : trace) {
+    if (s.slip.empty() || s.slip.size() != s.opening.size()) return;
+    if (at == nullptr || s.time <= ta) at = &s;
+  }
+  if (at == nullptr) return;
+  double slip = 0.0, opening = 0.0;
+  for (const BandSample& s : trace) {
+    if (s.time < at->time || s.slip.size() != at->slip.size()) continue;
+    for (std::size_t b = 0; b < s.slip.size(); ++b) {
+      slip = std::max(slip, std::fabs(s.slip[b] - at->slip[b]));
+      opening = std::max(opening, s.opening[b] - at->opening[b]);
+    }
+  }
+  m.slip = slip;
+  m.band_opening = opening;
+}
+
+}  // namespace
+
 PrefractureOutcome classify(const ClassifyInput& in, const ClassifyThresholds& th) {
   PrefractureOutcome out;
   PrefractureMetrics& m = out.metrics;
@@ -277,6 +304,7 @@ PrefractureOutcome classify(const ClassifyInput& in, const ClassifyThresholds& t
     m.arrival_volume = volume_at(trace, ta);
     m.time_after_arrival = std::max(0.0, end_time - ta);
     m.volume_after_arrival = std::max(0.0, end_volume - m.arrival_volume);
+    side_motion_since(trace, ta, m);
     const double ai = m.intersection_along.value_or(aa);
     // The fracture's straight passage through the band's outline (half-width
     // h) spans h |cot theta| along it on each side of the intersection: its

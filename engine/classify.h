@@ -69,6 +69,10 @@ struct BandSample {
   std::vector<double> peak;
   std::vector<double> volume;      // m^3 per metre per bin, pore volume (0: no pore)
   std::vector<double> fluid;       // m^3 per metre per bin, fluid content (empty: unknown)
+  // m per bin, the motion of the band's two sides since the injection's
+  // start (band_sides.h): slip along the band and opening across it (empty:
+  // not recorded, traces before model 9).
+  std::vector<double> slip, opening;
 };
 
 // The profile of one field along a pre-fracture; time, injected volume and
@@ -98,9 +102,9 @@ struct ClassifyInput {
   // The band over the run, time-ordered (the last sample is the run's end);
   // bins as band_sample() makes them with the same thresholds.
   std::vector<BandSample> trace;
-  // m, shear slip along the pre-fracture if the caller measured it; the
-  // classification never needs it (the shear cracks in the band are the
-  // slip proxy that is always there).
+  // m, shear slip along the pre-fracture if the caller measured it and the
+  // trace holds none; the rules never need it (the shear cracks in the band
+  // are the slip evidence they read).
   std::optional<double> slip;
 };
 
@@ -168,7 +172,10 @@ struct PrefractureMetrics {
   std::size_t band_tensile = 0, band_shear = 0;
   std::size_t band_shear_after_arrival = 0;
   double band_shear_length = 0.0;    // m, summed size of the shear cracks: the slip proxy
-  std::optional<double> slip;        // m, copied from the input when given
+  // m, the largest slip of a bin since arrival (the trace's side motion),
+  // else the input's; none when neither is there.
+  std::optional<double> slip;
+  std::optional<double> band_opening;  // m, the largest opening of a bin since arrival (trace)
   std::size_t cracks_before_injection = 0;
   std::size_t hydraulic_cracks = 0;  // cracks on the hydraulic fracture's paths
 };

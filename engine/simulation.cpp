@@ -1,5 +1,6 @@
 #include "engine/simulation.h"
 
+#include "engine/band_sides.h"
 #include "engine/fluid.h"
 #include "engine/prefracture.h"
 
@@ -224,6 +225,13 @@ SimulationResult simulate(const Scene& scene, const Specimen& specimen,
   auto to_injected = [&](double t) { return t > t0 ? t0 + (t - t0) * scale : t; };
   // Each pre-fracture's band at every time-series sample (classify.h).
   r.band_trace.assign(w->fluid ? scene.prefractures.size() : 0, {});
+  // The sides of each band, chosen at the injection's start: the trace's slip
+  // and opening are their motion since (band_sides.h).
+  std::vector<BandSides> sides;
+  for (std::size_t k = 0; k < r.band_trace.size(); ++k) {
+    sides.push_back(choose_band_sides(w->particles, scene.prefractures[k], cx, cy, r.particle_diameter,
+                                      scene.analysis.classify));
+  }
   std::vector<PressureSample> field;
   auto current_field = [&](std::vector<PressureSample>& out) {
     out.clear();
@@ -263,6 +271,7 @@ SimulationResult simulate(const Scene& scene, const Specimen& specimen,
       b.time = ts.time;
       b.injected_volume = ts.injected_volume;
       b.borehole_pressure = ts.injection_pressure;
+      band_motion(sides[k], w->particles, scene.prefractures[k], b.slip, b.opening);
       r.band_trace[k].push_back(std::move(b));
     }
     if (until_decided && !decided && all_settled()) {

@@ -1,6 +1,7 @@
 // The band trace's JSON payload (db/band_trace.h): a round trip keeps every
 // array, the per-bin peaks of rules 3 among them (decision 0028); a model-7
-// payload without peaks reads with none, so the classifier reads bin means.
+// payload without peaks reads with none, so the classifier reads bin means;
+// model 9's side motion (slip, opening per bin) round-trips and is optional.
 #include <sqlite3.h>
 
 #include <vector>
@@ -22,6 +23,8 @@ std::vector<engine::BandSample> two_samples() {
     t[s].volume = {1e-7, 2e-7, 0.0};
     t[s].fluid = {1e-7, 2.1e-7, 0.0};
     t[s].peak = {1.5e6, 9.0e6 + static_cast<double>(s), 0.0};
+    t[s].slip = {0.0, 1.25e-6 * static_cast<double>(s), -3e-7};
+    t[s].opening = {2e-7, 0.0, 5e-6};
   }
   return t;
 }
@@ -48,6 +51,8 @@ TEST(BandTrace, RoundTripKeepsThePeaks) {
     EXPECT_EQ(back[s].volume, t[s].volume);
     EXPECT_EQ(back[s].fluid, t[s].fluid);
     EXPECT_EQ(back[s].peak, t[s].peak);
+    EXPECT_EQ(back[s].slip, t[s].slip);
+    EXPECT_EQ(back[s].opening, t[s].opening);
   }
   EXPECT_TRUE(read_band_trace(c, "r", 1).empty());  // no such pre-fracture
 }
@@ -60,6 +65,8 @@ TEST(BandTrace, AModel7TraceHasNoPeaks) {
   const std::vector<engine::BandSample> back = read_band_trace(c, "r", 0);
   ASSERT_EQ(back.size(), 1u);
   EXPECT_TRUE(back[0].peak.empty());
+  EXPECT_TRUE(back[0].slip.empty());
+  EXPECT_TRUE(back[0].opening.empty());
   EXPECT_EQ(back[0].pressure, (std::vector<double>{1e6, 2e6}));
   EXPECT_EQ(engine::bin_reading(back[0], 1), 2e6);  // the bin mean, as rules 2 read it
 }
@@ -69,6 +76,14 @@ TEST(BandTrace, PeaksOfAnotherLengthAreRefused) {
       "{\"prefracture\":0,\"bins\":2,\"samples\":1,\"t_s\":[0.5],\"injected_m3\":[1e-6],"
       "\"borehole_Pa\":[7e6],\"pressure_Pa\":[1e6,2e6],\"volume_m3\":[1e-7,2e-7],\"fluid_m3\":[],"
       "\"peak_Pa\":[3e6]}");
+  EXPECT_THROW(read_band_trace(c, "r", 0), Error);
+}
+
+TEST(BandTrace, SlipWithoutOpeningIsRefused) {
+  Connection c = store(
+      "{\"prefracture\":0,\"bins\":2,\"samples\":1,\"t_s\":[0.5],\"injected_m3\":[1e-6],"
+      "\"borehole_Pa\":[7e6],\"pressure_Pa\":[1e6,2e6],\"volume_m3\":[1e-7,2e-7],\"fluid_m3\":[],"
+      "\"peak_Pa\":[3e6,1e6],\"slip_m\":[1e-6,0],\"opening_m\":[]}");
   EXPECT_THROW(read_band_trace(c, "r", 0), Error);
 }
 

@@ -221,6 +221,38 @@ TEST(Classify, ArrestNeedsSlipLowBandPressureAndTime) {
   EXPECT_EQ(fe::classify(drained).cls, fe::InteractionClass::undecided);
 }
 
+// The trace's side motion (band_sides.h) gives the metrics their slip and
+// opening: the largest change of a bin since the sample at arrival.
+TEST(Classify, SlipAndOpeningAreTheSidesMotionSinceArrival) {
+  fe::ClassifyInput in = base();
+  hydraulic(in, 37.0);  // reaches the band at 26 ms
+  quiet(in, {0.0, 0.02, 0.04, 0.06});
+  const std::vector<std::vector<double>> slip{{0, 0}, {1e-6, -2e-6}, {4e-6, -2e-6}, {3e-6, -9e-6}};
+  const std::vector<std::vector<double>> open{{0, 0}, {5e-7, 0}, {5e-7, 2e-6}, {-1e-6, 1e-6}};
+  for (std::size_t s = 0; s < in.trace.size(); ++s) {
+    in.trace[s].slip.assign(in.trace[s].pressure.size(), 0.0);
+    in.trace[s].opening.assign(in.trace[s].pressure.size(), 0.0);
+    for (std::size_t b = 0; b < 2; ++b) {
+      in.trace[s].slip[b] = slip[s][b];
+      in.trace[s].opening[b] = open[s][b];
+    }
+  }
+  fe::PrefractureOutcome o = fe::classify(in);
+  // Against the sample at 20 ms (the last before arrival): bin 1 slipped
+  // 7 um (-2 -> -9), bin 0 opened 0, bin 1 opened 2 um.
+  ASSERT_TRUE(o.metrics.slip.has_value());
+  EXPECT_NEAR(*o.metrics.slip, 7e-6, 1e-18);
+  ASSERT_TRUE(o.metrics.band_opening.has_value());
+  EXPECT_NEAR(*o.metrics.band_opening, 2e-6, 1e-18);
+  // A trace without side motion leaves the caller's slip.
+  fe::ClassifyInput old = in;
+  for (fe::BandSample& b : old.trace) b.slip.clear(), b.opening.clear();
+  old.slip = 5e-6;
+  o = fe::classify(old);
+  EXPECT_EQ(o.metrics.slip, std::optional<double>(5e-6));
+  EXPECT_FALSE(o.metrics.band_opening.has_value());
+}
+
 TEST(Classify, DilateWhenThePressureFrontSpreadsAlongTheBand) {
   fe::ClassifyInput in = base();
   hydraulic(in, 37.0);
