@@ -23,6 +23,7 @@ set(FRACMAP_MODEL_VERSION "fracmap-model-8")
 
 include(cmake/warnings.cmake)
 include(cmake/sanitizers.cmake)
+include(cmake/headers.cmake)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)

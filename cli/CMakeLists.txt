@@ -17,5 +17,5 @@ add_executable(fracmap
 )
 target_link_libraries(fracmap PRIVATE fracmap::runner fracmap::study fracmap::db fracmap::report fracmap::engine
   CLI11::CLI11 fmt::fmt TBB::tbb)
-target_include_directories(fracmap PRIVATE ${PROJECT_SOURCE_DIR})
+fracmap_export_headers(fracmap cli PRIVATE)
 fracmap_set_warnings(fracmap)

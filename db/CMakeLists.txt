@@ -16,7 +16,7 @@ add_library(fracmap_db
   writer.cpp
 )
 add_library(fracmap::db ALIAS fracmap_db)
-target_include_directories(fracmap_db PUBLIC ${PROJECT_SOURCE_DIR})
+fracmap_export_headers(fracmap_db db)
 # db reads engine types only; nothing here includes a studies/ header.
 target_link_libraries(fracmap_db PUBLIC fracmap::engine SQLite::SQLite3 fmt::fmt)
 fracmap_set_warnings(fracmap_db)

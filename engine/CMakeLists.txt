@@ -27,7 +27,7 @@ add_library(fracmap_engine
   world.cpp
 )
 add_library(fracmap::engine ALIAS fracmap_engine)
-target_include_directories(fracmap_engine PUBLIC ${PROJECT_SOURCE_DIR})
+fracmap_export_headers(fracmap_engine engine)
 # TBB is used inside the engine only (parallel.h; no public header includes it).
 target_link_libraries(fracmap_engine PUBLIC Eigen3::Eigen PRIVATE TBB::tbb)
 fracmap_set_warnings(fracmap_engine)

@@ -9,7 +9,7 @@ add_library(fracmap_report
   report.cpp
 )
 add_library(fracmap::report ALIAS fracmap_report)
-target_include_directories(fracmap_report PUBLIC ${PROJECT_SOURCE_DIR})
+fracmap_export_headers(fracmap_report report)
 # report/ reads the unit spellings (studies/units.h, figures.cpp) and the
 # field records (studies/field_reference.h, report.cpp): its own edge to
 # studies, not one borrowed through db (which needs no studies code).

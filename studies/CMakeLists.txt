@@ -25,8 +25,7 @@ add_library(fracmap_study
 )
 add_library(fracmap::study ALIAS fracmap_study)
 add_dependencies(fracmap_study fracmap_git_commit)
-target_include_directories(fracmap_study PUBLIC ${PROJECT_SOURCE_DIR}
-  PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_include_directories(fracmap_study PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_definitions(fracmap_study PRIVATE
   FRACMAP_VERSION="${PROJECT_VERSION}"
   FRACMAP_MODEL_VERSION="${FRACMAP_MODEL_VERSION}"
@@ -41,6 +40,17 @@ fracmap_set_warnings(fracmap_study)
 add_library(fracmap_runner cells.cpp estimate.cpp field_rows.cpp run_record.cpp runner.cpp runner_lock.cpp slurm.cpp)
 add_library(fracmap::runner ALIAS fracmap_runner)
 target_link_libraries(fracmap_runner PUBLIC fracmap::study fracmap::db fracmap::engine TBB::tbb fmt::fmt)
+
+# Both libraries are built from this folder, so each exposes its own headers
+# file by file (cmake/headers.cmake): the runner's are those of its sources;
+# every other header here is the study library's. A target linking only
+# fracmap::study cannot include studies/runner.h (tests/layers/).
+set(FRACMAP_RUNNER_HEADERS cells.h estimate.h field_rows.h run_record.h runner.h runner_lock.h slurm.h)
+file(GLOB FRACMAP_STUDY_HEADERS CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
+list(REMOVE_ITEM FRACMAP_STUDY_HEADERS ${FRACMAP_RUNNER_HEADERS})
+list(SORT FRACMAP_STUDY_HEADERS)
+fracmap_export_headers(fracmap_study studies HEADERS ${FRACMAP_STUDY_HEADERS})
+fracmap_export_headers(fracmap_runner studies HEADERS ${FRACMAP_RUNNER_HEADERS})
 fracmap_set_warnings(fracmap_runner)
 
 # The recorded field figures (studies/records/*.toml) compiled in, so that

@@ -1,11 +1,16 @@
 include(GoogleTest)
 
+# The shared fixtures (tests/db/db_fixtures.h, ...), included as "tests/...":
+# the tests' own folder, not the repository root, so a test sees only the
+# libraries it links (cmake/headers.cmake).
+add_library(fracmap_test_fixtures INTERFACE)
+fracmap_export_headers(fracmap_test_fixtures tests)
+
 # One-line test registration: fracmap_test(name source... LIBS lib...)
 function(fracmap_test name)
   cmake_parse_arguments(T "" "TIMEOUT" "LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_UNPARSED_ARGUMENTS})
-  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} fracmap_test_fixtures GTest::gtest GTest::gtest_main)
   fracmap_set_warnings(${name})
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 600)
@@ -37,6 +42,7 @@ add_subdirectory(db)
 add_subdirectory(report)
 add_subdirectory(studies)
 add_subdirectory(runner)
+add_subdirectory(layers)
 add_test(NAME scene_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scenes/scene_cli.sh $<TARGET_FILE:fracmap> ${CMAKE_CURRENT_SOURCE_DIR}/scenes/tiny_lab.toml analysis)
 add_test(NAME until_decided COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scenes/until_decided.sh $<TARGET_FILE:fracmap> ${CMAKE_CURRENT_SOURCE_DIR}/scenes/tiny_lab.toml)
 set_tests_properties(until_decided PROPERTIES TIMEOUT 600)
