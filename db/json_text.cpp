@@ -1,5 +1,7 @@
 #include "db/json_text.h"
 
+#include <cmath>
+
 #include <fmt/format.h>
 
 namespace fracmap::db {
@@ -27,6 +29,26 @@ std::string json_quote(std::string_view s) {
   }
   out.push_back('"');
   return out;
+}
+
+JsonObject& JsonObject::add_raw(std::string_view key, std::string_view json) {
+  if (text_.size() > 1) text_.push_back(',');
+  text_ += json_quote(key);
+  text_.push_back(':');
+  text_ += json;
+  return *this;
+}
+
+JsonObject& JsonObject::add(std::string_view key, std::string_view text) { return add_raw(key, json_quote(text)); }
+
+JsonObject& JsonObject::add(std::string_view key, bool value) { return add_raw(key, value ? "true" : "false"); }
+
+JsonObject& JsonObject::add(std::string_view key, double value) {
+  return std::isfinite(value) ? add_raw(key, fmt::format("{}", value)) : add_raw(key, "null");
+}
+
+JsonObject& JsonObject::add(std::string_view key, const std::optional<double>& value) {
+  return value ? add(key, *value) : add_raw(key, "null");
 }
 
 }  // namespace fracmap::db

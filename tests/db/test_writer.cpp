@@ -7,11 +7,13 @@
 #include <cstdio>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "db/json_text.h"
 #include "db/query.h"
 #include "db/reader.h"
 #include "db/schema.h"
@@ -467,6 +469,34 @@ TEST(DbWriter, ReadersWorkWhileTheWriterCommits) {
     for (std::int64_t i = 0; i < kRuns; ++i) n += cracks_for(i) + kExtra;
     return n;
   }());
+}
+
+
+// The object writer behind the outcome metrics (studies/run_record.cpp):
+// members in call order, numbers as fmt writes them, null for what JSON
+// cannot hold, so a NaN metric stores as null instead of failing the run
+// (the writer refuses text that is not JSON, above).
+TEST(JsonObject, WritesMembersInOrderAndNullForNonFinite) {
+  EXPECT_EQ(JsonObject().str(), "{}");
+  JsonObject o;
+  o.add("s", "a\"b\n")
+      .add("t", true)
+      .add("f", false)
+      .add("n", std::size_t{12})
+      .add("neg", std::int64_t{-3})
+      .add("d", 0.1)
+      .add("whole", 2.0)
+      .add("big", 1e21)
+      .add("tiny", 5e-324)
+      .add("nan", std::numeric_limits<double>::quiet_NaN())
+      .add("inf", -std::numeric_limits<double>::infinity())
+      .add("some", std::optional<double>(1.5))
+      .add("none", std::optional<double>())
+      .add("nan_opt", std::optional<double>(std::numeric_limits<double>::quiet_NaN()));
+  EXPECT_EQ(o.str(),
+            "{\"s\":\"a\\\"b\\n\",\"t\":true,\"f\":false,\"n\":12,\"neg\":-3,\"d\":0.1,\"whole\":2,"
+            "\"big\":1e+21,\"tiny\":5e-324,\"nan\":null,\"inf\":null,\"some\":1.5,\"none\":null,"
+            "\"nan_opt\":null}");
 }
 
 }  // namespace

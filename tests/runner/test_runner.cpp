@@ -3,6 +3,7 @@
 #include <atomic>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -18,6 +19,7 @@
 #include "db/run_queries.h"
 #include "db/sqlite.h"
 #include "engine/genesis.h"
+#include "studies/run_record.h"
 #include "studies/runner.h"
 #include "studies/diagnostics.h"
 #include "studies/specimen_cache.h"
@@ -461,6 +463,95 @@ TEST(Runner, SeedsMakeCellsAndAddingSeedsKeepsEveryNumber) {
   huge.seeds_at_least = kMaxStudyRuns;
   EXPECT_THROW(run_study(load_study_text(text("[1, 2, 3]"), "unit.toml", "."), huge),
                std::invalid_argument);
+}
+
+// The outcome metrics JSON of a fixed result, as stored in the outcomes
+// table. The expected text is what the hand-built fmt::format of
+// run_record.cpp (main at 0ba9388) wrote for this result, before it became
+// a db::JsonObject: stored databases and their readers see the same bytes.
+// The values cover what the formatting must keep: integers and fractions,
+// large and tiny exponents, a negative, present, absent and non-finite
+// optionals, both booleans and both band readings.
+TEST(RunRecord, OutcomeMetricsJsonKeepsTheStoredText) {
+  engine::SimulationResult r;
+  r.particle_diameter = 0.00123;
+  r.injection_start = 2.5;
+  r.decided_at = 7.25e-3;
+  engine::SeismicEvent finite_event;
+  finite_event.mw = -3.5;
+  engine::SeismicEvent zero_moment;
+  zero_moment.mw = -std::numeric_limits<double>::infinity();
+  r.events = {finite_event, zero_moment, finite_event};
+
+  engine::PrefractureOutcome a;
+  engine::PrefractureMetrics& m = a.metrics;
+  m.far_cracks = 12;
+  m.tip_cracks = 3;
+  m.hydraulic_cracks = 40;
+  m.reached = true;
+  m.normal_stress = 13e6;
+  m.shear_stress = -2.598076211353316e6;
+  m.max_band_pressure = 14567890.123;
+  m.band_shear_length = 0.1 + 0.2;
+  m.cracks_before_injection = 0;
+  m.final_pressurised_fraction = 1.0 / 3.0;
+  m.pressurised_time = 0.5;
+  m.arrival_along = -1.5e-3;
+  m.arrival_volume = 1e-9;
+  m.time_after_arrival = 1e21;
+  m.volume_after_arrival = 2.0;
+  m.dilation_time = 0.0;
+  m.breakout_time = std::numeric_limits<double>::quiet_NaN();
+  m.decision_time = 123456.789;
+  m.crossed_later = true;
+  m.settled = false;
+  m.front_plus = 0.004;
+  m.front_minus = 5e-324;
+  m.away_pressure = 1.7976931348623157e308;
+  m.borehole_pressure = 3e6;
+  m.band_fluid_fraction = 0.25;
+  m.band_shear_after_arrival = 7;
+  m.through_strands = 2;
+  m.tip_strands = 1;
+  m.front_needed = 0.012;
+  m.read_per_pore = true;
+  engine::PrefractureOutcome b;  // every optional absent, the defaults
+  r.outcomes = {a, b};
+
+  StudyPoint point;
+  point.run_id = "run-golden";
+  std::string error;
+  const db::RunRecord rec = make_run_record(point, r, db::Provenance{}, db::SnapshotExtras{}, error);
+  ASSERT_TRUE(error.empty()) << error;
+  ASSERT_EQ(rec.outcomes.size(), 2u);
+  EXPECT_EQ(rec.outcomes[0].metrics_json,
+            "{\"rules\":\"fracmap-classify-3\",\"far_cracks\":12,\"tip_cracks\":3,"
+            "\"hydraulic_cracks\":40,\"reached\":true,\"normal_stress_Pa\":13000000,"
+            "\"shear_stress_Pa\":-2598076.211353316,\"max_band_pressure_Pa\":14567890.123,"
+            "\"band_shear_length_m\":0.30000000000000004,\"cracks_before_injection\":0,\"events\":3,"
+            "\"events_zero_moment\":1,\"particle_diameter_m\":0.00123,\"injection_start_s\":2.5,"
+            "\"final_pressurised_fraction\":0.3333333333333333,\"pressurised_time_s\":0.5,"
+            "\"arrival_along_m\":-0.0015,\"arrival_volume_m3\":1e-09,\"time_after_arrival_s\":1e+21,"
+            "\"volume_after_arrival_m3\":2,\"dilation_time_s\":0,\"breakout_time_s\":null,"
+            "\"arrest_time_s\":null,\"decision_time_s\":123456.789,\"crossed_later\":true,"
+            "\"settled\":false,\"front_plus_m\":0.004,\"front_minus_m\":5e-324,"
+            "\"away_pressure_Pa\":1.7976931348623157e+308,\"borehole_pressure_end_Pa\":3000000,"
+            "\"band_fluid_fraction\":0.25,\"band_shear_after_arrival\":7,\"through_strands\":2,"
+            "\"tip_strands\":1,\"decided_at_s\":0.00725,\"front_needed_m\":0.012,"
+            "\"band_reading\":\"pore\"}");
+  EXPECT_EQ(rec.outcomes[1].metrics_json,
+            "{\"rules\":\"fracmap-classify-3\",\"far_cracks\":0,\"tip_cracks\":0,"
+            "\"hydraulic_cracks\":0,\"reached\":false,\"normal_stress_Pa\":0,\"shear_stress_Pa\":0,"
+            "\"max_band_pressure_Pa\":0,\"band_shear_length_m\":0,\"cracks_before_injection\":0,"
+            "\"events\":3,\"events_zero_moment\":1,\"particle_diameter_m\":0.00123,"
+            "\"injection_start_s\":2.5,\"final_pressurised_fraction\":0,\"pressurised_time_s\":null,"
+            "\"arrival_along_m\":null,\"arrival_volume_m3\":0,\"time_after_arrival_s\":0,"
+            "\"volume_after_arrival_m3\":0,\"dilation_time_s\":null,\"breakout_time_s\":null,"
+            "\"arrest_time_s\":null,\"decision_time_s\":null,\"crossed_later\":false,"
+            "\"settled\":false,\"front_plus_m\":0,\"front_minus_m\":0,\"away_pressure_Pa\":0,"
+            "\"borehole_pressure_end_Pa\":0,\"band_fluid_fraction\":null,"
+            "\"band_shear_after_arrival\":0,\"through_strands\":0,\"tip_strands\":0,"
+            "\"decided_at_s\":0.00725,\"front_needed_m\":0,\"band_reading\":\"bin_mean\"}");
 }
 
 // The lock is on the database file, not its name: a hard link, a symlink
