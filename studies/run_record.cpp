@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "db/band_trace.h"
+#include "db/json_text.h"
 #include "engine/classify.h"
 #include "studies/canonical.h"
 #include "studies/field_rows.h"
@@ -27,37 +28,51 @@ std::string axes_json(const StudyPoint& p) {
 }
 
 // Every metric behind an outcome that has no column of its own, and the
-// rules that made it (docs/decisions/0016).
+// rules that made it (docs/decisions/0016). The keys and their order are
+// the stored format: readers and `fracmap query` name them.
 std::string outcome_metrics_json(const engine::PrefractureOutcome& o, const engine::SimulationResult& r) {
   const engine::PrefractureMetrics& m = o.metrics;
-  auto opt = [](const std::optional<double>& v) {
-    return v && std::isfinite(*v) ? fmt::format("{}", *v) : std::string("null");
-  };
-  auto b = [](bool v) { return v ? "true" : "false"; };
-  std::string j = fmt::format(
-      "{{\"rules\":\"{}\",\"far_cracks\":{},\"tip_cracks\":{},\"hydraulic_cracks\":{},\"reached\":{},"
-      "\"normal_stress_Pa\":{},\"shear_stress_Pa\":{},\"max_band_pressure_Pa\":{},\"band_shear_length_m\":{},"
-      "\"cracks_before_injection\":{},\"events\":{},\"events_zero_moment\":{},"
-      "\"particle_diameter_m\":{},\"injection_start_s\":{},\"final_pressurised_fraction\":{},"
-      "\"pressurised_time_s\":{},",
-      engine::kClassifyRules, m.far_cracks, m.tip_cracks, m.hydraulic_cracks, b(m.reached), m.normal_stress,
-      m.shear_stress, m.max_band_pressure, m.band_shear_length, m.cracks_before_injection, r.events.size(),
-      std::count_if(r.events.begin(), r.events.end(),
-                    [](const engine::SeismicEvent& e) { return !std::isfinite(e.mw); }),
-      r.particle_diameter, r.injection_start, m.final_pressurised_fraction, opt(m.pressurised_time));
-  j += fmt::format(
-      "\"arrival_along_m\":{},\"arrival_volume_m3\":{},\"time_after_arrival_s\":{},"
-      "\"volume_after_arrival_m3\":{},\"dilation_time_s\":{},\"breakout_time_s\":{},\"arrest_time_s\":{},"
-      "\"decision_time_s\":{},\"crossed_later\":{},\"settled\":{},\"front_plus_m\":{},\"front_minus_m\":{},"
-      "\"away_pressure_Pa\":{},\"borehole_pressure_end_Pa\":{},\"band_fluid_fraction\":{},"
-      "\"band_shear_after_arrival\":{},\"through_strands\":{},\"tip_strands\":{},\"decided_at_s\":{},"
-      "\"front_needed_m\":{},\"band_reading\":\"{}\"}}",
-      opt(m.arrival_along), m.arrival_volume, m.time_after_arrival, m.volume_after_arrival,
-      opt(m.dilation_time), opt(m.breakout_time), opt(m.arrest_time), opt(m.decision_time),
-      b(m.crossed_later), b(m.settled), m.front_plus, m.front_minus, m.away_pressure, m.borehole_pressure,
-      opt(m.band_fluid_fraction), m.band_shear_after_arrival, m.through_strands, m.tip_strands,
-      opt(r.decided_at), m.front_needed, m.read_per_pore ? "pore" : "bin_mean");
-  return j;
+  const auto zero_moment = std::count_if(r.events.begin(), r.events.end(),
+                                         [](const engine::SeismicEvent& e) { return !std::isfinite(e.mw); });
+  db::JsonObject j;
+  j.add("rules", engine::kClassifyRules)
+      .add("far_cracks", m.far_cracks)
+      .add("tip_cracks", m.tip_cracks)
+      .add("hydraulic_cracks", m.hydraulic_cracks)
+      .add("reached", m.reached)
+      .add("normal_stress_Pa", m.normal_stress)
+      .add("shear_stress_Pa", m.shear_stress)
+      .add("max_band_pressure_Pa", m.max_band_pressure)
+      .add("band_shear_length_m", m.band_shear_length)
+      .add("cracks_before_injection", m.cracks_before_injection)
+      .add("events", r.events.size())
+      .add("events_zero_moment", zero_moment)
+      .add("particle_diameter_m", r.particle_diameter)
+      .add("injection_start_s", r.injection_start)
+      .add("final_pressurised_fraction", m.final_pressurised_fraction)
+      .add("pressurised_time_s", m.pressurised_time)
+      .add("arrival_along_m", m.arrival_along)
+      .add("arrival_volume_m3", m.arrival_volume)
+      .add("time_after_arrival_s", m.time_after_arrival)
+      .add("volume_after_arrival_m3", m.volume_after_arrival)
+      .add("dilation_time_s", m.dilation_time)
+      .add("breakout_time_s", m.breakout_time)
+      .add("arrest_time_s", m.arrest_time)
+      .add("decision_time_s", m.decision_time)
+      .add("crossed_later", m.crossed_later)
+      .add("settled", m.settled)
+      .add("front_plus_m", m.front_plus)
+      .add("front_minus_m", m.front_minus)
+      .add("away_pressure_Pa", m.away_pressure)
+      .add("borehole_pressure_end_Pa", m.borehole_pressure)
+      .add("band_fluid_fraction", m.band_fluid_fraction)
+      .add("band_shear_after_arrival", m.band_shear_after_arrival)
+      .add("through_strands", m.through_strands)
+      .add("tip_strands", m.tip_strands)
+      .add("decided_at_s", r.decided_at)
+      .add("front_needed_m", m.front_needed)
+      .add("band_reading", m.read_per_pore ? "pore" : "bin_mean");
+  return j.str();
 }
 
 bool all_finite(const std::vector<double>& v) {

@@ -552,6 +552,17 @@ TEST(RunRecord, OutcomeMetricsJsonKeepsTheStoredText) {
             "\"borehole_pressure_end_Pa\":0,\"band_fluid_fraction\":null,"
             "\"band_shear_after_arrival\":0,\"through_strands\":0,\"tip_strands\":0,"
             "\"decided_at_s\":0.00725,\"front_needed_m\":0,\"band_reading\":\"bin_mean\"}");
+
+  // A metric that is not finite is null, not "nan" (which is not JSON: the
+  // database writer refused the whole run).
+  r.outcomes[0].metrics.normal_stress = std::numeric_limits<double>::quiet_NaN();
+  r.outcomes[0].metrics.away_pressure = std::numeric_limits<double>::infinity();
+  const db::RunRecord nan_rec = make_run_record(point, r, db::Provenance{}, db::SnapshotExtras{}, error);
+  const std::string& nan_json = nan_rec.outcomes[0].metrics_json;
+  EXPECT_NE(nan_json.find("\"normal_stress_Pa\":null,"), std::string::npos) << nan_json;
+  EXPECT_NE(nan_json.find("\"away_pressure_Pa\":null,"), std::string::npos) << nan_json;
+  EXPECT_EQ(nan_json.find("nan"), std::string::npos) << nan_json;
+  EXPECT_EQ(nan_json.find("inf"), std::string::npos) << nan_json;
 }
 
 // The lock is on the database file, not its name: a hard link, a symlink
