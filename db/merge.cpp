@@ -127,9 +127,17 @@ class ShardMerger {
                "JOIN shard.studies s ON s.text_id = t.text_id WHERE s.name = ?1 "
                "ON CONFLICT(text) DO NOTHING",
                name);
+      // Its scene file's text likewise (schema 8; NULL for a preset).
       run_with(db_,
-               "INSERT INTO main.studies(name, text_id, created_utc, updated_utc) "
-               "SELECT s.name, m.text_id, s.created_utc, s.updated_utc FROM shard.studies s "
+               "INSERT INTO main.study_texts(text) SELECT t.text FROM shard.study_texts t "
+               "JOIN shard.studies s ON s.scene_text_id = t.text_id WHERE s.name = ?1 "
+               "ON CONFLICT(text) DO NOTHING",
+               name);
+      run_with(db_,
+               "INSERT INTO main.studies(name, text_id, scene_text_id, created_utc, updated_utc) "
+               "SELECT s.name, m.text_id, (SELECT ms.text_id FROM shard.study_texts st "
+               "JOIN main.study_texts ms ON ms.text = st.text WHERE st.text_id = s.scene_text_id), "
+               "s.created_utc, s.updated_utc FROM shard.studies s "
                "JOIN shard.study_texts t ON t.text_id = s.text_id "
                "JOIN main.study_texts m ON m.text = t.text WHERE s.name = ?1",
                name);

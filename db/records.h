@@ -35,6 +35,7 @@ struct StudyRecord {
   std::string name;
   std::string text;             // the study file, verbatim
   std::vector<PointRecord> points;
+  std::string scene_text{};     // the scene file its `scene` names, verbatim; empty: a preset
 };
 
 struct Provenance {

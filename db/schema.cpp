@@ -535,9 +535,19 @@ JOIN field_results f ON f.run_id = r.run_id;
                      fmt::arg("seed", kSeed), fmt::arg("fidelity", kFidelity));
 }
 
+// Version 8: the scene file a study's `scene` names, verbatim (a row of
+// study_texts, as the study file is), so that what the study ran on is known
+// from the database alone: the report finds the preset a scene file starts
+// from (its field section, docs/decisions/0033). NULL: the scene is a
+// preset, or the study was registered before version 8 (registering it
+// again, e.g. `fracmap run` once more, fills it in).
+constexpr const char* kMigration8 = R"sql(
+ALTER TABLE studies ADD COLUMN scene_text_id INTEGER REFERENCES study_texts(text_id);
+)sql";
+
 const std::vector<std::string>& migrations() {
   static const std::vector<std::string> list = {kMigration1, migration2(), kMigration3, migration4(),
-                                                kMigration5, migration6(), migration7()};
+                                                kMigration5, migration6(), migration7(), kMigration8};
   return list;
 }
 

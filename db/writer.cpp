@@ -117,9 +117,10 @@ Statements::Statements(const Connection& db)
     : insert_text(db, "INSERT INTO study_texts(text) VALUES (?1) ON CONFLICT(text) DO NOTHING"),
       select_text(db, "SELECT text_id FROM study_texts WHERE text = ?1"),
       upsert_study(db, fmt::format(
-          "INSERT INTO studies(name, text_id, created_utc, updated_utc) VALUES (?1, ?2, {0}, {0}) "
+          "INSERT INTO studies(name, text_id, scene_text_id, created_utc, updated_utc) "
+          "VALUES (?1, ?2, ?3, {0}, {0}) "
           "ON CONFLICT(name) DO UPDATE SET text_id = excluded.text_id, "
-          "updated_utc = excluded.updated_utc", kSqlNowUtc)),
+          "scene_text_id = excluded.scene_text_id, updated_utc = excluded.updated_utc", kSqlNowUtc)),
       delete_points(db, "DELETE FROM points WHERE study = ?1"),
       insert_pending(db, fmt::format(
           "INSERT INTO runs(run_id, scene_json, status, created_utc) "
@@ -238,13 +239,25 @@ void Handler::require_changed(const std::string& run_id, std::string_view action
 
 void Handler::operator()(const StudyRecord& study) {
   transaction([&] {
-    st_.insert_text.bind(1, study.text).run();
-    Statement& sel = st_.select_text;
-    sel.bind(1, study.text);
-    if (!sel.step()) throw Error("study text vanished after insert");
-    std::int64_t text_id = sel.column_int(0);
-    sel.reset();
-    st_.upsert_study.bind(1, study.name).bind(2, text_id).run();
+    // The study file and, when its scene is a file, that file: both verbatim
+    // in study_texts (one row per distinct text).
+    auto text_id_of = [&](const std::string& text) {
+      st_.insert_text.bind(1, text).run();
+      Statement& sel = st_.select_text;
+      sel.bind(1, text);
+      if (!sel.step()) throw Error("study text vanished after insert");
+      const std::int64_t id = sel.column_int(0);
+      sel.reset();
+      return id;
+    };
+    const std::int64_t text_id = text_id_of(study.text);
+    st_.upsert_study.bind(1, study.name).bind(2, text_id);
+    if (study.scene_text.empty()) {
+      st_.upsert_study.bind_null(3);
+    } else {
+      st_.upsert_study.bind(3, text_id_of(study.scene_text));
+    }
+    st_.upsert_study.run();
     st_.delete_points.bind(1, study.name).run();
     for (const PointRecord& p : study.points) {
       st_.insert_pending.bind(1, p.run_id).bind(2, p.scene_json).run();

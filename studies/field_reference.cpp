@@ -128,6 +128,14 @@ std::string scene_preset_of(std::string_view text) {
   return {};
 }
 
+bool names_scene_file(std::string_view text) {
+  detail::Diagnostics ignored;
+  const std::optional<toml::table> parsed = detail::parse_toml(text, "study", ignored);
+  if (!parsed) return false;
+  const toml::node* s = parsed->at_path("study.scene").node();
+  return s != nullptr && s->is_string() && find_preset(s->as_string()->get()) == nullptr;
+}
+
 bool is_field_preset(std::string_view preset) {
   const Preset* p = find_preset(preset);
   return p != nullptr && p->material == "field";

@@ -39,6 +39,9 @@ const FieldReference* find_field_reference(std::string_view preset);
 // names a preset, or the top-level `preset` of a scene file; empty when
 // neither (a scene file path, a bare scene, or text that does not parse).
 std::string scene_preset_of(std::string_view text);
+// Whether a study text's [study] scene names a scene file rather than a
+// preset (the file's text is then stored apart, schema 8).
+bool names_scene_file(std::string_view text);
 
 // A preset of the field family (its calibrated material is "field").
 bool is_field_preset(std::string_view preset);

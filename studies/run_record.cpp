@@ -232,6 +232,7 @@ db::StudyRecord study_record(const Study& study) {
   db::StudyRecord record;
   record.name = study.name;
   record.text = study.source_text;
+  record.scene_text = study.scene_text;
   for (const StudyPoint& p : study.points) {
     record.points.push_back({static_cast<std::int64_t>(p.index), static_cast<std::int64_t>(p.cell),
                              axes_json(p), p.run_id, p.canonical_json});

@@ -274,6 +274,7 @@ Study StudyReader::read(const toml::table& root, std::string_view text) {
     d_.error(Location{file_, 1, 1}, "missing [study] table (with at least scene = ...)");
   } else {
     read_study_table(*study_node, locate(file_, study_node->source()), s);
+    s.scene_text = scene_text_;
     if (!name_given_ && !valid_study_name(s.name)) {
       d_.error(parts_.study_at, fmt::format("the study takes its name from the file, \"{}\", which must be letters, "
                                       "digits, '-', '_' or '.': rename the file or set name = \"...\" in [study]",

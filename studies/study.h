@@ -66,6 +66,7 @@ struct Study {
   std::vector<std::uint64_t> seeds;
   std::vector<StudyPoint> points;   // the run list
   std::string source_text;          // the file verbatim, for provenance
+  std::string scene_text;           // the scene file `scene` names, verbatim; empty: a preset
 };
 
 // The point of the same cell at another seed: the scene with only the seed

@@ -115,6 +115,30 @@ TEST(DbSchema, Version7AddsTheFieldTablesToOldFiles) {
   EXPECT_EQ(latest.query_text("PRAGMA integrity_check"), "ok");
 }
 
+// Version 8 (docs/decisions/0033): a version-7 file keeps its studies, whose
+// scene file is unknown (NULL) until they are registered again.
+TEST(DbSchema, Version8AddsTheStudysSceneFileToOldFiles) {
+  TempDir dir;
+  std::string path = dir.file("v7.db");
+  {
+    Connection v7 = open_for_write(path, {1000, 7});
+    v7.exec("INSERT INTO study_texts(text) VALUES ('[study]')");
+    v7.exec("INSERT INTO studies(name, text_id, created_utc, updated_utc) VALUES ('s', 1, 'now', 'now')");
+    EXPECT_EQ(v7.query_int("SELECT count(*) FROM pragma_table_info('studies') WHERE name = 'scene_text_id'"), 0);
+  }
+  Connection latest = open_for_write(path);
+  EXPECT_EQ(latest.query_int("PRAGMA user_version"), schema_version());
+  EXPECT_GE(schema_version(), 8);
+  EXPECT_EQ(latest.query_int("SELECT count(*) FROM studies WHERE name = 's' AND scene_text_id IS NULL"), 1);
+  latest.exec("INSERT INTO study_texts(text) VALUES ('preset = \"bonner-field\"')");
+  latest.exec("UPDATE studies SET scene_text_id = 2 WHERE name = 's'");
+  EXPECT_EQ(latest.query_text("SELECT t.text FROM studies s JOIN study_texts t ON t.text_id = s.scene_text_id"),
+            "preset = \"bonner-field\"");
+  // It refers to a stored text.
+  EXPECT_THROW(latest.exec("UPDATE studies SET scene_text_id = 99 WHERE name = 's'"), Error);
+  EXPECT_EQ(latest.query_text("PRAGMA integrity_check"), "ok");
+}
+
 TEST(DbSchema, ReopeningChangesNothing) {
   TempDir dir;
   std::string path = dir.file("again.db");

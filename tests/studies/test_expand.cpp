@@ -241,6 +241,10 @@ TEST(StudyExpand, SceneFileRelativeToStudy) {
   EXPECT_EQ(pf[0].distance, 0.04);  // entry 0 overlays the preset's pre-fracture
   EXPECT_EQ(pf[1].theta, 60 * kDeg);
   EXPECT_EQ(pf[1].distance, 0.06);
+  // The scene file verbatim, for the database (schema 8); none for a preset.
+  EXPECT_EQ(s.scene_text, "preset = \"zhou2008-lab\"\nfidelity = \"standard\"\n"
+                          "[[prefracture]]\ntheta_deg = 30\n[[prefracture]]\ntheta_deg = 90\ndistance_mm = 60\n");
+  EXPECT_EQ(load_study_text("[study]\nscene = \"zhou2008-lab\"\n", "p.toml", dir).scene_text, "");
   std::filesystem::remove_all(dir);
 }
 

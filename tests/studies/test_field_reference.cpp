@@ -88,6 +88,9 @@ TEST(FieldReference, AStudysTextNamesItsFieldPreset) {
   EXPECT_EQ(fs::scene_preset_of("preset = \"bonner-field\"\nfidelity = \"draft\"\n"), "bonner-field");
   EXPECT_EQ(fs::scene_preset_of("[study]\nscene = \"scenes/mine.toml\"\n"), "");
   EXPECT_EQ(fs::scene_preset_of("[study\n"), "");
+  EXPECT_TRUE(fs::names_scene_file("[study]\nscene = \"scenes/mine.toml\"\n"));
+  EXPECT_FALSE(fs::names_scene_file("[study]\nscene = \"bonner-field\"\n"));
+  EXPECT_FALSE(fs::names_scene_file("preset = \"bonner-field\"\n"));
   EXPECT_TRUE(fs::is_field_preset("bonner-field"));
   EXPECT_FALSE(fs::is_field_preset("zhou2008-lab"));
   EXPECT_FALSE(fs::is_field_preset(""));
