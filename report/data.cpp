@@ -309,6 +309,18 @@ std::string ReportData::study_text(const std::string& study) {
   return r.rows.empty() ? std::string() : value_text(r.rows.front()[0]);
 }
 
+std::string ReportData::scene_text(const std::string& study) {
+  // Databases older than schema version 8 keep no scene file (read-only
+  // opens do not upgrade them).
+  if (db_.query_int("SELECT count(*) FROM pragma_table_info('studies') WHERE name = 'scene_text_id'") == 0) {
+    return {};
+  }
+  auto r = db::run_query(db_, fmt::format("SELECT t.text FROM studies s JOIN study_texts t ON "
+                                          "t.text_id = s.scene_text_id WHERE s.name = {}",
+                                          sql_quote(study)));
+  return r.rows.empty() ? std::string() : value_text(r.rows.front()[0]);
+}
+
 std::vector<FieldRow> ReportData::field_rows(const std::string& study) {
   std::vector<FieldRow> out;
   // Databases older than schema version 7 have no field figures.

@@ -137,6 +137,9 @@ class ReportData {
                                                                    std::int64_t prefracture);
   // The study file's text as registered (empty when unknown).
   std::string study_text(const std::string& study);
+  // The scene file the study's `scene` names, as registered (schema 8); empty
+  // for a preset, or for a study registered before version 8.
+  std::string scene_text(const std::string& study);
   // field_runs rows of the study, done runs only, in point order (one per run).
   std::vector<FieldRow> field_rows(const std::string& study);
   std::vector<MagnitudeRow> magnitudes(const std::string& run_id);

@@ -1133,8 +1133,15 @@ std::optional<LargestEvent> largest_event_figure(const RunDetail& d,
   draw_arrow(fld.d, lx, ly, lx + 18, ly, vel);
   ly = legend_row(fld, ly - 4, "particle velocity,");
   ly = legend_row(fld, ly - 4, fmt::format("max {:.3g} m/s,", vmax));
-  ly = legend_row(fld, ly - 4, fmt::format("state at t = {:.4g} s", s.time));
-  ly = legend_row(fld, ly - 4, fmt::format("(event at {:.4g} s)", t_event)) + 4;
+  // The state and the event apart: how far the velocities are from the
+  // event's moment (both injected time since the injection began).
+  const bool within = s.time >= t_event && s.time <= t_event + window;
+  ly = legend_row(fld, ly - 4, fmt::format("state at t = {:.4g} s,", s.time));
+  ly = legend_row(fld, ly - 4, fmt::format("event at {:.4g} s:", t_event));
+  ly = legend_row(fld, ly - 4,
+                  within ? std::string("state within the event")
+                         : fmt::format("state {:.4g} s {} it", std::fabs(s.time - t_event),
+                                       s.time > t_event ? "after" : "before")) + 4;
   fld.d.line(lx, ly, lx + 16, ly, tensile);
   ly = legend_row(fld, ly - 4, "crack in the event's window") + 4;
   fld.d.line(lx, ly, lx + 16, ly, faint_t);
@@ -1143,7 +1150,7 @@ std::optional<LargestEvent> largest_event_figure(const RunDetail& d,
   ly = legend_row(fld, ly - 4, "event T axis (P dashed)") + 4;
   ly = legend_row(fld, ly, fmt::format("M0 {:.3g} N·m/m", e.m0));
   legend_row(fld, ly - 4, fmt::format("duration {:.3g} s", e.duration_s));
-  return LargestEvent{std::move(fld.d), e, s.time, t_event, in_window};
+  return LargestEvent{std::move(fld.d), e, s.time, t_event, window, in_window};
 }
 
 std::optional<Drawing> magnitude_frequency_figure(const std::vector<MagnitudeRow>& bins, double b_value,

@@ -110,7 +110,15 @@ struct LargestEvent {
   EventRow event;
   double state_time_s = 0.0;   // the state drawn, s since injection start
   double event_time_s = 0.0;   // the event, likewise
+  double window_s = 0.0;       // the event's window in injected time: duration x time_scale
   std::size_t window_cracks = 0;  // cracks in the frame within [time, time + duration]
+  // The state drawn lies within the event's window: its velocities are those
+  // of the event's moment, not of a state before or after it.
+  bool state_in_window() const {
+    return state_time_s >= event_time_s && state_time_s <= event_time_s + window_s;
+  }
+  // State time less event time, s of injected time (positive: after the event).
+  double gap_s() const { return state_time_s - event_time_s; }
 };
 std::optional<LargestEvent> largest_event_figure(const RunDetail& d,
                                                  const std::vector<db::StateSnapshot>& states,

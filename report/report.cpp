@@ -263,10 +263,29 @@ std::string b_text(const FieldRow& f) {
 // (studies/records/), and the reference's Fig. 12-14 kind of figures for the
 // run with the most events.
 void field_section(Builder& b, ReportData& data, const std::string& study, const std::vector<RunInfo>& runs) {
-  const std::string preset = study::scene_preset_of(data.study_text(study));
-  if (!study::is_field_preset(preset)) return;
+  // The preset the study starts from: its `scene` when that is a preset (or
+  // the `preset` of a scene file run as a study), else the `preset` of the
+  // scene file its `scene` names, as stored at registration (schema 8).
+  std::string preset = study::scene_preset_of(data.study_text(study));
+  const std::string scene_file = preset.empty() ? data.scene_text(study) : std::string();
+  if (preset.empty()) preset = study::scene_preset_of(scene_file);
   const std::string sid = slug(study);
   std::string& h = b.html;
+  if (!study::is_field_preset(preset)) {
+    // A scene file registered before schema 8 is not in the database: say so
+    // where the runs are field slices with field figures, rather than pass
+    // over them silently.
+    const bool field_scale =
+        !runs.empty() && std::all_of(runs.begin(), runs.end(), [](const RunInfo& r) { return r.scene.width >= 1.0; });
+    if (preset.empty() && scene_file.empty() && field_scale && study::names_scene_file(data.study_text(study)) &&
+        !data.field_rows(study).empty()) {
+      h += fmt::format("<h3 id=\"field-{}\">Field figures</h3>\n", sid);
+      h += "<p>This study's scene is a scene file that was registered before schema version 8, so the "
+           "database does not hold it and the preset it starts from is unknown: run the study once more "
+           "with this fracmap (done runs are not run again) to store it and have the field section.</p>\n";
+    }
+    return;
+  }
   h += fmt::format("<h3 id=\"field-{}\">Field figures</h3>\n", sid);
   const std::vector<FieldRow> rows = data.field_rows(study);
   if (rows.empty()) {
@@ -387,17 +406,39 @@ void field_section(Builder& b, ReportData& data, const std::string& study, const
   if (auto big = largest_event_figure(d, data.state_snapshots(shown->run_id), shown->injection_start_s,
                                       shown->time_scale)) {
     ++drawn;
+    // How far the state drawn is from the event's moment, said in the caption
+    // as in the figure: snapshots are kept at the scene's snapshot_times only.
+    std::string when;
+    if (big->state_in_window()) {
+      when = fmt::format("the stored state at t = {:.4g} s since the injection began, which lies within the "
+                         "event's window ({:.4g} to {:.4g} s): the velocities are those during the event",
+                         big->state_time_s, big->event_time_s, big->event_time_s + big->window_s);
+    } else {
+      const double gap = std::fabs(big->gap_s());
+      const double mech = shown->time_scale > 0.0 ? gap / shown->time_scale : gap;
+      when = fmt::format(
+          "the stored state nearest the event, at t = {:.4g} s since the injection began, {:.4g} s {} the "
+          "event (at {:.4g} s): {:.3g} s of mechanical time at the time scale {:g}{}, so the velocities are "
+          "those of that state, not of the event's moment. A state at the event is kept by running it "
+          "again with {:.6g} added to its <code>outputs.snapshot_times</code> (s of injected time, "
+          "the middle of the event's window; in a study, under <code>[overrides]</code>): snapshots "
+          "change nothing the run computes, so the event recurs (docs/decisions/0033)",
+          big->state_time_s, gap, big->gap_s() > 0.0 ? "after" : "before", big->event_time_s, mech,
+          shown->time_scale,
+          big->event.duration_s > 0.0
+              ? fmt::format(", {:.3g} times the event's duration", mech / big->event.duration_s)
+              : std::string(),
+          big->event_time_s + 0.5 * big->window_s);
+    }
     h += b.figure(big->drawing, fmt::format("{}-largest", stem),
                   fmt::format("The largest event, point {}", shown->point),
                   fmt::format("The reference's Fig. 14 kind: the largest event (Mw {:.2f}, {}, M0 {:.3g} N·m/m, "
                               "{:.3g} s long, mechanical time) close up, 10 mean diameters each side of its centroid: "
-                              "particles with their velocities in the stored state nearest the event "
-                              "(t = {:.4g} s since the injection began; the event at {:.4g} s: the velocities "
-                              "are of that state, not of the event's instant), the {} cracks of the event's "
+                              "particles with their velocities in {}; the {} cracks of the event's "
                               "window (its duration × the time scale {:g} of injected time) strong, its moment "
                               "tensor's axes.",
-                              big->event.mw, esc(big->event.type), big->event.m0, big->event.duration_s,
-                              big->state_time_s, big->event_time_s, big->window_cracks, shown->time_scale));
+                              big->event.mw, esc(big->event.type), big->event.m0, big->event.duration_s, when,
+                              big->window_cracks, shown->time_scale));
   }
   const std::vector<MagnitudeRow> mags = data.magnitudes(shown->run_id);
   add(magnitude_frequency_figure(mags, shown->b_value, shown->b_a, shown->b_mc), "magnitudes",

@@ -44,6 +44,8 @@ set_tests_properties(scene_cli PROPERTIES TIMEOUT 300)
 add_test(NAME scene_cli_rate100 COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scenes/scene_cli.sh $<TARGET_FILE:fracmap> ${CMAKE_CURRENT_SOURCE_DIR}/scenes/tiny_rate100.toml)
 set_tests_properties(scene_cli_rate100 PROPERTIES TIMEOUT 300)
 add_test(NAME field_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scenes/field_cli.sh $<TARGET_FILE:fracmap> ${CMAKE_CURRENT_SOURCE_DIR}/scenes/field_small.toml)
+add_test(NAME field_scene_file COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scenes/field_scene_file.sh $<TARGET_FILE:fracmap> ${CMAKE_CURRENT_SOURCE_DIR}/scenes/field_small.toml)
+add_test(NAME field_snapshot COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scenes/field_snapshot.sh $<TARGET_FILE:fracmap> ${CMAKE_CURRENT_SOURCE_DIR}/scenes/field_small.toml)
 add_test(NAME scene_cli_water COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scenes/scene_cli.sh $<TARGET_FILE:fracmap> ${CMAKE_CURRENT_SOURCE_DIR}/scenes/tiny_water.toml)
 set_tests_properties(scene_cli_water PROPERTIES TIMEOUT 600)
 # Absurd runs end with a named status, also in the database (issue 19).

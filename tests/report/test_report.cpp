@@ -19,6 +19,7 @@
 
 #include <gtest/gtest.h>
 
+#include "db/schema.h"
 #include "report/criteria.h"
 #include "report/figures.h"
 #include "report/report.h"
@@ -522,6 +523,137 @@ TEST(Report, FieldStudyHasTheFieldSectionAndTheRecordTable) {
                                     fmt::format("field-field-{}-{}.png", point_run_id(0, "field"), what)))
         << what;
   }
+}
+
+// A study whose scene is a scene file (docs/decisions/0033): the file is
+// stored at registration (schema 8), so the report finds the preset it starts
+// from and draws the field section against that preset's record. The same
+// study registered without its scene file, as before schema 8, gets a note
+// saying so instead. The largest event's caption says how far the state drawn
+// is from the event, in injected and mechanical time, and the snapshot time
+// that would keep a state at it.
+TEST(Report, FieldStudyOnASceneFileIsRecognisedFromTheStoredFile) {
+  TempDir tmp;
+  const std::string db_path = tmp.file("slice.db");
+  const std::string text = "[study]\nname = \"slice\"\nscene = \"scenes/slice.toml\"\n";
+  // A field-scale slice (500 m) at the time scale 100.
+  std::string json = scene(60, 9.6, 6.3, 0.5, 1);
+  json.insert(1, R"("numerics":{"time_scale":100},)");
+  json.replace(json.find(R"("width":0.15)"), 12, R"("width":500)");
+  db::StudyRecord st{"slice", text, {}};
+  st.scene_text = "preset = \"bonner-field\"\nfidelity = \"fast\"\n";
+  st.points.push_back({0, 0, "{}", point_run_id(0, "slice"), json});
+  db::RunRecord r = make_run_record(0, Cell{60, 9.6, 6.3, "dilate", ""}, "slice");
+  db::FieldRecord f;
+  f.fault_class = "undecided";
+  f.events = 5;
+  f.events_shear = 2;
+  f.events_explosive = 3;
+  f.events_with_mw = 5;
+  f.shear_share = 0.4;
+  f.mw_min = -0.6;
+  f.mw_max = 0.2;
+  f.b_mc = -0.6;
+  f.b_events = 5;
+  f.max_pressure_Pa = 10.8e6;
+  f.injected_volume_m3 = 10.8;
+  f.injection_start_s = 0.3;
+  f.half_length_cracks_m = 50.0;
+  f.half_length_events_m = 45.0;
+  f.half_length_fluid_m = 40.0;
+  f.leaked_fluid_m3 = 0.5;
+  f.leaked_share = 0.5 / 10.8;
+  f.magnitudes = {{-0.6, 5, 5}};
+  r.field = f;
+  {
+    db::Writer w(db_path);
+    w.register_study(st).get();
+    w.mark_running(point_run_id(0, "slice"), "slice", 1).get();
+    w.write_run(std::move(r)).get();
+    w.close();
+  }
+  {
+    db::Connection c = db::open_read_only(db_path);
+    EXPECT_EQ(c.query_text("SELECT t.text FROM studies s JOIN study_texts t ON t.text_id = s.scene_text_id "
+                           "WHERE s.name = 'slice'"),
+              st.scene_text);
+  }
+  ReportOptions o;
+  o.db_path = db_path;
+  o.out_dir = tmp.file("out");
+  o.png_scale = 1.0;
+  std::string html = read_bytes(build_report(o).index_html);
+  EXPECT_TRUE(markup_problems(html).empty());
+  EXPECT_NE(html.find("<h3 id=\"field-slice\">Field figures</h3>"), std::string::npos);
+  EXPECT_NE(html.find("The scene <code>bonner-field</code> is a field slice"), std::string::npos);
+  const auto table_at = html.find("<table class=\"field-record\">");
+  ASSERT_NE(table_at, std::string::npos) << "the record of the scene file's preset";
+  EXPECT_NE(html.find("1066 (660 upper layer, 406 lower)</td><td>5 with a magnitude (5 clustered)", table_at),
+            std::string::npos);
+  // The largest event (the fixture's fifth, at 0.62 s: 0.32 s of injection,
+  // 2e-4 s long, a window of 0.02 s at the time scale 100) against the state
+  // at 0.4 s, the nearest of 0.4 and 0.8.
+  EXPECT_NE(html.find("the stored state nearest the event, at t = 0.4 s since the injection began, 0.08 s after "
+                      "the event (at 0.32 s): 0.0008 s of mechanical time at the time scale 100, 4 times the "
+                      "event's duration, so the velocities are those of that state, not of the event's moment"),
+            std::string::npos);
+  EXPECT_NE(html.find("with 0.33 added to its <code>outputs.snapshot_times</code>"), std::string::npos);
+
+  // Registered again without the scene file (as a study stored before
+  // schema 8 is): no preset is known, and the report says why.
+  st.scene_text.clear();
+  {
+    db::Writer w(db_path);
+    w.register_study(st).get();
+    w.close();
+  }
+  html = read_bytes(build_report(o).index_html);
+  EXPECT_NE(html.find("<h3 id=\"field-slice\">Field figures</h3>"), std::string::npos);
+  EXPECT_NE(html.find("registered before schema version 8"), std::string::npos);
+  EXPECT_EQ(html.find("<table class=\"field-record\">"), std::string::npos);
+}
+
+// The largest-event figure states how far the stored state it draws is from
+// the event, and knows a state within the event's window (docs/decisions/0033).
+TEST(Report, LargestEventFigureSaysHowFarItsStateIsFromTheEvent) {
+  RunDetail d;
+  EventRow big;
+  big.time_s = 10.3;  // 10 s after the injection began at 0.3 s
+  big.x_m = big.y_m = 0.075;
+  big.m11 = 1e3;
+  big.m22 = -4e2;
+  big.m0 = 1e3;
+  big.mw = -4.0;
+  big.type = "shear";
+  big.duration_s = 1e-3;  // 1 s of injected time at the time scale 1000
+  EventRow small = big;
+  small.time_s = 2.3;
+  small.mw = -5.0;
+  d.events = {small, big};
+  auto state = [](double t) { return db::StateSnapshot{make_snapshot(t, 60.0, 1e7), {}}; };
+  auto texts = [](const Drawing& dr) {
+    std::string out;
+    for (const Item& it : dr.items()) {
+      if (const Text* t = std::get_if<Text>(&it)) out += t->text + "\n";
+    }
+    return out;
+  };
+  const auto apart = largest_event_figure(d, {state(4.0), state(14.0)}, 0.3, 1000.0);
+  ASSERT_TRUE(apart);
+  EXPECT_DOUBLE_EQ(apart->state_time_s, 14.0);  // 4 s from the event, against 6
+  EXPECT_NEAR(apart->event_time_s, 10.0, 1e-12);
+  EXPECT_NEAR(apart->window_s, 1.0, 1e-12);
+  EXPECT_NEAR(apart->gap_s(), 4.0, 1e-12);
+  EXPECT_FALSE(apart->state_in_window());
+  EXPECT_NE(texts(apart->drawing).find("state 4 s after it"), std::string::npos) << texts(apart->drawing);
+  const auto within = largest_event_figure(d, {state(4.0), state(10.5), state(14.0)}, 0.3, 1000.0);
+  ASSERT_TRUE(within);
+  EXPECT_DOUBLE_EQ(within->state_time_s, 10.5);
+  EXPECT_TRUE(within->state_in_window());
+  EXPECT_NE(texts(within->drawing).find("state within the event"), std::string::npos);
+  const auto before = largest_event_figure(d, {state(7.0)}, 0.3, 1000.0);
+  ASSERT_TRUE(before);
+  EXPECT_NE(texts(before->drawing).find("state 3 s before it"), std::string::npos);
 }
 
 // The magnitude-frequency plot draws the fit's line only with a b-value.
