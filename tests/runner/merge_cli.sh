@@ -58,8 +58,9 @@ check "a: exit code" "$?" 0
 check "a: summary" "$(tail -n 1 m1.out)" \
   "merge into merged.db: 4 run(s) merged, 0 skipped, 0 of 3 shard(s) refused"
 check "a: study added once" "$(grep -c 'studies added: tiny' m1.out)" 1
-scene_sql="SELECT t.text FROM studies s JOIN study_texts t ON t.text_id = s.scene_text_id WHERE s.name = 'tiny'"
-check "a: the study's scene file came with it" "$(q merged.db "$scene_sql")" "$(cat "$scene")"
+scene_sql="FROM studies s JOIN study_texts t ON t.text_id = s.scene_text_id WHERE s.name = 'tiny'"
+check "a: the study's scene file stored" "$(q local.db "SELECT length(CAST(t.text AS BLOB)) $scene_sql")" "$(wc -c < "$scene" | tr -d ' ')"
+check "a: the study's scene file came with it" "$(q merged.db "SELECT hex(t.text) $scene_sql")" "$(q local.db "SELECT hex(t.text) $scene_sql")"
 check "a: shard 0 leaves its 2 pending runs" "$(grep -c '^s0.db: 2 merged, 0 skipped (already in merged.db), 2 not done' m1.out)" 1
 dump_results local.db > local.dump
 dump_results merged.db > merged.dump
