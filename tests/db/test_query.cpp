@@ -321,7 +321,7 @@ TEST(DbQuery, InteractionMapViewOnHandInsertedRows) {
     Connection db = open_for_write(path);
     db.exec(R"sql(
       INSERT INTO study_texts(text_id, text) VALUES (1, '[study]');
-      INSERT INTO studies VALUES ('zhou', 1, 't0', 't0');
+      INSERT INTO studies(name, text_id, created_utc, updated_utc) VALUES ('zhou', 1, 't0', 't0');
     )sql");
     auto add_run = [&](const char* id, const std::string& scene, const char* status) {
       Statement s(db, "INSERT INTO runs(run_id, scene_json, status, created_utc) VALUES (?1, ?2, ?3, 't0')");
