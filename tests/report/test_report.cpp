@@ -515,6 +515,11 @@ TEST(Report, FieldStudyHasTheFieldSectionAndTheRecordTable) {
   EXPECT_NE(row("fault class").find("<td>undecided"), std::string::npos);
   EXPECT_NE(row("events beyond the fault").find("<td>3</td>"), std::string::npos);
   EXPECT_NE(row("Gutenberg-Richter b-value").find("— (5 events above Mc, 50 needed)"), std::string::npos);
+  // Without a stored time scale the reader's 1 applies: the largest event's
+  // caption gives the gap in both clocks alike (docs/decisions/0033).
+  EXPECT_NE(html.find("at t = 0.4 s since the injection began, 0.08 s after the event (at 0.32 s): 0.08 s of "
+                      "mechanical time at the time scale 1, 400 times the event's duration"),
+            std::string::npos);
   // The per-run table, the magnitude table and the run's figures.
   EXPECT_NE(html.find("<table class=\"field-runs\">"), std::string::npos);
   EXPECT_NE(html.find("<table class=\"field-magnitudes\">"), std::string::npos);
