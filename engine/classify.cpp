@@ -125,11 +125,13 @@ double pressurised_fraction(const BandSample& s, double normal_stress) {
 
 namespace {
 
-// The largest slip and opening of a bin since arrival (time ta): the side
-// motion of each later sample against that of the last sample at or before
-// ta (the first one when none is). Left as they are when the trace holds no
-// side motion.
-void side_motion_since(const std::vector<BandSample>& trace, double ta, PrefractureMetrics& m) {
+// The largest slip and opening of a bin outside the intersection zone (bins
+// zone_lo..zone_hi, where the fracture's own opening moves the sides) since
+// arrival (time ta): the side motion of each later sample against that of
+// the last sample at or before ta (the first one when none is). Left as
+// they are when the trace holds no side motion.
+void side_motion_since(const std::vector<BandSample>& trace, double ta, std::size_t zone_lo,
+                       std::size_t zone_hi, PrefractureMetrics& m) {
   const BandSample* at = nullptr;
   for (const BandSample& s : trace) {
     if (s.slip.empty() || s.slip.size() != s.opening.size()) return;
@@ -140,6 +142,7 @@ void side_motion_since(const std::vector<BandSample>& trace, double ta, Prefract
   for (const BandSample& s : trace) {
     if (s.time < at->time || s.slip.size() != at->slip.size()) continue;
     for (std::size_t b = 0; b < s.slip.size(); ++b) {
+      if (b >= zone_lo && b <= zone_hi) continue;
       slip = std::max(slip, std::fabs(s.slip[b] - at->slip[b]));
       opening = std::max(opening, s.opening[b] - at->opening[b]);
     }
@@ -304,7 +307,6 @@ PrefractureOutcome classify(const ClassifyInput& in, const ClassifyThresholds& t
     m.arrival_volume = volume_at(trace, ta);
     m.time_after_arrival = std::max(0.0, end_time - ta);
     m.volume_after_arrival = std::max(0.0, end_volume - m.arrival_volume);
-    side_motion_since(trace, ta, m);
     const double ai = m.intersection_along.value_or(aa);
     // The fracture's straight passage through the band's outline (half-width
     // h) spans h |cot theta| along it on each side of the intersection: its
@@ -320,6 +322,7 @@ PrefractureOutcome classify(const ClassifyInput& in, const ClassifyThresholds& t
           std::clamp(std::floor((al + f.lh) / bin_len), 0.0, static_cast<double>(bins - 1)));
     };
     const std::size_t zone_lo = bin_of(ai - passage - bin_len), zone_hi = bin_of(ai + passage + bin_len);
+    side_motion_since(trace, ta, zone_lo, zone_hi, m);
     const double away = f.link + bin_len;
     double away_max = 0.0;
     for (const BandSample& s : trace) {

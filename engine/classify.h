@@ -172,10 +172,11 @@ struct PrefractureMetrics {
   std::size_t band_tensile = 0, band_shear = 0;
   std::size_t band_shear_after_arrival = 0;
   double band_shear_length = 0.0;    // m, summed size of the shear cracks: the slip proxy
-  // m, the largest slip of a bin since arrival (the trace's side motion),
-  // else the input's; none when neither is there.
+  // m, the largest slip of a bin outside the intersection zone (where the
+  // fracture's own opening moves the sides) since arrival, from the trace's
+  // side motion; else the input's; none when neither is there.
   std::optional<double> slip;
-  std::optional<double> band_opening;  // m, the largest opening of a bin since arrival (trace)
+  std::optional<double> band_opening;  // m, the same for the opening across the band
   std::size_t cracks_before_injection = 0;
   std::size_t hydraulic_cracks = 0;  // cracks on the hydraulic fracture's paths
 };

@@ -222,7 +222,8 @@ TEST(Classify, ArrestNeedsSlipLowBandPressureAndTime) {
 }
 
 // The trace's side motion (band_sides.h) gives the metrics their slip and
-// opening: the largest change of a bin since the sample at arrival.
+// opening: the largest change of a bin since the sample at arrival, outside
+// the intersection zone, where the fracture's own opening moves the sides.
 TEST(Classify, SlipAndOpeningAreTheSidesMotionSinceArrival) {
   fe::ClassifyInput in = base();
   hydraulic(in, 37.0);  // reaches the band at 26 ms
@@ -236,6 +237,8 @@ TEST(Classify, SlipAndOpeningAreTheSidesMotionSinceArrival) {
       in.trace[s].slip[b] = slip[s][b];
       in.trace[s].opening[b] = open[s][b];
     }
+    // The intersection (along 0: bins 9 and 10 of 20) moves with the fracture.
+    in.trace[s].slip[10] = in.trace[s].opening[9] = 40e-6 * static_cast<double>(s);
   }
   fe::PrefractureOutcome o = fe::classify(in);
   // Against the sample at 20 ms (the last before arrival): bin 1 slipped

@@ -469,6 +469,7 @@ TEST(Runner, SeedsMakeCellsAndAddingSeedsKeepsEveryNumber) {
 // table. The expected text is what the hand-built fmt::format of
 // run_record.cpp (main at 0ba9388) wrote for this result, before it became
 // a db::JsonObject: stored databases and their readers see the same bytes.
+// Model 9 appended two keys (band_slip_m, band_opening_m) after them.
 // The values cover what the formatting must keep: integers and fractions,
 // large and tiny exponents, a negative, present, absent and non-finite
 // optionals, both booleans and both band readings.
@@ -515,6 +516,8 @@ TEST(RunRecord, OutcomeMetricsJsonKeepsTheStoredText) {
   m.tip_strands = 1;
   m.front_needed = 0.012;
   m.read_per_pore = true;
+  m.slip = 2.5e-6;
+  m.band_opening = 0.0;
   engine::PrefractureOutcome b;  // every optional absent, the defaults
   r.outcomes = {a, b};
 
@@ -538,7 +541,7 @@ TEST(RunRecord, OutcomeMetricsJsonKeepsTheStoredText) {
             "\"away_pressure_Pa\":1.7976931348623157e+308,\"borehole_pressure_end_Pa\":3000000,"
             "\"band_fluid_fraction\":0.25,\"band_shear_after_arrival\":7,\"through_strands\":2,"
             "\"tip_strands\":1,\"decided_at_s\":0.00725,\"front_needed_m\":0.012,"
-            "\"band_reading\":\"pore\"}");
+            "\"band_reading\":\"pore\",\"band_slip_m\":2.5e-06,\"band_opening_m\":0}");
   EXPECT_EQ(rec.outcomes[1].metrics_json,
             "{\"rules\":\"fracmap-classify-3\",\"far_cracks\":0,\"tip_cracks\":0,"
             "\"hydraulic_cracks\":0,\"reached\":false,\"normal_stress_Pa\":0,\"shear_stress_Pa\":0,"
@@ -551,7 +554,8 @@ TEST(RunRecord, OutcomeMetricsJsonKeepsTheStoredText) {
             "\"settled\":false,\"front_plus_m\":0,\"front_minus_m\":0,\"away_pressure_Pa\":0,"
             "\"borehole_pressure_end_Pa\":0,\"band_fluid_fraction\":null,"
             "\"band_shear_after_arrival\":0,\"through_strands\":0,\"tip_strands\":0,"
-            "\"decided_at_s\":0.00725,\"front_needed_m\":0,\"band_reading\":\"bin_mean\"}");
+            "\"decided_at_s\":0.00725,\"front_needed_m\":0,\"band_reading\":\"bin_mean\","
+            "\"band_slip_m\":null,\"band_opening_m\":null}");
 
   // A metric that is not finite is null, not "nan" (which is not JSON: the
   // database writer refused the whole run).
