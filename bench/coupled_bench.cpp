@@ -2,7 +2,7 @@
 // (preset zhou2008-lab, fidelity fast) during injection, at 1 and 2
 // threads. Prints figures; never fails on time. Injected time is the
 // fidelity's (time scale 3000: 3 s injected is 1 ms simulated, ~7,000 steps).
-//   coupled_bench [injected_s=3] [cache_dir=/tmp/fracmap-bench-cache] [threads=1,2]
+//   coupled_bench [injected_s=3] [cache_dir=/tmp/fracmap-bench-cache] [threads=1,2] [fidelity=fast]
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   const double injected_s = argc > 1 ? std::atof(argv[1]) : 3.0;
   const std::string cache_dir = argc > 2 ? argv[2] : "/tmp/fracmap-bench-cache";
   // Thread counts to run, comma-separated (one count alone: for profilers).
+  const std::string fidelity = argc > 4 ? argv[4] : "fast";
   std::vector<int> counts;
   for (const char* c = argc > 3 ? argv[3] : "1,2"; *c != '\0';) {
     char* end = nullptr;
@@ -33,9 +34,9 @@ int main(int argc, char** argv) {
   }
   // The preset as shipped, only shortened.
   std::string text = fmt::format(
-      "preset = \"zhou2008-lab\"\nfidelity = \"fast\"\n[injection]\nduration_s = {}\n"
+      "preset = \"zhou2008-lab\"\nfidelity = \"{}\"\n[injection]\nduration_s = {}\n"
       "[outputs]\nsnapshot_times_s = []\n",
-      injected_s);
+      fidelity, injected_s);
   fe::Scene scene = fracmap::study::load_scene_text(text, "coupled_bench.toml");
   fracmap::study::SpecimenCache cache{cache_dir};
   auto specimen = cache.get(scene.material, scene.specimen, 2);

@@ -109,9 +109,12 @@ struct FluidNetwork {
   // ascending. End 2s is the start of edge s (vertex[s], to the next vertex
   // of its domain), end 2s+1 that edge's far end.
   std::vector<std::uint32_t> particle_end_first, particle_end;
-  std::vector<double> end_fx, end_fy;            // N, pressure force per edge end (work arrays)
+  // Position of end c in particle_end, so that the domain passes write each
+  // end's share where its particle's gather reads them one after another.
+  std::vector<std::uint32_t> end_rank;
+  std::vector<double> end_force;                 // N, (fx, fy) per position of particle_end (work array)
+  std::vector<double> end_stiffness;             // N/m, per position of particle_end (work array)
   std::vector<double> pipe_flux;                 // m^3, mass moved from pipe_a to pipe_b (work array)
-  std::vector<double> slot_stiffness;            // N/m, fluid stiffness per vertex slot (work array)
 
   // Bookkeeping, m^3 per metre at zero pressure.
   double injected = 0.0;        // into the borehole

@@ -308,7 +308,10 @@ bool fluid_step(World& w, FluidNetwork& net, double dt_mech) {
     w.clear_topology_changed();
     w.compute_timestep();
   }
-  const Split sp{w.settings.threads, w.settings.grain};
+  // The per-cluster and per-pipe loops of flow do a few flops per item:
+  // split at eight times the grain, or the tasks' start and join cost more
+  // than they save (measured, decision 0029).
+  const Split sp{w.settings.threads, 8 * w.settings.grain};
   update_conductances(w, net);
   update_clusters(net, sp.threads, sp.grain);
   const double kf = net.params.bulk_modulus;

@@ -15,18 +15,6 @@ namespace fracmap::engine {
 
 namespace {
 
-// Sums per particle the values its edge ends hold (`end_value(c)` of end
-// c), ascending: the order a serial loop over domains and edges adds them.
-// An end that added nothing holds +0.0, which leaves any sum as it was.
-template <class EndValue>
-double gather_ends(const FluidNetwork& net, std::size_t i, double start, const EndValue& end_value) {
-  double s = start;
-  for (std::uint32_t e = net.particle_end_first[i]; e < net.particle_end_first[i + 1]; ++e) {
-    s += end_value(net.particle_end[e]);
-  }
-  return s;
-}
-
 // The pressure force of domain d (pressure pr) on the two ends of its edge
 // k: `add(v, fx, fy)` for the start vertex, then for the far one. Nothing
 // for a zero pressure or an edge of zero length.
@@ -75,8 +63,10 @@ void domain_stiffness(const FluidNetwork& net, const Particles& p, double t, std
 }  // namespace
 
 // Pressure forces on the particles bounding each domain. One thread: added
-// edge by edge. More: each edge's two shares per domain (parallel), then
-// gathered per particle in the same order (parallel).
+// edge by edge. More: each edge's two shares per domain (parallel), written
+// where their particles' sums read them (end_rank), then summed per particle
+// in the serial order (parallel). An end that added nothing holds +0.0,
+// which leaves any sum as it was.
 void pressure_forces(World& w, FluidNetwork& net) {
   Particles& p = w.particles;
   const double t = w.settings.thickness;
@@ -98,24 +88,32 @@ void pressure_forces(World& w, FluidNetwork& net) {
     }
     return;
   }
+  double* f = net.end_force.data();
   parallel_for_range(net.domain_count(), threads, [&](std::size_t begin, std::size_t end) {
     for (std::size_t d = begin; d < end; ++d) {
       const double pr = net.pressure[d];
       const std::uint32_t b0 = net.first[d], n = net.first[d + 1] - b0;
       for (std::uint32_t k = 0; k < n; ++k) {
         const std::size_t s = b0 + k;
-        net.end_fx[2 * s] = net.end_fy[2 * s] = net.end_fx[2 * s + 1] = net.end_fy[2 * s + 1] = 0.0;
+        const std::size_t at[2] = {2 * static_cast<std::size_t>(net.end_rank[2 * s]),
+                                   2 * static_cast<std::size_t>(net.end_rank[2 * s + 1])};
+        f[at[0]] = f[at[0] + 1] = f[at[1]] = f[at[1] + 1] = 0.0;
         edge_shares(p, net, t, d, pr, k, [&](int side, std::uint32_t, double fx, double fy) {
-          net.end_fx[2 * s + static_cast<std::size_t>(side)] = fx;
-          net.end_fy[2 * s + static_cast<std::size_t>(side)] = fy;
+          f[at[side]] = fx;
+          f[at[side] + 1] = fy;
         });
       }
     }
   }, grain);
   parallel_for_range(p.size(), threads, [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
-      p.ext_fx[i] = gather_ends(net, i, 0.0, [&](std::uint32_t c) { return net.end_fx[c]; });
-      p.ext_fy[i] = gather_ends(net, i, 0.0, [&](std::uint32_t c) { return net.end_fy[c]; });
+      double fx = 0.0, fy = 0.0;
+      for (std::uint32_t e = net.particle_end_first[i]; e < net.particle_end_first[i + 1]; ++e) {
+        fx += f[2 * static_cast<std::size_t>(e)];
+        fy += f[2 * static_cast<std::size_t>(e) + 1];
+      }
+      p.ext_fx[i] = fx;
+      p.ext_fy[i] = fy;
     }
   }, grain);
 }
@@ -131,18 +129,21 @@ void add_fluid_stiffness(FluidNetwork& net, const Particles& p, double thickness
     }
     return;
   }
+  // A vertex slot s is the start of edge s (end 2s); the far ends add nothing.
+  double* ks = net.end_stiffness.data();
   parallel_for_range(net.domain_count(), threads, [&](std::size_t begin, std::size_t end) {
     for (std::size_t d = begin; d < end; ++d) {
-      domain_stiffness(net, p, thickness, d,
-                       [&](std::size_t slot, std::uint32_t, double k) { net.slot_stiffness[slot] = k; });
+      domain_stiffness(net, p, thickness, d, [&](std::size_t slot, std::uint32_t, double k) {
+        ks[net.end_rank[2 * slot]] = k;
+        ks[net.end_rank[2 * slot + 1]] = 0.0;
+      });
     }
   }, grain);
-  // A vertex slot s is the start of edge s: end 2s.
   parallel_for_range(p.size(), threads, [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
-      kt[i] = gather_ends(net, i, kt[i], [&](std::uint32_t c) {
-        return (c & 1u) ? 0.0 : net.slot_stiffness[c >> 1];
-      });
+      double k = kt[i];
+      for (std::uint32_t e = net.particle_end_first[i]; e < net.particle_end_first[i + 1]; ++e) k += ks[e];
+      kt[i] = k;
     }
   }, grain);
 }

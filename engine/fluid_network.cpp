@@ -55,10 +55,13 @@ void index_network(FluidNetwork& net, std::size_t particles) {
   for (std::size_t i = 0; i < particles; ++i) ef[i + 1] += ef[i];
   net.particle_end.resize(at.size());
   fill.assign(ef.begin(), ef.end() - 1);
-  for (std::size_t c = 0; c < at.size(); ++c) net.particle_end[fill[at[c]]++] = static_cast<std::uint32_t>(c);
-  net.end_fx.assign(2 * slots, 0.0);
-  net.end_fy.assign(2 * slots, 0.0);
-  net.slot_stiffness.assign(slots, 0.0);
+  net.end_rank.resize(at.size());
+  for (std::size_t c = 0; c < at.size(); ++c) {
+    net.end_rank[c] = fill[at[c]];
+    net.particle_end[fill[at[c]]++] = static_cast<std::uint32_t>(c);
+  }
+  net.end_force.assign(4 * slots, 0.0);
+  net.end_stiffness.assign(2 * slots, 0.0);
   net.pipe_flux.assign(np, 0.0);
   net.grouping_stale = true;
 }
