@@ -39,7 +39,7 @@ trap 'rm -rf "$work"' EXIT
 [[ -n "$cache" ]] || cache="${work}/cache"
 mkdir -p "$cache"
 
-q() { "$fracmap" query --db "$1" --format csv "$2" | tail -n +2; }
+q() { "$fracmap" query --db "$1" --format csv "$2" | tail -n +2 | tr -d '\r'; }
 
 for f in "${fidelities[@]}"; do
   for layout in j2t1 j1t2; do
