@@ -71,7 +71,9 @@ std::string outcome_metrics_json(const engine::PrefractureOutcome& o, const engi
       .add("tip_strands", m.tip_strands)
       .add("decided_at_s", r.decided_at)
       .add("front_needed_m", m.front_needed)
-      .add("band_reading", m.read_per_pore ? "pore" : "bin_mean");
+      .add("band_reading", m.read_per_pore ? "pore" : "bin_mean")
+      .add("band_slip_m", m.slip)  // measured (the trace's side motion, model 9 on); null before
+      .add("band_opening_m", m.band_opening);
   return j.str();
 }
 
