@@ -16,8 +16,8 @@ namespace fracmap::engine {
 namespace {
 
 // The pressure force of domain d (pressure pr) on the two ends of its edge
-// k: `add(v, fx, fy)` for the start vertex, then for the far one. Nothing
-// for a zero pressure or an edge of zero length.
+// k: `add(side, particle, fx, fy)`, side 0 the start vertex, then side 1 the
+// far one. Nothing for a zero pressure or an edge of zero length.
 template <class Add>
 void edge_shares(const Particles& p, const FluidNetwork& net, double t, std::size_t d, double pr,
                  std::uint32_t k, const Add& add) {

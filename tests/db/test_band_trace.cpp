@@ -4,6 +4,7 @@
 // model 9's side motion (slip, opening per bin) round-trips and is optional.
 #include <sqlite3.h>
 
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -57,11 +58,16 @@ TEST(BandTrace, RoundTripKeepsThePeaks) {
   EXPECT_TRUE(read_band_trace(c, "r", 1).empty());  // no such pre-fracture
 }
 
+// A one-sample, two-bin payload as model 7 wrote it (no peak_Pa), with
+// `more` appended (",\"key\":[...]" members).
+std::string model7_payload(const std::string& more = "") {
+  return "{\"prefracture\":0,\"bins\":2,\"samples\":1,\"t_s\":[0.5],\"injected_m3\":[1e-6],"
+         "\"borehole_Pa\":[7e6],\"pressure_Pa\":[1e6,2e6],\"volume_m3\":[1e-7,2e-7],\"fluid_m3\":[]" +
+         more + "}";
+}
+
 TEST(BandTrace, AModel7TraceHasNoPeaks) {
-  // The payload model 7 wrote: no peak_Pa array.
-  Connection c = store(
-      "{\"prefracture\":0,\"bins\":2,\"samples\":1,\"t_s\":[0.5],\"injected_m3\":[1e-6],"
-      "\"borehole_Pa\":[7e6],\"pressure_Pa\":[1e6,2e6],\"volume_m3\":[1e-7,2e-7],\"fluid_m3\":[]}");
+  Connection c = store(model7_payload());
   const std::vector<engine::BandSample> back = read_band_trace(c, "r", 0);
   ASSERT_EQ(back.size(), 1u);
   EXPECT_TRUE(back[0].peak.empty());
@@ -72,18 +78,12 @@ TEST(BandTrace, AModel7TraceHasNoPeaks) {
 }
 
 TEST(BandTrace, PeaksOfAnotherLengthAreRefused) {
-  Connection c = store(
-      "{\"prefracture\":0,\"bins\":2,\"samples\":1,\"t_s\":[0.5],\"injected_m3\":[1e-6],"
-      "\"borehole_Pa\":[7e6],\"pressure_Pa\":[1e6,2e6],\"volume_m3\":[1e-7,2e-7],\"fluid_m3\":[],"
-      "\"peak_Pa\":[3e6]}");
+  Connection c = store(model7_payload(",\"peak_Pa\":[3e6]"));
   EXPECT_THROW(read_band_trace(c, "r", 0), Error);
 }
 
 TEST(BandTrace, SlipWithoutOpeningIsRefused) {
-  Connection c = store(
-      "{\"prefracture\":0,\"bins\":2,\"samples\":1,\"t_s\":[0.5],\"injected_m3\":[1e-6],"
-      "\"borehole_Pa\":[7e6],\"pressure_Pa\":[1e6,2e6],\"volume_m3\":[1e-7,2e-7],\"fluid_m3\":[],"
-      "\"peak_Pa\":[3e6,1e6],\"slip_m\":[1e-6,0],\"opening_m\":[]}");
+  Connection c = store(model7_payload(",\"peak_Pa\":[3e6,1e6],\"slip_m\":[1e-6,0],\"opening_m\":[]"));
   EXPECT_THROW(read_band_trace(c, "r", 0), Error);
 }
 
