@@ -39,11 +39,7 @@ std::int64_t total(const db::StatusCounts& c) {
   return t;
 }
 
-double num(const db::Value& v, double fallback = 0.0) {
-  if (const auto* d = std::get_if<double>(&v)) return *d;
-  if (const auto* i = std::get_if<std::int64_t>(&v)) return static_cast<double>(*i);
-  return fallback;
-}
+double num(const db::Value& v, double fallback = 0.0) { return db::value_number(v, fallback); }
 std::optional<double> opt_num(const db::Value& v) {
   if (std::holds_alternative<std::monostate>(v)) return std::nullopt;
   return num(v);

@@ -9,12 +9,6 @@ namespace fracmap::db {
 
 namespace {
 
-double number(const Value& v) {
-  if (const auto* d = std::get_if<double>(&v)) return *d;
-  if (const auto* i = std::get_if<std::int64_t>(&v)) return static_cast<double>(*i);
-  return 0.0;
-}
-
 std::uint32_t index(const Value& v) {
   if (const auto* i = std::get_if<std::int64_t>(&v)) return static_cast<std::uint32_t>(*i);
   return 0;
@@ -29,15 +23,15 @@ std::vector<engine::Crack> read_cracks(Connection& db, const std::string& run_id
   out.reserve(r.rows.size());
   for (const auto& row : r.rows) {
     engine::Crack c{};
-    c.time = number(row[0]);
-    c.x = number(row[1]);
-    c.y = number(row[2]);
-    c.angle = number(row[3]);
-    c.size = number(row[4]);
-    c.energy = number(row[5]);
+    c.time = value_number(row[0]);
+    c.x = value_number(row[1]);
+    c.y = value_number(row[2]);
+    c.angle = value_number(row[3]);
+    c.size = value_number(row[4]);
+    c.energy = value_number(row[5]);
     const auto* type = std::get_if<std::string>(&row[6]);
     c.type = type && *type == "shear" ? engine::CrackType::shear : engine::CrackType::tensile;
-    c.in_band = number(row[7]) != 0.0 ? 1 : 0;
+    c.in_band = value_number(row[7]) != 0.0 ? 1 : 0;
     c.a = index(row[8]);
     c.b = index(row[9]);
     c.bond = index(row[10]);

@@ -26,6 +26,13 @@ struct Blob {
 };
 using Value = std::variant<std::monostate, std::int64_t, double, std::string, Blob>;
 
+// A column's number: its REAL or INTEGER value, else `fallback` (NULL, text, blob).
+inline double value_number(const Value& v, double fallback = 0.0) {
+  if (const auto* d = std::get_if<double>(&v)) return *d;
+  if (const auto* i = std::get_if<std::int64_t>(&v)) return static_cast<double>(*i);
+  return fallback;
+}
+
 struct QueryResult {
   std::vector<std::string> columns;
   std::vector<std::vector<Value>> rows;

@@ -36,8 +36,7 @@ BandSides choose_band_sides(const Particles& p, const PreFracture& pf, double ox
   BandSides s;
   const double lh = pf.half_length;
   if (!(lh > 0.0)) return s;
-  const double bin_len = std::max(th.bin_diameters * d, 1e-12);
-  const std::size_t bins = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(2.0 * lh / bin_len)));
+  const std::size_t bins = band_bin_count(pf, d, th);
   s.upper.assign(bins, {});
   s.lower.assign(bins, {});
   s.dx0.assign(bins, 0.0);
@@ -48,8 +47,7 @@ BandSides choose_band_sides(const Particles& p, const PreFracture& pf, double ox
     const BandPoint b = band_point(pf, ox, oy, p.x[i], p.y[i]);
     const double across = std::fabs(b.across);
     if (std::fabs(b.along) > lh || across <= inner || across >= outer) continue;
-    const double f = (b.along + lh) / (2.0 * lh) * static_cast<double>(bins);
-    const std::size_t k = std::min(bins - 1, static_cast<std::size_t>(std::max(0.0, f)));
+    const std::size_t k = band_bin_of(pf, bins, b.along);
     (b.across > 0.0 ? s.upper : s.lower)[k].push_back(static_cast<std::uint32_t>(i));
   }
   for (std::size_t k = 0; k < bins; ++k) {

@@ -82,13 +82,23 @@ double normal_stress_on(const PreFracture& pf, double sigma_H, double sigma_h) {
   return sigma_h + (sigma_H - sigma_h) * st * st;
 }
 
+std::size_t band_bin_count(const PreFracture& pf, double d, const ClassifyThresholds& th) {
+  const double bin_len = std::max(th.bin_diameters * d, 1e-12);
+  return std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(2.0 * pf.half_length / bin_len)));
+}
+
+std::size_t band_bin_of(const PreFracture& pf, std::size_t bins, double along) {
+  const double lh = pf.half_length;
+  const double f = (along + lh) / (2.0 * lh) * static_cast<double>(bins);
+  return std::min(bins - 1, static_cast<std::size_t>(std::max(0.0, f)));
+}
+
 BandSample band_sample(const std::vector<PressureSample>& field, const PreFracture& pf,
                        double borehole_x, double borehole_y, double d, const ClassifyThresholds& th) {
   BandSample out;
   const double lh = pf.half_length;
   if (!(lh > 0.0)) return out;
-  const double bin_len = std::max(th.bin_diameters * d, 1e-12);
-  const std::size_t bins = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(2.0 * lh / bin_len)));
+  const std::size_t bins = band_bin_count(pf, d, th);
   out.pressure.assign(bins, 0.0);
   out.volume.assign(bins, 0.0);
   out.fluid.assign(bins, 0.0);
@@ -97,8 +107,7 @@ BandSample band_sample(const std::vector<PressureSample>& field, const PreFractu
   for (const PressureSample& s : field) {
     const BandPoint p = band_point(pf, borehole_x, borehole_y, s.x, s.y);
     if (std::fabs(p.along) > lh || std::fabs(p.across) > reach_across) continue;
-    double f = (p.along + lh) / (2.0 * lh) * static_cast<double>(bins);
-    std::size_t b = std::min(bins - 1, static_cast<std::size_t>(std::max(0.0, f)));
+    const std::size_t b = band_bin_of(pf, bins, p.along);
     out.peak[b] = out.volume[b] > 0.0 ? std::max(out.peak[b], s.pressure) : s.pressure;
     out.pressure[b] += s.pressure * s.volume;
     out.volume[b] += s.volume;

@@ -75,6 +75,12 @@ struct BandSample {
   std::vector<double> slip, opening;
 };
 
+// The length bins of a band (L_h > 0), as band_sample and band_sides.h cut it:
+// their count (bin_diameters d long, at least one), and the bin of a point
+// `along` (m from the band's centre, |along| <= L_h) among `bins`.
+std::size_t band_bin_count(const PreFracture& pf, double particle_diameter, const ClassifyThresholds& thresholds);
+std::size_t band_bin_of(const PreFracture& pf, std::size_t bins, double along);
+
 // The profile of one field along a pre-fracture; time, injected volume and
 // borehole pressure are left for the caller.
 BandSample band_sample(const std::vector<PressureSample>& field, const PreFracture& pf,

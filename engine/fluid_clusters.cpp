@@ -124,10 +124,9 @@ bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
 void update_clusters(FluidNetwork& net, int threads, std::size_t grain) {
     const std::size_t nd = net.domain_count();
   if (!net.grouping_stale && net.grouped_open == net.pipe_open && same_bits(net.grouped_held, net.held)) {
-    // Same grouping: only the volumes moved.
+    // Same grouping: only the volumes moved (cluster_mass and
+    // cluster_pressure are work arrays the flow writes before it reads them).
     cluster_sums(net, threads, grain);
-    std::fill(net.cluster_mass.begin(), net.cluster_mass.end(), 0.0);
-    std::fill(net.cluster_pressure.begin(), net.cluster_pressure.end(), 0.0);
     return;
   }
   net.grouping_stale = false;

@@ -76,29 +76,40 @@ void cluster_pressures(FluidNetwork& net, Split sp) {
   }, sp.grain);
 }
 
-// Moves mass along the finite pipes between clusters by the pressures `pc`:
-// each pipe's flux (parallel), then per domain over its pipes in ascending
-// order (parallel), so each mass takes the additions of a serial loop over
-// pipes in their order. Internal pipes of a cluster carry +0.0, which
-// leaves a mass as it was (a mass of exactly -0.0 aside).
+// The mass pipe k moves over h by the cluster pressures `pc`, from its
+// domain a to b (to the boundary where pipe_b is -1) into f; false for a
+// pipe inside one cluster, or to a sealed boundary or through an open edge
+// (the clusters and holds see to those).
+inline bool pipe_flux(const FluidNetwork& net, const std::vector<double>& pc, double h,
+                      std::size_t k, double& f) {
+  const std::uint32_t ca = net.cluster_of[static_cast<std::size_t>(net.pipe_a[k])];
+  if (net.pipe_b[k] >= 0) {
+    const std::uint32_t cb = net.cluster_of[static_cast<std::size_t>(net.pipe_b[k])];
+    if (ca == cb) return false;
+    f = net.pipe_conductance[k] * (pc[ca] - pc[cb]) * h;
+    return true;
+  }
+  if (!net.params.drained || net.pipe_open[k]) return false;
+  f = net.pipe_conductance[k] * pc[ca] * h;
+  return true;
+}
+
+// Moves mass along the finite pipes between clusters by the pressures `pc`.
+// One thread: pipe by pipe. More: each pipe's flux (parallel), then per
+// domain over its pipes in ascending order (parallel), so each mass takes
+// the additions of the serial loop in its order. A pipe that carries
+// nothing holds +0.0, which leaves a mass as it was (a mass of exactly -0.0
+// aside).
 void move_mass(FluidNetwork& net, const std::vector<double>& pc, double h, Split sp) {
-  const bool drained = net.params.drained;
+  double f = 0.0;
   if (sp.threads <= 1) {
-    // One thread: the plain loop over pipes (the same additions in the same
-    // order, without the gather's second pass).
+    // Without the gather's second pass.
     for (std::size_t k = 0; k < net.pipe_p.size(); ++k) {
-      const auto a = static_cast<std::size_t>(net.pipe_a[k]);
-      const std::uint32_t ca = net.cluster_of[a];
+      if (!pipe_flux(net, pc, h, k, f)) continue;
+      net.mass[static_cast<std::size_t>(net.pipe_a[k])] -= f;
       if (net.pipe_b[k] >= 0) {
-        const auto b = static_cast<std::size_t>(net.pipe_b[k]);
-        const std::uint32_t cb = net.cluster_of[b];
-        if (ca == cb) continue;
-        const double f = net.pipe_conductance[k] * (pc[ca] - pc[cb]) * h;
-        net.mass[a] -= f;
-        net.mass[b] += f;
-      } else if (drained && !net.pipe_open[k]) {
-        const double f = net.pipe_conductance[k] * pc[ca] * h;
-        net.mass[a] -= f;
+        net.mass[static_cast<std::size_t>(net.pipe_b[k])] += f;
+      } else {
         net.outflow += f;
       }
     }
@@ -106,15 +117,8 @@ void move_mass(FluidNetwork& net, const std::vector<double>& pc, double h, Split
   }
   parallel_for_range(net.pipe_p.size(), sp.threads, [&](std::size_t begin, std::size_t end) {
     for (std::size_t k = begin; k < end; ++k) {
-      const std::uint32_t ca = net.cluster_of[static_cast<std::size_t>(net.pipe_a[k])];
-      double f = 0.0;
-      if (net.pipe_b[k] >= 0) {
-        const std::uint32_t cb = net.cluster_of[static_cast<std::size_t>(net.pipe_b[k])];
-        if (ca != cb) f = net.pipe_conductance[k] * (pc[ca] - pc[cb]) * h;
-      } else if (drained && !net.pipe_open[k]) {
-        f = net.pipe_conductance[k] * pc[ca] * h;
-      }
-      net.pipe_flux[k] = f;
+      double fk = 0.0;
+      net.pipe_flux[k] = pipe_flux(net, pc, h, k, fk) ? fk : 0.0;
     }
   }, sp.grain);
   parallel_for_range(net.domain_count(), sp.threads, [&](std::size_t begin, std::size_t end) {
@@ -131,7 +135,7 @@ void move_mass(FluidNetwork& net, const std::vector<double>& pc, double h, Split
       net.mass[d] = m;
     }
   }, sp.grain);
-  if (!drained) return;
+  if (!net.params.drained) return;
   for (std::uint32_t k : net.outer_pipes) net.outflow += net.pipe_flux[k];
 }
 
@@ -317,7 +321,7 @@ bool fluid_step(World& w, FluidNetwork& net, double dt_mech) {
   const double kf = net.params.bulk_modulus;
   // Explicit limit: h K_f sum C / V <= 0.9 in every cluster.
   std::vector<double>& csum = net.scratch;  // reused: this runs every step
-  csum.assign(net.cluster_count(), 0.0);
+  csum.resize(net.cluster_count());  // every entry written below
   cluster_conductance(net, csum, sp);
   double rate = 0.0;
   for (std::size_t c = 0; c < net.cluster_count(); ++c) rate = std::max(rate, kf * csum[c] / net.cluster_volume[c]);

@@ -21,11 +21,12 @@ namespace {
 template <class Add>
 void edge_shares(const Particles& p, const FluidNetwork& net, double t, std::size_t d, double pr,
                  std::uint32_t k, const Add& add) {
+  if (pr == 0.0) return;
   const std::uint32_t b0 = net.first[d], n = net.first[d + 1] - b0;
   const std::uint32_t v = net.vertex[b0 + k], wv = net.vertex[b0 + next_around(k, n)];
   double ex = p.x[wv] - p.x[v], ey = p.y[wv] - p.y[v];
   const double len = std::sqrt(ex * ex + ey * ey);
-  if (pr == 0.0 || !(len > 0.0)) return;
+  if (!(len > 0.0)) return;
   ex /= len;
   ey /= len;
   // Outward normal of a counter-clockwise boundary: the right side.

@@ -19,11 +19,7 @@ std::string sql_quote(const std::string& s) {
   return out + "'";
 }
 
-double value_double(const db::Value& v, double fallback) {
-  if (const auto* d = std::get_if<double>(&v)) return *d;
-  if (const auto* i = std::get_if<std::int64_t>(&v)) return static_cast<double>(*i);
-  return fallback;
-}
+double value_double(const db::Value& v, double fallback) { return db::value_number(v, fallback); }
 
 std::int64_t value_int(const db::Value& v, std::int64_t fallback) {
   if (const auto* i = std::get_if<std::int64_t>(&v)) return *i;
