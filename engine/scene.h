@@ -50,6 +50,9 @@ struct PreFracture {
   double half_length = 0.04;            // m, L_h
   double thickness = 0.005;             // m, L_t
   double strength_ratio = 0.5;          // -, alpha: bond strengths times alpha
+  // -, the tensile strength alone times this as well (1: the reference's
+  // "strengths times alpha"; decision 0035's diagnostic lever)
+  double tensile_factor = 1.0;
   double aperture_ratio = 2.0;          // -, beta: residual aperture times beta
 };
 

@@ -124,10 +124,10 @@ std::size_t mark_prefracture_bonds(World& w, const Scene& scene, double cx, doub
     double qx = p.x[i] + frac * dx, qy = p.y[i] + frac * dy;  // contact point
     std::ptrdiff_t band = band_of(scene.prefractures, cx, cy, qx, qy);
     if (band >= 0) {
-      double alpha = scene.prefractures[static_cast<std::size_t>(band)].strength_ratio;
+      const PreFracture& pf = scene.prefractures[static_cast<std::size_t>(band)];
       w.bonds.in_band[k] = 1;
-      w.bonds.tensile_strength[k] *= alpha;
-      w.bonds.shear_strength[k] *= alpha;
+      w.bonds.tensile_strength[k] *= pf.strength_ratio * pf.tensile_factor;
+      w.bonds.shear_strength[k] *= pf.strength_ratio;
       ++marked;
     }
   }

@@ -84,12 +84,18 @@ std::string canonical_json(const engine::Scene& scene, std::string_view fidelity
   std::vector<std::map<std::string, std::string>> prefractures(scene.prefractures.size());
   for (const FieldSpec& f : scene_fields()) {
     if (!f.identity) continue;
+    auto left_out = [&f](const Value& v) {
+      const double* d = std::get_if<double>(&v);
+      return f.canonical_default && d && *d == *f.canonical_default;
+    };
     if (f.scope == FieldScope::prefracture) {
       for (std::size_t i = 0; i < scene.prefractures.size(); ++i) {
-        prefractures[i][std::string(f.engine_path)] = value_json(f.get(scene, i));
+        Value v = f.get(scene, i);
+        if (!left_out(v)) prefractures[i][std::string(f.engine_path)] = value_json(v);
       }
       continue;
     }
+    if (left_out(f.get(scene, 0))) continue;
     const std::string path(f.engine_path);
     const auto dot = path.find('.');
     if (dot == std::string::npos) {

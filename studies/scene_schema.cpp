@@ -96,12 +96,12 @@ struct Row {
 template <auto... Ms>
 FieldSpec scene_field(Row r, bool identity = true) {
   return FieldSpec{r.key, r.path, r.kind, r.unit, r.range, r.description, {}, identity,
-                   FieldScope::scene, &get_scene<Ms...>, &set_scene<Ms...>};
+                   FieldScope::scene, &get_scene<Ms...>, &set_scene<Ms...>, std::nullopt};
 }
 template <auto M>
-FieldSpec pf_field(Row r) {
+FieldSpec pf_field(Row r, std::optional<double> canonical_default = std::nullopt) {
   return FieldSpec{r.key, r.path, r.kind, r.unit, r.range, r.description, {}, true,
-                   FieldScope::prefracture, &get_pf<M>, &set_pf<M>};
+                   FieldScope::prefracture, &get_pf<M>, &set_pf<M>, canonical_default};
 }
 
 using K = ValueKind;
@@ -207,6 +207,11 @@ std::vector<FieldSpec> build_fields() {
   f.push_back(pf_field<&PreFracture::strength_ratio>(
       {"prefracture.strength_ratio", "strength_ratio", K::number, U::none, closed(0, 10),
        "alpha: bond strengths in the band times alpha"}));
+  f.push_back(pf_field<&PreFracture::tensile_factor>(
+      {"prefracture.tensile_factor", "tensile_factor", K::number, U::none, open_min(0, 100),
+       "band bonds' tensile strength times alpha times this (1: both strengths times alpha, "
+       "the reference's; a diagnostic lever, decision 0035)"},
+      1.0));
   f.push_back(pf_field<&PreFracture::aperture_ratio>(
       {"prefracture.aperture_ratio", "aperture_ratio", K::number, U::none, open_min(0, 1e3),
        "beta: residual aperture in the band times beta"}));

@@ -48,6 +48,10 @@ struct FieldSpec {
   // index selects the pre-fracture for FieldScope::prefracture (ignored otherwise).
   Value (*get)(const engine::Scene&, std::size_t index);
   void (*set)(engine::Scene&, std::size_t index, const Value&);
+  // A number field added after runs were stored: at this value it is left
+  // out of the canonical form, so those runs keep their ids (a reader takes
+  // an absent key as the default).
+  std::optional<double> canonical_default;
 
   std::string_view section() const;  // "confinement"
   std::string_view name() const;     // "sigma_H"

@@ -87,6 +87,19 @@ TEST(StudyCanonical, DifferentValuesHashDifferent) {
   EXPECT_NE(base, id_of(kHead + "seeds = [2]\n"));
 }
 
+// A key added after runs were stored stays out of the canonical form at its
+// default, so those runs keep their ids; any other value is identity.
+TEST(StudyCanonical, ALaterKeyAtItsDefaultIsLeftOut) {
+  const fracmap::engine::Scene s = load_scene_text("preset = \"zhou2008-lab\"\n", "s.toml", "fast");
+  EXPECT_EQ(canonical_json(s, "fast").find("tensile_factor"), std::string::npos);
+  const std::string base = id_of(kHead);
+  EXPECT_EQ(base, id_of(kHead + "[overrides]\n\"prefracture.tensile_factor\" = 1\n"));
+  EXPECT_NE(base, id_of(kHead + "[overrides]\n\"prefracture.tensile_factor\" = 2\n"));
+  fracmap::engine::Scene t = s;
+  t.prefractures.at(0).tensile_factor = 2.0;
+  EXPECT_NE(canonical_json(t, "fast").find("\"tensile_factor\":2"), std::string::npos);
+}
+
 TEST(StudyCanonical, NameAndThreadsAreNotIdentity) {
   const std::string base = id_of(kHead);
   EXPECT_EQ(base, id_of(kHead + "name = \"other\"\n"));
