@@ -204,13 +204,15 @@ void print(const std::vector<Row>& rows, bool json) {
                            "\"dilation_time_s\":{},\"breakout_time_s\":{},\"arrest_time_s\":{},"
                            "\"crossed_later\":{},\"front_plus_m\":{},\"front_minus_m\":{},"
                            "\"away_pressure_Pa\":{},\"front_needed_m\":{},"
-                           "\"band_reading\":\"{}\",\"band_slip_m\":{},\"band_opening_m\":{}}}",
+                           "\"band_reading\":\"{}\",\"band_slip_m\":{},\"band_opening_m\":{},"
+                           "\"zone_lo_along_m\":{},\"zone_hi_along_m\":{}}}",
                            engine::to_string(r.now->cls), json_or_null(sub), m.far_reach, m.tip_cracks,
                            m.strands, m.pressurised_fraction, opt(m.pressurised_time), m.band_tensile,
                            m.band_shear, opt(m.time_reached), opt(m.dilation_time), opt(m.breakout_time),
                            opt(m.arrest_time), m.crossed_later ? "true" : "false", m.front_plus,
                            m.front_minus, m.away_pressure, m.front_needed,
-                           m.read_per_pore ? "pore" : "bin_mean", opt(m.slip), opt(m.band_opening));
+                           m.read_per_pore ? "pore" : "bin_mean", opt(m.slip), opt(m.band_opening),
+                           opt(m.zone_lo_along), opt(m.zone_hi_along));
       } else {
         out += ",\"class\":null}";
       }

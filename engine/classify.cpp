@@ -330,8 +330,41 @@ PrefractureOutcome classify(const ClassifyInput& in, const ClassifyThresholds& t
       return static_cast<std::size_t>(
           std::clamp(std::floor((al + f.lh) / bin_len), 0.0, static_cast<double>(bins - 1)));
     };
-    const std::size_t zone_lo = bin_of(ai - passage - bin_len), zone_hi = bin_of(ai + passage + bin_len);
-    side_motion_since(trace, ta, zone_lo, zone_hi, m);
+    // Rules 4 (0038): the fracture's own rock cracks within the reading
+    // half-width h (and half a grain: a crack opens the pores on both its
+    // sides) widen the zone to [a_lo, a_hi] from the time they form; their
+    // pores hold the fracture's fluid wherever its path wandered.
+    std::vector<std::size_t> own;  // time-ordered, as the cracks
+    for (std::size_t i = 0; i < n; ++i) {
+      if (all.on_fracture[i] && !c.any_band[i] && std::fabs(c.across[i]) <= h + 0.5 * d &&
+          std::fabs(c.along[i]) <= f.lh + 0.5 * d) {
+        own.push_back(i);
+      }
+    }
+    auto footprint = [&](double t) {
+      std::pair<double, double> z{ai, ai};
+      for (std::size_t i : own) {
+        if (c.t[i] > t) break;
+        z.first = std::min(z.first, c.along[i]);
+        z.second = std::max(z.second, c.along[i]);
+      }
+      return z;
+    };
+    // On each side the fracture's own stretch of band from a_i: the straight
+    // passage, or farther where its cracks lie; the front must pass it by D.
+    struct Footprint {
+      double minus, plus;  // m from a_i
+    };
+    auto own_stretch = [&](double t) {
+      const auto [lo, hi] = footprint(t);
+      return Footprint{std::max(passage, ai - lo), std::max(passage, hi - ai)};
+    };
+    const auto [cracks_lo, cracks_hi] = footprint(kInf);  // arrest's "away" is beyond these (rules 3: a_i)
+    const Footprint at_end = own_stretch(kInf);
+    const double end_lo = ai - at_end.minus, end_hi = ai + at_end.plus;
+    m.zone_lo_along = end_lo;
+    m.zone_hi_along = end_hi;
+    side_motion_since(trace, ta, bin_of(end_lo - bin_len), bin_of(end_hi + bin_len), m);
     const double away = f.link + bin_len;
     double away_max = 0.0;
     for (const BandSample& s : trace) {
@@ -339,6 +372,8 @@ PrefractureOutcome classify(const ClassifyInput& in, const ClassifyThresholds& t
       // The pressure front: the pressurised stretch through the zone's
       // pressurised bins (bins without a pore are passed over), measured
       // from the intersection.
+      const Footprint own_now = own_stretch(s.time);
+      const std::size_t zone_lo = bin_of(ai - own_now.minus - bin_len), zone_hi = bin_of(ai + own_now.plus + bin_len);
       auto above = [&](std::size_t b) { return s.volume[b] > 0.0 && bin_reading(s, b) > sigma_n; };
       double plus = 0.0, minus = 0.0;
       std::size_t lo = bins, hi = 0;
@@ -363,7 +398,7 @@ PrefractureOutcome classify(const ClassifyInput& in, const ClassifyThresholds& t
       }
       m.front_plus = std::max(m.front_plus, plus);
       m.front_minus = std::max(m.front_minus, minus);
-      if (!m.dilation_time && std::max(plus, minus) >= m.front_needed &&
+      if (!m.dilation_time && (plus >= front_base + own_now.plus || minus >= front_base + own_now.minus) &&
           count_in(band_tensile_t, -kInf, s.time) >= th.dilate_min_tensile) {
         m.dilation_time = s.time;
       }
@@ -371,7 +406,7 @@ PrefractureOutcome classify(const ClassifyInput& in, const ClassifyThresholds& t
       double away_now = 0.0;
       for (std::size_t b = 0; b < bins; ++b) {
         const double centre = (static_cast<double>(b) + 0.5) * bin_len - f.lh;
-        if (std::fabs(centre - ai) <= away || s.volume[b] <= 0.0) continue;
+        if ((centre >= cracks_lo - away && centre <= cracks_hi + away) || s.volume[b] <= 0.0) continue;
         away_now = std::max(away_now, bin_reading(s, b));
       }
       away_max = std::max(away_max, away_now);

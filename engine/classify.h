@@ -34,9 +34,9 @@ enum class InteractionClass : std::uint8_t {
 };
 enum class CrossSubtype : std::uint8_t { none = 0, single = 1, multiple = 2, offset = 3, tip = 4 };
 
-// The rules these functions implement (docs/decisions/0016, 0028), stored with
-// every outcome.
-inline constexpr std::string_view kClassifyRules = "fracmap-classify-3";
+// The rules these functions implement (docs/decisions/0016, 0028, 0038),
+// stored with every outcome.
+inline constexpr std::string_view kClassifyRules = "fracmap-classify-4";
 
 std::string_view to_string(InteractionClass c);
 std::string_view to_string(CrossSubtype s);
@@ -128,6 +128,10 @@ struct PrefractureMetrics {
   // m, where the arrival crack's line along x meets the band's mid-line:
   // the intersection the pressure front is measured from (0028).
   std::optional<double> intersection_along;
+  // m, the intersection zone's ends at the last sample: the intersection
+  // widened by the fracture's own rock cracks in the band's footprint
+  // (rules 4, 0038); the front is measured beyond them.
+  std::optional<double> zone_lo_along, zone_hi_along;
   std::optional<double> reinitiation_along;  // m, root of the first crossing strand
   // Hydraulic-fracture cracks past either end of the band (|along| > L_h)
   // on its far side.

@@ -81,6 +81,8 @@ Geometry crack_geometry(const Cracks& c, std::size_t n, const Frame& f, double b
     if (!(borehole_radius > 0.0) && nearest < n) hydraulic[label[nearest]] = 1;
   }
   auto on_hf = [&](std::size_t i) { return hydraulic[label[i]] != 0; };
+  g.on_fracture.resize(n);
+  for (std::size_t i = 0; i < n; ++i) g.on_fracture[i] = on_hf(i) ? 1 : 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (!on_hf(i)) continue;
     g.hydraulic_cracks += 1;

@@ -44,6 +44,7 @@ struct Geometry {
   double far_reach = 0.0;
   std::size_t through_strands = 0, tip_strands = 0;
   std::size_t first_root = 0;  // index of the earliest crossing root; n: none
+  std::vector<std::uint8_t> on_fracture;  // per crack of the n: on the hydraulic fracture's paths
   bool crossing() const { return reached && through_strands + tip_strands > 0; }
 };
 

@@ -73,7 +73,10 @@ std::string outcome_metrics_json(const engine::PrefractureOutcome& o, const engi
       .add("front_needed_m", m.front_needed)
       .add("band_reading", m.read_per_pore ? "pore" : "bin_mean")
       .add("band_slip_m", m.slip)  // measured (the trace's side motion, model 9 on); null before
-      .add("band_opening_m", m.band_opening);
+      .add("band_opening_m", m.band_opening)
+      .add("intersection_along_m", m.intersection_along)
+      .add("zone_lo_along_m", m.zone_lo_along)
+      .add("zone_hi_along_m", m.zone_hi_along);
   return j.str();
 }
 

@@ -621,3 +621,69 @@ TEST(Classify, OnePressurisedPoreAwayFromTheIntersectionIsFluidAlongTheBand) {
   EXPECT_EQ(o.cls, fe::InteractionClass::arrest);
   EXPECT_LT(o.metrics.away_pressure, 1.1e6);
 }
+
+// Rules 4 (docs/decisions/0038): the fracture's own cracks widen the zone.
+
+namespace {
+
+// theta 30, the fast run of decision 0035 drawn at this test's scale: the
+// fracture arrives along y = -4.5 mm (its line meets the mid-line at along
+// -9 mm), steps up one grain and a half to y = 2 mm, passes through the band
+// there (its line meets the mid-line at along +4 mm) and goes on along x.
+fe::ClassifyInput wandering_crossing() {
+  fe::ClassifyInput in = base(kPi / 6.0);
+  line(in, 5.5, -4.5, 24.0, -4.5, 0.0);
+  line(in, 24.0, -3.0, 24.0, 1.0, 0.019);  // the step, linked to both
+  line(in, 25.0, 2.0, 36.0, 2.0, 0.025);
+  line(in, 37.0, 2.0, 46.0, 2.0, 0.035, fe::CrackType::tensile, true);
+  line(in, 47.0, 2.0, 85.0, 2.0, 0.05);
+  return in;
+}
+
+// Its open pores along y = 2 mm, at the borehole's 8 MPa.
+std::vector<fe::PressureSample> wandering_path() {
+  std::vector<fe::PressureSample> path;
+  for (double x = 30.25; x < 50.0; x += 0.5) path.push_back({x * kMm, 2 * kMm, 8e6, 1e-8, 1e-8});
+  return path;
+}
+
+}  // namespace
+
+TEST(Classify, AWanderingFractureOwnPassageIsNoFront) {
+  fe::ClassifyInput in = wandering_crossing();
+  sample(in, 0.0, matrix(in, 0.2e6));
+  sample(in, 0.06, matrix(in, 0.2e6) + wandering_path());
+  sample(in, 0.2, matrix(in, 0.2e6) + wandering_path());
+  fe::PrefractureOutcome o = fe::classify(in);
+  ASSERT_TRUE(o.metrics.intersection_along.has_value());
+  EXPECT_NEAR(*o.metrics.intersection_along, -9.0 * kMm, 0.1 * kMm);
+  // From a_i the path's pores in the band's outline reach 21 mm along it
+  // (to the end of the 8-12 mm bin), more than rules 3's D + passage
+  // (16.1 mm): rules 3 called this a dilation.
+  EXPECT_NEAR(o.metrics.front_plus, 21.0 * kMm, 0.1 * kMm);
+  EXPECT_GT(o.metrics.front_plus, o.metrics.front_needed);
+  // Its own rock cracks within h + d/2 = 4.5 mm of the mid-line reach along
+  // 11.4 mm (x = 52.5 mm on y = 2): the front must pass that by D.
+  ASSERT_TRUE(o.metrics.zone_hi_along.has_value());
+  EXPECT_NEAR(*o.metrics.zone_hi_along, 11.4 * kMm, 0.6 * kMm);
+  EXPECT_FALSE(o.metrics.dilation_time.has_value());
+  EXPECT_EQ(o.cls, fe::InteractionClass::cross);
+  // The 6.5 mm step puts the far-side root 13 mm along the band from the
+  // arrival's line, past the offset limit (max(3 d, 0.1 L_h) = 6 mm).
+  EXPECT_EQ(o.subtype, fe::CrossSubtype::offset);
+}
+
+TEST(Classify, FluidAlongTheBandBeyondAWanderingPassageIsADilation) {
+  fe::ClassifyInput in = wandering_crossing();
+  sample(in, 0.0, matrix(in, 0.2e6));
+  const auto wet = matrix(in, 0.2e6) + wandering_path() + pores(in, 0, 30, 8e6, 1e-8);
+  sample(in, 0.06, wet);
+  sample(in, 0.2, wet);
+  fe::PrefractureOutcome o = fe::classify(in);
+  // To along 32 mm: 41 mm from a_i, D = 10 mm beyond the cracks' 11.4 mm.
+  EXPECT_NEAR(o.metrics.front_plus, 41.0 * kMm, 0.1 * kMm);
+  EXPECT_EQ(o.cls, fe::InteractionClass::dilate);
+  ASSERT_TRUE(o.metrics.dilation_time.has_value());
+  EXPECT_DOUBLE_EQ(*o.metrics.dilation_time, 0.06);
+  EXPECT_TRUE(o.metrics.crossed_later);
+}

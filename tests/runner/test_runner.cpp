@@ -528,7 +528,7 @@ TEST(RunRecord, OutcomeMetricsJsonKeepsTheStoredText) {
   ASSERT_TRUE(error.empty()) << error;
   ASSERT_EQ(rec.outcomes.size(), 2u);
   EXPECT_EQ(rec.outcomes[0].metrics_json,
-            "{\"rules\":\"fracmap-classify-3\",\"far_cracks\":12,\"tip_cracks\":3,"
+            "{\"rules\":\"fracmap-classify-4\",\"far_cracks\":12,\"tip_cracks\":3,"
             "\"hydraulic_cracks\":40,\"reached\":true,\"normal_stress_Pa\":13000000,"
             "\"shear_stress_Pa\":-2598076.211353316,\"max_band_pressure_Pa\":14567890.123,"
             "\"band_shear_length_m\":0.30000000000000004,\"cracks_before_injection\":0,\"events\":3,"
@@ -541,9 +541,10 @@ TEST(RunRecord, OutcomeMetricsJsonKeepsTheStoredText) {
             "\"away_pressure_Pa\":1.7976931348623157e+308,\"borehole_pressure_end_Pa\":3000000,"
             "\"band_fluid_fraction\":0.25,\"band_shear_after_arrival\":7,\"through_strands\":2,"
             "\"tip_strands\":1,\"decided_at_s\":0.00725,\"front_needed_m\":0.012,"
-            "\"band_reading\":\"pore\",\"band_slip_m\":2.5e-06,\"band_opening_m\":0}");
+            "\"band_reading\":\"pore\",\"band_slip_m\":2.5e-06,\"band_opening_m\":0,"
+            "\"intersection_along_m\":null,\"zone_lo_along_m\":null,\"zone_hi_along_m\":null}");
   EXPECT_EQ(rec.outcomes[1].metrics_json,
-            "{\"rules\":\"fracmap-classify-3\",\"far_cracks\":0,\"tip_cracks\":0,"
+            "{\"rules\":\"fracmap-classify-4\",\"far_cracks\":0,\"tip_cracks\":0,"
             "\"hydraulic_cracks\":0,\"reached\":false,\"normal_stress_Pa\":0,\"shear_stress_Pa\":0,"
             "\"max_band_pressure_Pa\":0,\"band_shear_length_m\":0,\"cracks_before_injection\":0,"
             "\"events\":3,\"events_zero_moment\":1,\"particle_diameter_m\":0.00123,"
@@ -555,7 +556,8 @@ TEST(RunRecord, OutcomeMetricsJsonKeepsTheStoredText) {
             "\"borehole_pressure_end_Pa\":0,\"band_fluid_fraction\":null,"
             "\"band_shear_after_arrival\":0,\"through_strands\":0,\"tip_strands\":0,"
             "\"decided_at_s\":0.00725,\"front_needed_m\":0,\"band_reading\":\"bin_mean\","
-            "\"band_slip_m\":null,\"band_opening_m\":null}");
+            "\"band_slip_m\":null,\"band_opening_m\":null,\"intersection_along_m\":null,"
+            "\"zone_lo_along_m\":null,\"zone_hi_along_m\":null}");
 
   // A metric that is not finite is null, not "nan" (which is not JSON: the
   // database writer refused the whole run).

@@ -56,7 +56,7 @@ check "rows unchanged" "$(cmp -s before.txt after.txt && echo same)" same
 # and pressurised fraction with the default thresholds; thresholds no crack
 # count can meet leave no crossing or dilation. The database is not written.
 check "a band trace per run" "$(q "SELECT count(*) FROM snapshots WHERE kind = 'band_trace'")" 12
-check "rules stored" "$(q "SELECT count(*) FROM outcomes WHERE json_extract(metrics_json, '$.rules') = 'fracmap-classify-3'")" 12
+check "rules stored" "$(q "SELECT count(*) FROM outcomes WHERE json_extract(metrics_json, '$.rules') = 'fracmap-classify-4'")" 12
 q "SELECT run_id || ' ' || pressurised_fraction FROM outcomes" > fractions.txt
 "$fracmap" classify --db z.db --study zhou2008@draft --json > same.json
 check "classify exit code" "$?" 0
