@@ -15,6 +15,7 @@
 
 #include "engine/fluid.h"
 #include "engine/genesis.h"
+#include "engine/grading.h"
 #include "engine/prefracture.h"
 #include "engine/world.h"
 #include "studies/scene_file.h"
@@ -33,7 +34,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   fracmap::study::SpecimenCache cache{argc > 2 ? argv[2] : ""};
-  auto specimen = cache.get(scene.material, scene.specimen, 2);
+  auto specimen = cache.get(scene.material, fe::genesis_spec(scene), 2);
   fe::WorldSettings ws;
   auto w = fe::make_world(*specimen, ws);
   const double cx = 0.5 * (specimen->walls[0] + specimen->walls[1]);

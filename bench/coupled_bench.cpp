@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "engine/grading.h"
 #include "engine/simulation.h"
 #include "studies/scene_file.h"
 #include "studies/specimen_cache.h"
@@ -39,7 +40,7 @@ int main(int argc, char** argv) {
       fidelity, injected_s);
   fe::Scene scene = fracmap::study::load_scene_text(text, "coupled_bench.toml");
   fracmap::study::SpecimenCache cache{cache_dir};
-  auto specimen = cache.get(scene.material, scene.specimen, 2);
+  auto specimen = cache.get(scene.material, fe::genesis_spec(scene), 2);
   for (int threads : counts) {
     scene.numerics.threads = threads;
     fe::SimulationResult r = fe::simulate(scene, *specimen);

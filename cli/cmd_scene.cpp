@@ -18,6 +18,7 @@
 
 #include "cli/commands.h"
 #include "engine/field_metrics.h"
+#include "engine/grading.h"
 #include "engine/simulation.h"
 #include "studies/estimate.h"
 #include "studies/scene_file.h"
@@ -84,7 +85,7 @@ int run_scene(const SceneArgs& a) {
                "likely end step_budget_exceeded\n", estimate.largest_steps, a.max_steps);
   }
   study::SpecimenCache cache{a.cache.empty() ? std::filesystem::path{} : std::filesystem::path{a.cache}};
-  auto specimen = cache.get(scene.material, scene.specimen, a.threads);
+  auto specimen = cache.get(scene.material, engine::genesis_spec(scene), a.threads);
   // A live progress line on a terminal; nothing when stderr is a file or pipe.
   engine::SimulationControl control;
   control.max_steps = a.max_steps;

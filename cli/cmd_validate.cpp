@@ -18,7 +18,7 @@ namespace {
 
 void print_summary(const study::Study& s) {
   const engine::Scene& first = s.points.front().scene;
-  const double disks = study::estimated_particle_count(first.specimen);
+  const double disks = study::estimated_particle_count(first);
   if (s.kind == study::InputKind::scene) {
     fmt::print("OK scene {} ({}): {}, fidelity {}, ~{:.0f} disks, run {}\n", s.name, s.file,
                s.scene_ref.empty() ? std::string("engine defaults") : "preset " + s.scene_ref,

@@ -14,6 +14,7 @@ add_library(fracmap_engine
   fluid_graph.cpp
   fluid_network.cpp
   genesis.cpp
+  grading.cpp
   integrate.cpp
   labtest.cpp
   magnitudes.cpp

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/grading.h"
 #include "engine/random.h"
 
 namespace fracmap::engine {
@@ -12,7 +13,13 @@ namespace {
 constexpr double kPi = 3.141592653589793;
 
 // Random streams of genesis (independent by construction).
-enum Stream : std::uint64_t { kRadius = 1, kPlacement = 2, kTensile = 3, kShear = 4 };
+enum Stream : std::uint64_t {
+  kRadius = 1,
+  kPlacement = 2,
+  kTensile = 3,
+  kShear = 4,
+  kGradedPlacement = 5
+};
 
 double mean_square_radius(double rmin, double rmax) {
   if (rmax - rmin < 1e-15 * rmax) return rmin * rmin;
@@ -69,6 +76,84 @@ void place_without_overlap(World& w, const std::vector<double>& radius, double w
   }
 }
 
+// Random sequential addition on a graded specimen: disk i has the unit radius
+// unit[i] in [r_min, r_g r_min] times s0 times the local scale at the spot it
+// lands on. Spots are drawn with density 1/scale^2 (rejection), so the number
+// of disks per area follows the local grain size; the cell grid is sized by
+// the largest disk.
+void place_graded(World& w, const std::vector<double>& unit, double s0, const Grading& g,
+                  double width, double height, const CounterRng& rng) {
+  double umax = 0.0;
+  for (double u : unit) umax = std::max(umax, u);
+  const double cell = 2.0 * umax * s0 * g.ratio;
+  auto nx = static_cast<std::int64_t>(width / cell) + 1;
+  auto ny = static_cast<std::int64_t>(height / cell) + 1;
+  std::vector<std::vector<std::uint32_t>> grid(static_cast<std::size_t>(nx * ny));
+  Particles& p = w.particles;
+  for (std::size_t i = 0; i < unit.size(); ++i) {
+    double px = 0.5 * width, py = 0.5 * height, r = unit[i] * s0;
+    std::uint64_t c = static_cast<std::uint64_t>(i) << 17;
+    for (std::uint64_t k = 0; k < 512; ++k) {
+      // A spot inside the box with density 1/scale^2 (at most 64 draws,
+      // then the last one, pulled inside).
+      for (std::uint64_t j = 0; j < 64; ++j) {
+        px = width * rng.uniform(c);
+        py = height * rng.uniform(c + 1);
+        const double scale = grading_scale(g, px, py);
+        const bool accept = rng.uniform(c + 2) * scale * scale < 1.0;
+        c += 3;
+        r = unit[i] * s0 * scale;
+        const bool inside = px >= r && px <= width - r && py >= r && py <= height - r;
+        if (inside && accept) break;
+      }
+      px = std::clamp(px, r, width - r);
+      py = std::clamp(py, r, height - r);
+      auto cx = std::min(static_cast<std::int64_t>(px / cell), nx - 1);
+      auto cy = std::min(static_cast<std::int64_t>(py / cell), ny - 1);
+      bool free = true;
+      for (std::int64_t gy = std::max<std::int64_t>(0, cy - 1); free && gy <= std::min(ny - 1, cy + 1); ++gy) {
+        for (std::int64_t gx = std::max<std::int64_t>(0, cx - 1); free && gx <= std::min(nx - 1, cx + 1); ++gx) {
+          for (std::uint32_t j : grid[static_cast<std::size_t>(gy * nx + gx)]) {
+            double dx = p.x[j] - px, dy = p.y[j] - py, reach = p.radius[j] + r;
+            if (dx * dx + dy * dy < reach * reach) {
+              free = false;
+              break;
+            }
+          }
+        }
+      }
+      if (free) break;
+    }
+    std::size_t id = p.add(px, py, r);
+    auto cx = std::min(static_cast<std::int64_t>(px / cell), nx - 1);
+    auto cy = std::min(static_cast<std::int64_t>(py / cell), ny - 1);
+    grid[static_cast<std::size_t>(cy * nx + cx)].push_back(static_cast<std::uint32_t>(id));
+  }
+}
+
+// Integral of 1/scale^2 over the box, m^2: the area a uniform specimen of
+// the fine size would fill with the same number of disks. Midpoint rule on
+// cells no larger than r_min and a tenth of the transition.
+double graded_equivalent_area(const SpecimenSpec& spec) {
+  const Grading& g = spec.grading;
+  double h = spec.radius_min;
+  if (g.transition > 0.0) h = std::min(h, 0.1 * g.transition);
+  const auto cells = [&](double len) {
+    return static_cast<std::size_t>(std::clamp(std::ceil(len / h), 16.0, 4096.0));
+  };
+  const std::size_t nx = cells(spec.width), ny = cells(spec.height);
+  const double hx = spec.width / static_cast<double>(nx), hy = spec.height / static_cast<double>(ny);
+  double sum = 0.0;
+  for (std::size_t j = 0; j < ny; ++j) {
+    for (std::size_t i = 0; i < nx; ++i) {
+      const double s = grading_scale(g, (static_cast<double>(i) + 0.5) * hx,
+                                     (static_cast<double>(j) + 0.5) * hy);
+      sum += 1.0 / (s * s);
+    }
+  }
+  return sum * hx * hy;
+}
+
 void set_radii(World& w, const std::vector<double>& base, double scale) {
   for (std::size_t i = 0; i < base.size(); ++i) w.particles.radius[i] = base[i] * scale;
   w.update_masses();
@@ -78,8 +163,10 @@ void set_radii(World& w, const std::vector<double>& base, double scale) {
 
 std::size_t expected_particle_count(const SpecimenSpec& spec) {
   double rmin = spec.radius_min, rmax = spec.radius_min * spec.radius_ratio;
-  double n = (1.0 - spec.porosity) * spec.width * spec.height /
-             (kPi * mean_square_radius(rmin, rmax));
+  // A graded box holds as many disks as a uniform fine one of its
+  // equivalent area (the integral of the local disk density).
+  const double area = spec.grading.graded() ? graded_equivalent_area(spec) : spec.width * spec.height;
+  double n = (1.0 - spec.porosity) * area / (kPi * mean_square_radius(rmin, rmax));
   return static_cast<std::size_t>(std::llround(n));
 }
 
@@ -129,9 +216,18 @@ Specimen make_specimen(const Material& material, const SpecimenSpec& spec,
 
   // Placement at half radius: area fraction (1-n)/4, far below jamming.
   const double s0 = 0.5;
-  std::vector<double> small(n);
-  for (std::size_t i = 0; i < n; ++i) small[i] = base[i] * s0;
-  place_without_overlap(w, small, spec.width, spec.height, place_rng);
+  const Grading& grading = spec.grading;
+  if (grading.graded()) {
+    // Each disk's size follows the spot it lands on; expansion scales all
+    // radii by one factor, so the grading survives it.
+    place_graded(w, base, s0, grading, spec.width, spec.height,
+                 CounterRng(spec.seed, kGradedPlacement));
+    for (std::size_t i = 0; i < n; ++i) base[i] = w.particles.radius[i] / s0;
+  } else {
+    std::vector<double> small(n);
+    for (std::size_t i = 0; i < n; ++i) small[i] = base[i] * s0;
+    place_without_overlap(w, small, spec.width, spec.height, place_rng);
+  }
   w.walls.pos = {0.0, spec.width, 0.0, spec.height};
   w.update_masses();
   w.configure_walls();
@@ -184,7 +280,10 @@ Specimen make_specimen(const Material& material, const SpecimenSpec& spec,
       if (coord[i] >= 3 || gaps[i].size() < 3) continue;
       std::sort(gaps[i].begin(), gaps[i].end());
       double need = w.particles.radius[i] + std::max(0.0, gaps[i][2]) + 1e-4 * rmin;
-      double grown = std::min({need, rmax, 1.05 * w.particles.radius[i]});
+      // Never beyond the local r_max (r_max itself on a uniform specimen).
+      const double local_max =
+          grading.graded() ? rmax * grading_scale(grading, w.particles.x[i], w.particles.y[i]) : rmax;
+      double grown = std::min({need, local_max, 1.05 * w.particles.radius[i]});
       if (grown > w.particles.radius[i]) {
         w.particles.radius[i] = grown;
         any = true;
@@ -225,7 +324,13 @@ Specimen make_specimen(const Material& material, const SpecimenSpec& spec,
     std::uint32_t i = w.contacts.a[k], j = w.contacts.b[k];
     double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
     double gap = std::sqrt(dx * dx + dy * dy) - p.radius[i] - p.radius[j];
-    if (gap >= gap_limit) continue;
+    // A graded pair bonds within bond_gap times its local r_min (at the
+    // pair's midpoint).
+    const double limit =
+        grading.graded()
+            ? gap_limit * grading_scale(grading, 0.5 * (p.x[i] + p.x[j]), 0.5 * (p.y[i] + p.y[j]))
+            : gap_limit;
+    if (gap >= limit) continue;
     std::uint64_t id = s.bond_a.size();
     s.bond_a.push_back(i);
     s.bond_b.push_back(j);

@@ -27,6 +27,34 @@ struct Material {
   double bond_shear_std = 2.0e6;        // Pa, tau_c standard deviation
 };
 
+// One piece of a graded specimen's fine region (docs/decisions/0036): the
+// points within `margin` of a rectangle of half sizes (half_length along
+// theta, half_width across) centred at (cx, cy), specimen coordinates. A
+// segment is a rectangle of half_width 0, a disk one of zero size.
+struct FineShape {
+  double cx = 0.0, cy = 0.0;            // m
+  double theta = 0.0;                   // rad
+  double half_length = 0.0;             // m
+  double half_width = 0.0;              // m
+  double margin = 0.0;                  // m
+};
+
+// Graded specimen: the least radius r_min(x) is radius_min in the fine region
+// and grows smoothly with the distance d from it to ratio*radius_min at
+// d = transition; radii are drawn in [r_min(x), r_g*r_min(x)]. ratio 1 is a
+// uniform specimen, which keeps its bytes and cache key.
+struct Grading {
+  double ratio = 1.0;                   // -, R: coarse r_min over fine r_min
+  double transition = 0.04;             // m, distance over which r_min grows to R*r_min
+  double margin = 2.0;                  // -, default region's margin, in units of the largest L_h
+  // m, the fine region as a rectangle [min, max] along x and y from the box
+  // centre; both empty: the default region (grading.h)
+  std::vector<double> box_x, box_y;
+  // The fine region genesis reads, resolved from the scene (grading.h).
+  std::vector<FineShape> fine;
+  bool graded() const { return ratio > 1.0; }
+};
+
 // What genesis needs to build a consolidated specimen. The geometry depends
 // only on this struct (genesis runs in a reference material and the
 // consolidation stress is given relative to E_c, so every material sees the
@@ -41,6 +69,7 @@ struct SpecimenSpec {
   double consolidation_strain = 1.2e-4; // -, isotropic stress installed before bonding, over E_c
   double bond_gap = 0.05;               // -, bonds join pairs with gap < bond_gap*r_min
   std::uint64_t seed = 1;               // genesis seed (counter-based generator)
+  Grading grading;                      // uniform unless grading.ratio > 1
 };
 
 // A natural fracture, modelled as a weak, permeable band (PHYSICS.md 2).

@@ -49,9 +49,30 @@ void write_inputs(Writer& w, const Material& m, const SpecimenSpec& s) {
     w.f64(v);
   }
   w.u64(s.seed);
+  // A graded specimen's inputs go on after the uniform ones (the version
+  // word says so), so a uniform specimen keeps its bytes and key.
+  if (s.grading.graded()) {
+    const Grading& g = s.grading;
+    for (double v : {g.ratio, g.transition, g.margin}) w.f64(v);
+    for (const std::vector<double>* box : {&g.box_x, &g.box_y}) {
+      w.u64(box->size());
+      for (double v : *box) w.f64(v);
+    }
+    w.u64(g.fine.size());
+    for (const FineShape& f : g.fine) {
+      for (double v : {f.cx, f.cy, f.theta, f.half_length, f.half_width, f.margin}) w.f64(v);
+    }
+  }
 }
 
-void read_inputs(Reader& r, Material& m, SpecimenSpec& s) {
+// The version word: kGenesisVersion, with kGradedFlag on a graded specimen.
+constexpr std::uint64_t kGradedFlag = std::uint64_t{1} << 32;
+
+std::uint64_t version_word(const SpecimenSpec& s) {
+  return s.grading.graded() ? (kGenesisVersion | kGradedFlag) : kGenesisVersion;
+}
+
+void read_inputs(Reader& r, Material& m, SpecimenSpec& s, bool graded) {
   for (double* v : {&m.density, &m.contact_modulus, &m.stiffness_ratio, &m.friction,
                     &m.bond_modulus, &m.bond_stiffness_ratio, &m.bond_radius_ratio,
                     &m.bond_tensile_mean, &m.bond_tensile_std, &m.bond_shear_mean,
@@ -63,6 +84,28 @@ void read_inputs(Reader& r, Material& m, SpecimenSpec& s) {
     *v = r.f64();
   }
   s.seed = r.u64();
+  if (!graded) return;
+  Grading& g = s.grading;
+  for (double* v : {&g.ratio, &g.transition, &g.margin}) *v = r.f64();
+  for (std::vector<double>* box : {&g.box_x, &g.box_y}) {
+    const std::uint64_t nb = r.u64();
+    if (!r.ok || nb > 2) {
+      r.ok = false;
+      return;
+    }
+    box->resize(nb);
+    for (double& v : *box) v = r.f64();
+  }
+  const std::uint64_t nf = r.u64();
+  if (!r.ok || nf > r.in.size() / 48) {
+    r.ok = false;
+    return;
+  }
+  g.fine.resize(nf);
+  for (FineShape& f : g.fine) {
+    for (double* v : {&f.cx, &f.cy, &f.theta, &f.half_length, &f.half_width, &f.margin}) *v = r.f64();
+  }
+  if (!g.graded()) r.ok = false;  // the flag says graded, the ratio does not
 }
 
 constexpr char kMagic[8] = {'F', 'M', 'S', 'P', 'E', 'C', '0', '1'};
@@ -72,7 +115,7 @@ constexpr char kMagic[8] = {'F', 'M', 'S', 'P', 'E', 'C', '0', '1'};
 std::vector<std::uint8_t> to_bytes(const Specimen& s) {
   Writer w;
   w.bytes(kMagic, sizeof kMagic);
-  w.u64(kGenesisVersion);
+  w.u64(version_word(s.spec));
   write_inputs(w, s.material, s.spec);
   w.u64(s.x.size());
   for (std::size_t i = 0; i < s.x.size(); ++i) {
@@ -102,12 +145,17 @@ bool from_bytes(const std::vector<std::uint8_t>& bytes, Specimen& out, std::stri
     return false;
   }
   Reader r{bytes, sizeof kMagic};
-  if (r.u64() != kGenesisVersion) {
+  const std::uint64_t version = r.u64();
+  if ((version & ~kGradedFlag) != kGenesisVersion) {
     error = "specimen written by another genesis version";
     return false;
   }
   Specimen s;
-  read_inputs(r, s.material, s.spec);
+  read_inputs(r, s.material, s.spec, (version & kGradedFlag) != 0);
+  if (!r.ok) {
+    error = "truncated or corrupt specimen (inputs)";
+    return false;
+  }
   std::uint64_t n = r.u64();
   if (!r.ok || n > bytes.size() / 24) {
     error = "truncated specimen (particles)";
@@ -152,7 +200,7 @@ bool from_bytes(const std::vector<std::uint8_t>& bytes, Specimen& out, std::stri
 
 std::string specimen_key(const Material& material, const SpecimenSpec& spec) {
   Writer w;
-  w.u64(kGenesisVersion);
+  w.u64(version_word(spec));
   write_inputs(w, material, spec);
   std::uint64_t h = 0xCBF29CE484222325ull;
   for (std::uint8_t b : w.out) {

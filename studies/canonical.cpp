@@ -83,7 +83,7 @@ std::string canonical_json(const engine::Scene& scene, std::string_view fidelity
   std::map<std::string, std::map<std::string, std::string>> groups;
   std::vector<std::map<std::string, std::string>> prefractures(scene.prefractures.size());
   for (const FieldSpec& f : scene_fields()) {
-    if (!f.identity) continue;
+    if (!f.identity || (f.present != nullptr && !f.present(scene))) continue;
     if (f.scope == FieldScope::prefracture) {
       for (std::size_t i = 0; i < scene.prefractures.size(); ++i) {
         prefractures[i][std::string(f.engine_path)] = value_json(f.get(scene, i));

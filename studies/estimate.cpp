@@ -10,6 +10,7 @@
 
 #include "db/run_queries.h"
 #include "engine/genesis.h"
+#include "engine/grading.h"
 
 namespace fracmap::study {
 
@@ -44,7 +45,7 @@ double estimated_steps(const engine::Scene& scene) {
 }
 
 double estimated_particle_steps(const engine::Scene& scene) {
-  return static_cast<double>(engine::expected_particle_count(scene.specimen)) *
+  return static_cast<double>(engine::expected_particle_count(engine::genesis_spec(scene))) *
          estimated_steps(scene);
 }
 
@@ -77,7 +78,7 @@ WallEstimate estimate_wall(const std::vector<const engine::Scene*>& scenes, cons
   std::vector<double> cost;
   for (const engine::Scene* s : scenes) {
     const double steps = estimated_steps(*s);
-    const double n = static_cast<double>(engine::expected_particle_count(s->specimen));
+    const double n = static_cast<double>(engine::expected_particle_count(engine::genesis_spec(*s)));
     cost.push_back(n * steps * rate.seconds_per_particle_step);
     e.particle_steps += n * steps;
     if (n * steps > e.largest_particles * e.largest_steps) {

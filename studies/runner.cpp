@@ -26,6 +26,7 @@
 #include "db/snapshot_payload.h"
 #include "db/sqlite_info.h"
 #include "db/writer.h"
+#include "engine/grading.h"
 #include "engine/simulation.h"
 #include "studies/build_info.h"
 #include "studies/canonical.h"
@@ -153,7 +154,7 @@ void Runner::prepare_jobs(db::Reader& reader) {
     }
     Job j;
     j.point = distinct[i];
-    j.specimen_key = engine::specimen_key(j.point->scene.material, j.point->scene.specimen);
+    j.specimen_key = engine::specimen_key(j.point->scene.material, engine::genesis_spec(j.point->scene));
     j.particle_steps = estimated_particle_steps(j.point->scene);
     j.estimate_s = j.particle_steps * rate;
     jobs_.push_back(std::move(j));
@@ -237,7 +238,7 @@ RunEvent Runner::run_one(const Job& job, Slot& slot) {
   arena.execute([&] {
     try {
       std::shared_ptr<const engine::Specimen> specimen =
-          cache_->get(scene.material, scene.specimen, threads_);
+          cache_->get(scene.material, engine::genesis_spec(scene), threads_);
       // The borehole sits at the centre of the specimen's box (engine/simulation.cpp).
       extras.centre_x = 0.5 * (specimen->walls[engine::kLeft] + specimen->walls[engine::kRight]);
       extras.centre_y = 0.5 * (specimen->walls[engine::kBottom] + specimen->walls[engine::kTop]);

@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "engine/grading.h"
 #include "studies/canonical.h"
 #include "studies/scene_schema.h"
 
@@ -72,7 +73,11 @@ void check_scene(const engine::Scene& s, const std::map<std::string, Location>& 
                         format_double(s.outputs.snapshot_times.back()),
                         format_double(s.injection.duration)));
   }
-  const double n = estimated_particle_count(s.specimen);
+  const std::string grading = engine::grading_problem(s);
+  if (!grading.empty()) {
+    d.error(where({"specimen.grading_box_x", "specimen.grading_box_y", "specimen.grading"}), grading);
+  }
+  const double n = estimated_particle_count(s);
   if (n > static_cast<double>(kMaxParticles) || n < kMinParticles) {
     d.error(where({"specimen.radius_min", "specimen.radius_ratio", "specimen.width",
                    "specimen.height", "specimen.porosity"}),

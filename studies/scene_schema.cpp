@@ -11,6 +11,9 @@
 
 #include <fmt/format.h>
 
+#include "engine/genesis.h"
+#include "engine/grading.h"
+
 namespace fracmap::study {
 
 namespace {
@@ -96,12 +99,20 @@ struct Row {
 template <auto... Ms>
 FieldSpec scene_field(Row r, bool identity = true) {
   return FieldSpec{r.key, r.path, r.kind, r.unit, r.range, r.description, {}, identity,
-                   FieldScope::scene, &get_scene<Ms...>, &set_scene<Ms...>};
+                   FieldScope::scene, &get_scene<Ms...>, &set_scene<Ms...>, nullptr};
 }
 template <auto M>
 FieldSpec pf_field(Row r) {
   return FieldSpec{r.key, r.path, r.kind, r.unit, r.range, r.description, {}, true,
-                   FieldScope::prefracture, &get_pf<M>, &set_pf<M>};
+                   FieldScope::prefracture, &get_pf<M>, &set_pf<M>, nullptr};
+}
+
+bool graded(const Scene& s) { return s.specimen.grading.graded(); }
+
+// A graded specimen's key: in the canonical form only when it is graded.
+FieldSpec grading_field(FieldSpec f) {
+  f.present = &graded;
+  return f;
 }
 
 using K = ValueKind;
@@ -180,6 +191,23 @@ std::vector<FieldSpec> build_fields() {
       {"specimen.seed", "specimen.seed", K::integer, U::none,
        closed(0, static_cast<double>(std::numeric_limits<std::int64_t>::max())),
        "genesis seed; [study] seeds sets it per run"}));
+  // specimen: grading (docs/decisions/0036)
+  using engine::Grading;
+  f.push_back(grading_field(scene_field<&Scene::specimen, &SpecimenSpec::grading, &Grading::ratio>(
+      {"specimen.grading", "specimen.grading", K::number, U::none, closed(1, 100),
+       "graded specimen: R = r_min far from the fine region over r_min in it; 1 = uniform"})));
+  f.push_back(grading_field(scene_field<&Scene::specimen, &SpecimenSpec::grading, &Grading::transition>(
+      {"specimen.grading_transition", "specimen.grading_transition", K::number, U::length,
+       open_min(0, 1e5), "distance from the fine region over which r_min grows smoothly to R*r_min"})));
+  f.push_back(grading_field(scene_field<&Scene::specimen, &SpecimenSpec::grading, &Grading::margin>(
+      {"specimen.grading_margin", "specimen.grading_margin", K::number, U::none, closed(0, 1e3),
+       "default fine region: borehole, pre-fractures and the path between, widened by this times the largest L_h"})));
+  f.push_back(grading_field(scene_field<&Scene::specimen, &SpecimenSpec::grading, &Grading::box_x>(
+      {"specimen.grading_box_x", "specimen.grading_box_x", K::number_array, U::length,
+       closed(-1e5, 1e5), "fine region as a rectangle instead: [min, max] along x from the box centre (with grading_box_y)"})));
+  f.push_back(grading_field(scene_field<&Scene::specimen, &SpecimenSpec::grading, &Grading::box_y>(
+      {"specimen.grading_box_y", "specimen.grading_box_y", K::number_array, U::length,
+       closed(-1e5, 1e5), "fine region as a rectangle: [min, max] along y from the box centre (with grading_box_x)"})));
   // confinement
   f.push_back(scene_field<&Scene::sigma_H>(
       {"confinement.sigma_H", "sigma_H", K::number, U::stress, closed(0, 1e10),
@@ -488,6 +516,13 @@ double estimated_particle_count(const engine::SpecimenSpec& spec) {
   const double rg = spec.radius_ratio;
   const double mean_r2 = spec.radius_min * spec.radius_min * (1.0 + rg + rg * rg) / 3.0;
   return (1.0 - spec.porosity) * spec.width * spec.height / (std::numbers::pi * mean_r2);
+}
+
+double estimated_particle_count(const engine::Scene& scene) {
+  if (!scene.specimen.grading.graded() || !engine::grading_problem(scene).empty()) {
+    return estimated_particle_count(scene.specimen);
+  }
+  return static_cast<double>(engine::expected_particle_count(engine::genesis_spec(scene)));
 }
 
 double radius_min_for_count(const engine::SpecimenSpec& spec, double particles) {

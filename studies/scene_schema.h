@@ -48,6 +48,10 @@ struct FieldSpec {
   // index selects the pre-fracture for FieldScope::prefracture (ignored otherwise).
   Value (*get)(const engine::Scene&, std::size_t index);
   void (*set)(engine::Scene&, std::size_t index, const Value&);
+  // When set and false for a scene, the field is left out of its canonical
+  // form: a graded specimen's keys exist only when it is graded, so the
+  // run ids of uniform scenes stay what they were.
+  bool (*present)(const engine::Scene&) = nullptr;
 
   std::string_view section() const;  // "confinement"
   std::string_view name() const;     // "sigma_H"
@@ -88,6 +92,9 @@ std::string suggest(std::string_view word, std::span<const std::string> candidat
 // (radii uniform in [r_min, r_g*r_min]). Used by fidelity levels and to
 // order runs by expected cost.
 double estimated_particle_count(const engine::SpecimenSpec& spec);
+// The same for a scene, graded specimens included (their fine region
+// resolved from the scene, engine/grading.h).
+double estimated_particle_count(const engine::Scene& scene);
 // radius_min that gives about `particles` disks in the box.
 double radius_min_for_count(const engine::SpecimenSpec& spec, double particles);
 
