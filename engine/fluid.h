@@ -48,6 +48,10 @@ struct FluidParams {
   double borehole_x = 0.0, borehole_y = 0.0;  // m, centre of the borehole
   std::vector<PreFracture> bands;   // pre-fracture bands (beta on residual aperture)
   double band_origin_x = 0.0, band_origin_y = 0.0;  // m, borehole centre for L_d
+  // The specimen's grading: w0 at a pipe is residual_aperture times the cube
+  // root of the local scale r_min(x)/r_min, so the permeability does not
+  // depend on the local grain size (docs/decisions/0036). Uniform: 1.
+  Grading grading;
 };
 
 struct FluidNetwork {
@@ -156,7 +160,9 @@ struct FluidNetwork {
 // Builds the network on the world's current graph. The residual aperture
 // follows from the target permeability k by the reference's formula:
 // w0 = (12 k A / sum L)^(1/3), A the network's area, so that
-// formula_permeability() of the unloaded apertures is k. F0, where not
+// formula_permeability() of the unloaded apertures is k. On a graded
+// specimen a pipe at local scale s has w0 s^(1/3) (k ~ w^3 / (12 spacing)),
+// with w0 = (12 k A / sum L s)^(1/3). F0, where not
 // given, is the mean compressive normal force F of the pairs the aperture
 // law reads (contact plus bond compression), on the same definition.
 void build_fluid_network(const World& w, double permeability, FluidNetwork& net);

@@ -5,6 +5,7 @@
 
 #include "engine/fluid.h"
 #include "engine/fluid_graph.h"
+#include "engine/grading.h"
 #include "engine/parallel.h"
 #include "engine/prefracture.h"
 #include "engine/vec.h"
@@ -120,6 +121,10 @@ HalfEdgeMap assemble(const World& w, FluidNetwork& net) {
     net.pipe_bond.push_back(find_bond(w.bonds, u, v));
     double mx = 0.5 * (p.x[u] + p.x[v]), my = 0.5 * (p.y[u] + p.y[v]);
     net.pipe_w0.push_back(net.params.residual_aperture);
+    // w0 grows as the cube root of the local grain scale (fluid.h).
+    if (net.params.grading.graded()) {
+      net.pipe_w0.back() *= std::cbrt(grading_scale(net.params.grading, mx, my));
+    }
     // beta of the band that holds the pipe
     std::ptrdiff_t band = band_of(net.params.bands, net.params.band_origin_x,
                                   net.params.band_origin_y, mx, my);
@@ -281,8 +286,19 @@ void build_fluid_network(const World& w, double permeability, FluidNetwork& net)
   // formula over the inner pipes: k = sum L w0^3 / (12 A).
   double area = net.network_area();
   double sum_len = 0.0;
+  const bool graded = net.params.grading.graded();
   for (std::size_t k = 0; k < net.pipe_p.size(); ++k) {
-    if (net.pipe_b[k] >= 0) sum_len += pipe_length(w, net, k);
+    if (net.pipe_b[k] < 0) continue;
+    if (graded) {
+      // Each length counts times its local scale s (pipe_w0 holds s^(1/3)
+      // times beta here: beta stays out of the target, as on a uniform one).
+      const std::uint32_t u = net.pipe_p[k], v = net.pipe_q[k];
+      const double s = grading_scale(net.params.grading, 0.5 * (w.particles.x[u] + w.particles.x[v]),
+                                     0.5 * (w.particles.y[u] + w.particles.y[v]));
+      sum_len += pipe_length(w, net, k) * s;
+    } else {
+      sum_len += pipe_length(w, net, k);
+    }
   }
   double w0 = sum_len > 0.0 ? std::cbrt(12.0 * permeability * area / sum_len) : 0.0;
   for (double& v : net.pipe_w0) v *= w0;

@@ -2,6 +2,7 @@
 
 #include "engine/band_sides.h"
 #include "engine/fluid.h"
+#include "engine/grading.h"
 #include "engine/prefracture.h"
 
 #include <algorithm>
@@ -200,6 +201,7 @@ SimulationResult simulate(const Scene& scene, const Specimen& specimen,
     net.params.bands = scene.prefractures;
     net.params.band_origin_x = cx;
     net.params.band_origin_y = cy;
+    net.params.grading = specimen.spec.grading;
     net.interval = 1;
     build_fluid_network(*w, scene.fluid.permeability, net);
     w->fluid = &net;
@@ -218,9 +220,16 @@ SimulationResult simulate(const Scene& scene, const Specimen& specimen,
   };
   // The classification's length unit: the mean diameter (no disk changes
   // size or leaves during injection).
+  // On a graded specimen, the fine region's mean: the bands lie in it.
   double sum_r = 0.0;
-  for (double rad : w->particles.radius) sum_r += rad;
-  r.particle_diameter = w->particles.size() ? 2.0 * sum_r / static_cast<double>(w->particles.size()) : 0.0;
+  std::size_t counted = 0;
+  const Grading& grading = specimen.spec.grading;
+  for (std::size_t i = 0; i < w->particles.size(); ++i) {
+    if (grading.graded() && fine_distance(grading, w->particles.x[i], w->particles.y[i]) > 0.0) continue;
+    sum_r += w->particles.radius[i];
+    ++counted;
+  }
+  r.particle_diameter = counted ? 2.0 * sum_r / static_cast<double>(counted) : 0.0;
   // Injected time on every output clock (event durations stay mechanical).
   auto to_injected = [&](double t) { return t > t0 ? t0 + (t - t0) * scale : t; };
   // Each pre-fracture's band at every time-series sample (classify.h).
