@@ -391,9 +391,9 @@ RegionK region_permeability(const fe::Specimen& s, bool use_grading, double k_ta
 
 // The fine band of a graded specimen against the same band of a uniform one
 // of the same r_min, mean over seeds 1-3, at the calibration's tolerance
-// (E 3 %, nu 0.01; T 4 %, decision 0034). Disabled: it fails, E 7.6 % low
-// and nu 0.063 high (decision 0036, which has the figures); the band's
-// porosity and bonds per disk match the uniform ones. About 4 min.
+// (E 3 %, nu 0.01; T 4 %, decision 0034). Disabled: it fails, E 7.5 % low
+// and nu 0.062 high (T 3.0 % low passes; decision 0036 has the figures);
+// the band's porosity and bonds per disk match the uniform ones. About 4 min.
 TEST(Graded, DISABLED_FineBandModuliAndStrengthMatchUniform) {
   const double rmin = 0.4e-3, half_band = 0.015;
   double e[2] = {0.0, 0.0}, nu[2] = {0.0, 0.0}, t[2] = {0.0, 0.0};

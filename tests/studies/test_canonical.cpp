@@ -93,6 +93,24 @@ TEST(StudyCanonical, NameAndThreadsAreNotIdentity) {
   EXPECT_EQ(base, id_of(kHead + "[overrides]\nthreads = 8\n"));
 }
 
+// The grading keys (decision 0036) enter the canonical form only on a
+// graded specimen: a uniform scene's run id predates them, whatever the
+// other grading keys say.
+TEST(StudyCanonical, GradingIsIdentityOnlyWhenGraded) {
+  const std::string base = id_of(kHead);
+  EXPECT_EQ(base, id_of(kHead + "[overrides]\n\"specimen.grading\" = 1\n"));
+  EXPECT_EQ(base, id_of(kHead + "[overrides]\n\"specimen.grading_margin\" = 3\n"));
+  const std::string graded = id_of(kHead + "[overrides]\n\"specimen.grading\" = 4\n");
+  EXPECT_NE(base, graded);
+  EXPECT_NE(graded, id_of(kHead + "[overrides]\n\"specimen.grading\" = 4\n\"specimen.grading_margin\" = 1\n"));
+  const fracmap::engine::Scene u = load_scene_text("preset = \"zhou2008-lab\"\n", "s.toml", "fast");
+  EXPECT_EQ(canonical_json(u, "fast").find("grading"), std::string::npos);
+  const fracmap::engine::Scene g =
+      load_scene_text("preset = \"zhou2008-lab\"\n[specimen]\ngrading = 4\n", "s.toml", "fast");
+  EXPECT_NE(canonical_json(g, "fast").find("\"grading\":4"), std::string::npos);
+  EXPECT_NE(canonical_json(g, "fast").find("\"grading_transition\":0.04"), std::string::npos);
+}
+
 TEST(StudyCanonical, SortedNestedJsonWithDatabasePaths) {
   const fracmap::engine::Scene s = load_scene_text("preset = \"zhou2008-lab\"\n", "s.toml", "fast");
   const std::string j = canonical_json(s, "fast");
