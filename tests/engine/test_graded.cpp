@@ -202,6 +202,14 @@ TEST(Graded, RadiiFollowTheLocalScaleAndTheKeyOnlyWhenGraded) {
   EXPECT_EQ(fe::grading_scale(unset.grading, 0.0, 0.0), 1.0);
 }
 
+TEST(Graded, GenesisGivesTheSameBitsAtOneAndTwoThreads) {
+  const fe::SpecimenSpec spec = band_spec(0.03, 0.04, 0.5e-3, 2.0, 0.006, 0.006, 7);
+  fe::GenesisOptions one, two;
+  two.threads = 2;
+  two.grain = 64;  // every parallel loop splits
+  EXPECT_EQ(fe::to_bytes(fe::make_specimen(lab(), spec, one)), fe::to_bytes(fe::make_specimen(lab(), spec, two)));
+}
+
 TEST(Graded, GenesisSpecResolvesTheDefaultRegionOnlyWhenGraded) {
   fe::Scene scene;
   scene.borehole_radius = 0.01;
