@@ -44,7 +44,7 @@ struct FineShape {
 // d = transition; radii are drawn in [r_min(x), r_g*r_min(x)]. ratio 1 is a
 // uniform specimen, which keeps its bytes and cache key.
 struct Grading {
-  double ratio = 1.0;                   // -, R: coarse r_min over fine r_min
+  double ratio = 1.0;                   // -, R: coarse r_min over fine r_min (scenes: at most 4)
   double transition = 0.04;             // m, distance over which r_min grows to R*r_min
   double margin = 2.0;                  // -, default region's margin, in units of the largest L_h
   // m, the fine region as a rectangle [min, max] along x and y from the box

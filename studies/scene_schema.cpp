@@ -194,8 +194,8 @@ std::vector<FieldSpec> build_fields() {
   // specimen: grading (docs/decisions/0036)
   using engine::Grading;
   f.push_back(grading_field(scene_field<&Scene::specimen, &SpecimenSpec::grading, &Grading::ratio>(
-      {"specimen.grading", "specimen.grading", K::number, U::none, closed(1, 100),
-       "graded specimen: R = r_min far from the fine region over r_min in it; 1 = uniform"})));
+      {"specimen.grading", "specimen.grading", K::number, U::none, closed(1, 4),
+       "graded specimen: R = r_min far from the fine region over r_min in it; 1 = uniform (at most 4: genesis draws a spot by rejection at 1/R^2)"})));
   f.push_back(grading_field(scene_field<&Scene::specimen, &SpecimenSpec::grading, &Grading::transition>(
       {"specimen.grading_transition", "specimen.grading_transition", K::number, U::length,
        open_min(0, 1e5), "distance from the fine region over which r_min grows smoothly to R*r_min"})));
