@@ -401,7 +401,7 @@ RegionK region_permeability(const fe::Specimen& s, bool use_grading, double k_ta
 // of the same r_min, mean over seeds 1-3, at the calibration's tolerance
 // (E 3 %, nu 0.01; T 4 %, decision 0034). Disabled: it fails, E 7.5 % low
 // and nu 0.062 high (T 3.0 % low passes; decision 0036 has the figures);
-// the band's porosity and bonds per disk match the uniform ones. About 4 min.
+// the band's porosity and bonds per disk match the uniform ones. 86 s here.
 TEST(Graded, DISABLED_FineBandModuliAndStrengthMatchUniform) {
   const double rmin = 0.4e-3, half_band = 0.015;
   double e[2] = {0.0, 0.0}, nu[2] = {0.0, 0.0}, t[2] = {0.0, 0.0};
@@ -428,7 +428,7 @@ TEST(Graded, DISABLED_FineBandModuliAndStrengthMatchUniform) {
 // stated in decision 0036 from the uniform column before this test was
 // run: 0.16, the largest echo ratio of the uniform column at seeds 1-3
 // (0.1446, 0.1547, 0.1561). Disabled: the prediction failed, 0.1665,
-// 0.1522 and 0.2261 at seeds 1-3 (decision 0036). About 2 min.
+// 0.1522 and 0.2261 at seeds 1-3 (decision 0036). 44 s here.
 TEST(Graded, DISABLED_PWaveCrossesTheTransitionWithoutAnEchoAboveTheUniformLevel) {
   constexpr double kLevel = 0.16;
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
