@@ -48,10 +48,12 @@ struct FieldSpec {
   // index selects the pre-fracture for FieldScope::prefracture (ignored otherwise).
   Value (*get)(const engine::Scene&, std::size_t index);
   void (*set)(engine::Scene&, std::size_t index, const Value&);
-  // A number field added after runs were stored: at this value it is left
-  // out of the canonical form, so those runs keep their ids (a reader takes
-  // an absent key as the default).
-  std::optional<double> canonical_default;
+  // When set and false for a scene (and pre-fracture index), the field is
+  // left out of its canonical form: keys that exist only for some scenes (a
+  // graded specimen's) or were added after runs were stored (at their
+  // default), so the run ids of the other scenes stay what they were; a
+  // reader takes an absent key as the default.
+  bool (*present)(const engine::Scene&, std::size_t index) = nullptr;
 
   std::string_view section() const;  // "confinement"
   std::string_view name() const;     // "sigma_H"
@@ -92,6 +94,9 @@ std::string suggest(std::string_view word, std::span<const std::string> candidat
 // (radii uniform in [r_min, r_g*r_min]). Used by fidelity levels and to
 // order runs by expected cost.
 double estimated_particle_count(const engine::SpecimenSpec& spec);
+// The same for a scene, graded specimens included (their fine region
+// resolved from the scene, engine/grading.h).
+double estimated_particle_count(const engine::Scene& scene);
 // radius_min that gives about `particles` disks in the box.
 double radius_min_for_count(const engine::SpecimenSpec& spec, double particles);
 
