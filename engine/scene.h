@@ -111,6 +111,10 @@ struct Scene {
   double thickness = 1.0;               // m, out-of-plane t
   double sigma_H = 10.0e6;              // Pa, on the walls normal to x
   double sigma_h = 5.0e6;               // Pa, on the walls normal to y
+  // The four walls absorb the waves that reach them (viscous boundary,
+  // walls.h) from the injection's start; false: they reflect as the servo's
+  // constant stress makes them (a free surface).
+  bool absorbing_walls = false;
   double borehole_radius = 0.0;         // m, r_bh; 0 = no borehole
   std::vector<PreFracture> prefractures;
   bool inject = true;                   // false: no fluid network is built

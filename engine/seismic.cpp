@@ -90,7 +90,9 @@ SourceType source_type(double m11, double m12, double m22, double threshold) {
   return SourceType::shear;
 }
 
-double estimate_shear_wave_speed(const World& w) {
+double estimate_shear_wave_speed(const World& w) { return estimate_wave_speeds(w).s; }
+
+WaveSpeeds estimate_wave_speeds(const World& w) {
   const Material& m = w.material;
   const Particles& p = w.particles;
   double lam = m.bond_radius_ratio;
@@ -111,7 +113,11 @@ double estimate_shear_wave_speed(const World& w) {
   double area = p.size() ? (x1 - x0) * (y1 - y0) : 0.0;
   // Without particles: grain density with the reference porosity 0.16.
   double rho = area > 0.0 && mass > 0.0 ? mass / (area * w.settings.thickness) : 0.84 * m.density;
-  return std::sqrt(g / rho);
+  WaveSpeeds out;
+  out.density = rho;
+  out.s = std::sqrt(g / rho);
+  out.p = std::sqrt(e / (1.0 - nu * nu) / rho);
+  return out;
 }
 
 SeismicTracker::SeismicTracker(const SeismicSettings& settings) : settings_(settings) {}

@@ -63,6 +63,16 @@ SourceType source_type(double m11, double m12, double m22, double threshold);
 // measured E, nu of lab/fast.
 double estimate_shear_wave_speed(const World& w);
 
+// The same estimate's bulk density and both wave speeds: c_s as above and
+// the P-wave speed c_p = sqrt(M/rho_bulk), M = E/(1 - nu^2) (the 2D P-wave
+// modulus, tests/engine/test_wave.cpp). The absorbing walls' impedances.
+struct WaveSpeeds {
+  double density = 0.0;  // kg/m^3, rho_bulk
+  double p = 0.0;        // m/s
+  double s = 0.0;        // m/s
+};
+WaveSpeeds estimate_wave_speeds(const World& w);
+
 class SeismicTracker {
  public:
   explicit SeismicTracker(const SeismicSettings& settings = {});

@@ -66,7 +66,8 @@ TimeSample sample(World& w, double t0, double scale) {
     w.evaluate_energy();
     s.kinetic = w.energy.kinetic;
     s.strain = w.energy.strain_contacts + w.energy.strain_bonds;
-    s.damping = w.energy.damping;
+    // Both dissipate: local damping and the absorbing walls' dashpots.
+    s.damping = w.energy.damping + w.energy.absorbed;
     s.friction = w.energy.friction;
     s.boundary_work = w.energy.boundary_work;
     s.fluid_work = w.energy.fluid_work;
@@ -208,6 +209,9 @@ SimulationResult simulate(const Scene& scene, const Specimen& specimen,
     w->settings.damping = scene.numerics.damping_injection;
     w->reset_energy();
   }
+  // After the confinement: its servo brings the walls to their stresses
+  // undisturbed; the dashpots then take the injection's waves.
+  if (scene.absorbing_walls) w->set_absorbing_walls({1, 1, 1, 1});
   const double t0 = w->time;
   r.injection_start = t0;
   SeismicTracker tracker(scene.analysis.seismic);

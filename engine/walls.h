@@ -3,7 +3,9 @@
 // to x (left/right, carry sigma_H), walls 2/3 normal to y (bottom/top, carry
 // sigma_h). A wall is fixed, moves at a set velocity, or is servo-controlled
 // to hold a target stress with a gain bounded by the stiffness of its
-// contacts (PFC-style servo).
+// contacts (PFC-style servo). A wall may also absorb: a viscous
+// (Lysmer-Kuhlemeyer) boundary whose dashpots take the waves that reach it
+// instead of reflecting them (decision 0037).
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -27,11 +29,31 @@ struct Walls {
   double servo_gain = 0.5;           // -, fraction of the force error closed per step
   double max_step = 0.0;             // m, largest wall move per step (bounds the servo)
 
+  // Absorbing walls: a particle touching wall w gets the dashpot forces
+  // -impedance_p L t v_n and -impedance_s L t v_t, v its velocity (the far
+  // field is at rest, so not relative to the wall, which the servo moves with
+  // the particles), L its share of the wall's length (the length times its
+  // radius over the summed radii of the particles touching the wall, at
+  // most its diameter), t the
+  // thickness. Not part of force[]: the servo holds the confinement on the
+  // springs, the dashpots act only while the particles move.
+  std::array<std::uint8_t, 4> absorbing{0, 0, 0, 0};
+  double impedance_p = 0.0;          // Pa s/m, rho c_p of the packing
+  double impedance_s = 0.0;          // Pa s/m, rho c_s
+
   // Near-wall list, rebuilt with the neighbours: (particle, wall) entries
   // sorted by particle; and the per-particle wall force they produce.
   std::vector<std::uint32_t> near_particle;
   std::vector<std::uint8_t> near_wall;
   std::vector<double> particle_fx, particle_fy;  // N, wall force on each particle
+  // Per near entry, this step: the dashpot force and the velocity it was
+  // computed from (the energy's absorbed term needs both). Empty unless a
+  // wall absorbs.
+  std::vector<double> dashpot_fx, dashpot_fy, dashpot_vx, dashpot_vy;
+
+  bool any_absorbing() const {
+    return (absorbing[0] | absorbing[1] | absorbing[2] | absorbing[3]) != 0;
+  }
 
   // Length of wall w between its two neighbours (the loaded length), m.
   double length(std::size_t w) const {

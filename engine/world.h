@@ -4,6 +4,7 @@
 // reads as its stages (world.cpp); each is a member function that times
 // itself, defined in its concept's file: contacts.cpp, bonds.cpp,
 // walls.cpp, integrate.cpp, timestep.cpp, energy.cpp (docs/architecture.md).
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -78,6 +79,9 @@ class World {
   void update_masses();
   // Wall contact stiffness and servo bound from the material and radii.
   void configure_walls();
+  // Makes the walls with which[w] != 0 absorbing (walls.h), the others not;
+  // their impedances from the packing as it is now (estimate_wave_speeds).
+  void set_absorbing_walls(const std::array<std::uint8_t, 4>& which);
   // Adds an intact bond between a < b with the given strengths (zero force).
   void add_bond(std::uint32_t a, std::uint32_t b, double tensile_strength, double shear_strength);
   // Removes particles with keep[i] == 0 together with their bonds and contacts.

@@ -82,8 +82,10 @@ std::string canonical_json(const engine::Scene& scene, std::string_view fidelity
   std::map<std::string, std::string> top;
   std::map<std::string, std::map<std::string, std::string>> groups;
   std::vector<std::map<std::string, std::string>> prefractures(scene.prefractures.size());
+  static const engine::Scene defaults;
   for (const FieldSpec& f : scene_fields()) {
     if (!f.identity) continue;
+    if (f.identity_when_set && f.get(scene, 0) == f.get(defaults, 0)) continue;
     if (f.scope == FieldScope::prefracture) {
       for (std::size_t i = 0; i < scene.prefractures.size(); ++i) {
         prefractures[i][std::string(f.engine_path)] = value_json(f.get(scene, i));

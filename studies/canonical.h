@@ -6,8 +6,10 @@
 // [...], ...), SI values, keys sorted, doubles in shortest round-trip form
 // (so 30, 30.0 and "30 deg" vs theta_deg = 30 give the same text), plus the
 // fidelity name. Scene::name and numerics.threads are left out: they never
-// change results, so runs stay shared between studies. This is the JSON the
-// database stores as the resolved scene.
+// change results, so runs stay shared between studies. A field marked
+// identity_when_set (confinement.absorbing_walls) is in it only when it is
+// not at the engine's default, so the runs stored before it keep their ids.
+// This is the JSON the database stores as the resolved scene.
 //
 // run_id: 16 hex digits of FNV-1a 64 over the model version, a newline and
 // the canonical JSON.

@@ -93,15 +93,18 @@ struct Row {
   std::string_view description;
 };
 
+enum class Identity { always, never, when_set };
+
 template <auto... Ms>
-FieldSpec scene_field(Row r, bool identity = true) {
-  return FieldSpec{r.key, r.path, r.kind, r.unit, r.range, r.description, {}, identity,
-                   FieldScope::scene, &get_scene<Ms...>, &set_scene<Ms...>};
+FieldSpec scene_field(Row r, Identity identity = Identity::always) {
+  return FieldSpec{r.key, r.path, r.kind, r.unit, r.range, r.description, {},
+                   identity != Identity::never, FieldScope::scene, &get_scene<Ms...>,
+                   &set_scene<Ms...>, identity == Identity::when_set};
 }
 template <auto M>
 FieldSpec pf_field(Row r) {
   return FieldSpec{r.key, r.path, r.kind, r.unit, r.range, r.description, {}, true,
-                   FieldScope::prefracture, &get_pf<M>, &set_pf<M>};
+                   FieldScope::prefracture, &get_pf<M>, &set_pf<M>, false};
 }
 
 using K = ValueKind;
@@ -187,6 +190,10 @@ std::vector<FieldSpec> build_fields() {
   f.push_back(scene_field<&Scene::sigma_h>(
       {"confinement.sigma_h", "sigma_h", K::number, U::stress, closed(0, 1e10),
        "effective stress on the walls normal to y"}));
+  f.push_back(scene_field<&Scene::absorbing_walls>(
+      {"confinement.absorbing_walls", "absorbing_walls", K::boolean, U::none, closed(0, 0),
+       "the walls absorb the waves that reach them (viscous dashpots) from the injection's start; false: they reflect"},
+      Identity::when_set));
   // borehole
   f.push_back(scene_field<&Scene::borehole_radius>(
       {"borehole.radius", "borehole_radius", K::number, U::length, closed(0, 1e3),
@@ -273,7 +280,7 @@ std::vector<FieldSpec> build_fields() {
   f.push_back(scene_field<&Scene::numerics, &Numerics::threads>(
       {"numerics.threads", "numerics.threads", K::integer, U::none, closed(1, 1024),
        "intra-run threads; not part of the run id (results do not depend on it)"},
-      false));
+      Identity::never));
   // outputs
   f.push_back(scene_field<&Scene::outputs, &Outputs::snapshot_times>(
       {"outputs.snapshot_times", "outputs.snapshot_times", K::number_array, U::time,

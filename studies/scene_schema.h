@@ -48,6 +48,10 @@ struct FieldSpec {
   // index selects the pre-fracture for FieldScope::prefracture (ignored otherwise).
   Value (*get)(const engine::Scene&, std::size_t index);
   void (*set)(engine::Scene&, std::size_t index, const Value&);
+  // In the run id only when its value differs from the engine's default (a
+  // field added after runs were stored: at the default the canonical JSON,
+  // so every earlier run id, stays as it was).
+  bool identity_when_set = false;
 
   std::string_view section() const;  // "confinement"
   std::string_view name() const;     // "sigma_H"

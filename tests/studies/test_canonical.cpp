@@ -93,6 +93,19 @@ TEST(StudyCanonical, NameAndThreadsAreNotIdentity) {
   EXPECT_EQ(base, id_of(kHead + "[overrides]\nthreads = 8\n"));
 }
 
+// A field added after runs were stored (decision 0037) is identity only
+// when set: at its default the canonical JSON, so every stored run id, is
+// what it was before the field existed.
+TEST(StudyCanonical, AbsorbingWallsAreIdentityOnlyWhenSet) {
+  const std::string base = id_of(kHead);
+  EXPECT_EQ(base, id_of(kHead + "[overrides]\nconfinement.absorbing_walls = false\n"));
+  EXPECT_NE(base, id_of(kHead + "[overrides]\nconfinement.absorbing_walls = true\n"));
+  fracmap::engine::Scene s = load_scene_text("preset = \"bonner-field\"\n", "s.toml", "fast");
+  EXPECT_EQ(canonical_json(s, "fast").find("absorbing_walls"), std::string::npos);
+  s.absorbing_walls = true;
+  EXPECT_NE(canonical_json(s, "fast").find("\"absorbing_walls\":true"), std::string::npos);
+}
+
 TEST(StudyCanonical, SortedNestedJsonWithDatabasePaths) {
   const fracmap::engine::Scene s = load_scene_text("preset = \"zhou2008-lab\"\n", "s.toml", "fast");
   const std::string j = canonical_json(s, "fast");
