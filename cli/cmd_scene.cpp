@@ -13,10 +13,12 @@
 #include <stdexcept>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <fmt/format.h>
 
 #include "cli/commands.h"
+#include "db/json_text.h"
 #include "engine/field_metrics.h"
 #include "engine/simulation.h"
 #include "studies/estimate.h"
@@ -51,11 +53,6 @@ void write_timeseries(const std::string& path, const engine::SimulationResult& r
                t.damping, t.friction, t.boundary_work, t.fluid_work, t.released);
   }
   if (std::fclose(f) != 0) throw std::runtime_error("cannot write " + path);
-}
-
-// JSON number: finite values only (NaN never leaves the engine as a number).
-std::string num(double v) {
-  return std::isfinite(v) ? fmt::format("{}", v) : std::string("null");
 }
 
 int run_scene(const SceneArgs& a) {
@@ -114,83 +111,120 @@ int run_scene(const SceneArgs& a) {
   std::string sub = o && o->subtype != engine::CrossSubtype::none ? std::string(engine::to_string(o->subtype)) : "";
   const double injected = (r.simulated_time - r.injection_start) * r.time_scale;
   if (a.json) {
-    std::string out = fmt::format(
-        "{{\"scene\":\"{}\",\"particles\":{},\"bonds\":{},\"steps\":{},\"simulated_time_s\":{},"
-        "\"injected_time_s\":{},\"time_scale\":{},\"wall_s\":{},\"dt_s\":{},\"breakdown_pressure_Pa\":{},"
-        "\"max_pressure_Pa\":{},\"injected_volume_m3\":{},\"mass_balance_error\":{},"
-        "\"energy_balance_error\":{},\"fluid_rebuilds\":{},\"fluid_implicit_steps\":{},\"fluid_at_walls_m3\":{},"
-        "\"fluid_enclosed_m3\":{},\"borehole_relocations\":{},\"cavitation\":{},\"cracks_tensile\":{},\"cracks_shear\":{},"
-        "\"cracks_in_prefracture\":{},\"events\":{},\"events_shear\":{},\"events_explosive\":{},"
-        "\"events_implosive\":{},\"mw_min\":{},\"mw_max\":{},\"moment_units\":\"N*m per metre of "
-        "thickness (2D)\",\"class\":\"{}\",\"subtype\":{},\"status\":\"{}\",\"reason\":\"{}\"",
-        a.file, r.particles, r.bonds, r.steps, num(r.simulated_time),
-        num(injected), num(r.time_scale), num(r.wall_s), num(r.dt),
-        num(r.breakdown_pressure), num(r.max_pressure), num(r.injected_volume),
-        num(r.mass_balance_error), num(r.energy_balance_error), r.fluid_rebuilds,
-        r.fluid_implicit_steps, num(r.fluid_at_walls), num(r.fluid_enclosed), r.borehole_relocations,
-        r.cavitation, tensile, shear, in_band,
-        r.events.size(), ev_shear, ev_exp, ev_imp, r.events.empty() ? "null" : num(mw_min),
-        r.events.empty() ? "null" : num(mw_max), cls, sub.empty() ? "null" : "\"" + sub + "\"",
-        engine::to_string(r.status), r.reason);
-    out += fmt::format(",\"estimate\":{{\"particles\":{},\"steps\":{},\"particle_steps\":{},\"wall_s\":{},"
-                       "\"particle_steps_per_s\":{}}}",
-                       num(estimate.largest_particles), num(estimate.largest_steps),
-                       num(estimate.particle_steps), num(estimate.wall_s),
-                       num(1.0 / estimate.rate.seconds_per_particle_step));
+    db::JsonObject out;
+    out.add("scene", a.file)
+        .add("particles", r.particles)
+        .add("bonds", r.bonds)
+        .add("steps", r.steps)
+        .add("simulated_time_s", r.simulated_time)
+        .add("injected_time_s", injected)
+        .add("time_scale", r.time_scale)
+        .add("wall_s", r.wall_s)
+        .add("dt_s", r.dt)
+        .add("breakdown_pressure_Pa", r.breakdown_pressure)
+        .add("max_pressure_Pa", r.max_pressure)
+        .add("injected_volume_m3", r.injected_volume)
+        .add("mass_balance_error", r.mass_balance_error)
+        .add("energy_balance_error", r.energy_balance_error)
+        .add("fluid_rebuilds", r.fluid_rebuilds)
+        .add("fluid_implicit_steps", r.fluid_implicit_steps)
+        .add("fluid_at_walls_m3", r.fluid_at_walls)
+        .add("fluid_enclosed_m3", r.fluid_enclosed)
+        .add("borehole_relocations", r.borehole_relocations)
+        .add("cavitation", r.cavitation)
+        .add("cracks_tensile", tensile)
+        .add("cracks_shear", shear)
+        .add("cracks_in_prefracture", in_band)
+        .add("events", r.events.size())
+        .add("events_shear", ev_shear)
+        .add("events_explosive", ev_exp)
+        .add("events_implosive", ev_imp)
+        .add("mw_min", r.events.empty() ? std::nullopt : std::optional<double>(mw_min))
+        .add("mw_max", r.events.empty() ? std::nullopt : std::optional<double>(mw_max))
+        .add("moment_units", "N*m per metre of thickness (2D)")
+        .add("class", cls);
+    if (sub.empty()) {
+      out.add_null("subtype");
+    } else {
+      out.add("subtype", sub);
+    }
+    out.add("status", engine::to_string(r.status)).add("reason", r.reason);
+    out.add("estimate", db::JsonObject()
+                            .add("particles", estimate.largest_particles)
+                            .add("steps", estimate.largest_steps)
+                            .add("particle_steps", estimate.particle_steps)
+                            .add("wall_s", estimate.wall_s)
+                            .add("particle_steps_per_s", 1.0 / estimate.rate.seconds_per_particle_step));
     if (o) {
       const engine::PrefractureMetrics& m = o->metrics;
-      out += fmt::format(
-          ",\"metrics\":{{\"reached\":{},\"time_reached_s\":{},\"far_cracks\":{},"
-          "\"crossing_cracks\":{},\"tip_cracks\":{},\"far_reach_m\":{},\"strands\":{},\"offset_m\":{},"
-          "\"pressurised_fraction\":{},\"pressurised_time_s\":{},\"final_pressurised_fraction\":{},"
-          "\"fluid_volume_m3\":{},\"max_band_pressure_Pa\":{},"
-          "\"normal_stress_Pa\":{},\"shear_stress_Pa\":{},\"band_tensile\":{},\"band_shear\":{},"
-          "\"slip_proxy_m\":{},\"hydraulic_cracks\":{},\"cracks_before_injection\":{},",
-          m.reached, m.time_reached ? num(*m.time_reached) : "null", m.far_cracks,
-          m.crossing_cracks, m.tip_cracks, num(m.far_reach), m.strands, m.offset ? num(*m.offset) : "null",
-          num(m.pressurised_fraction), m.pressurised_time ? num(*m.pressurised_time) : "null",
-          num(m.final_pressurised_fraction), num(m.fluid_volume), num(m.max_band_pressure),
-          num(m.normal_stress), num(m.shear_stress), m.band_tensile, m.band_shear,
-          num(m.band_shear_length), m.hydraulic_cracks, m.cracks_before_injection);
-      auto opt = [&](const std::optional<double>& v) { return v ? num(*v) : std::string("null"); };
-      out += fmt::format(
-          "\"rules\":\"{}\",\"arrival_volume_m3\":{},\"volume_after_arrival_m3\":{},"
-          "\"dilation_time_s\":{},\"breakout_time_s\":{},\"arrest_time_s\":{},\"decision_time_s\":{},"
-          "\"crossed_later\":{},\"settled\":{},\"front_plus_m\":{},\"front_minus_m\":{},"
-          "\"away_pressure_Pa\":{},\"band_fluid_fraction\":{},\"band_shear_after_arrival\":{},"
-          "\"through_strands\":{},\"tip_strands\":{},\"front_needed_m\":{},"
-          "\"band_reading\":\"{}\"}},\"decided_at_s\":{}",
-          engine::kClassifyRules, num(m.arrival_volume), num(m.volume_after_arrival), opt(m.dilation_time),
-          opt(m.breakout_time), opt(m.arrest_time), opt(m.decision_time), m.crossed_later, m.settled,
-          num(m.front_plus), num(m.front_minus), num(m.away_pressure), opt(m.band_fluid_fraction),
-          m.band_shear_after_arrival, m.through_strands, m.tip_strands, num(m.front_needed),
-          m.read_per_pore ? "pore" : "bin_mean", opt(r.decided_at));
+      db::JsonObject metrics;
+      metrics.add("reached", m.reached)
+          .add("time_reached_s", m.time_reached)
+          .add("far_cracks", m.far_cracks)
+          .add("crossing_cracks", m.crossing_cracks)
+          .add("tip_cracks", m.tip_cracks)
+          .add("far_reach_m", m.far_reach)
+          .add("strands", m.strands)
+          .add("offset_m", m.offset)
+          .add("pressurised_fraction", m.pressurised_fraction)
+          .add("pressurised_time_s", m.pressurised_time)
+          .add("final_pressurised_fraction", m.final_pressurised_fraction)
+          .add("fluid_volume_m3", m.fluid_volume)
+          .add("max_band_pressure_Pa", m.max_band_pressure)
+          .add("normal_stress_Pa", m.normal_stress)
+          .add("shear_stress_Pa", m.shear_stress)
+          .add("band_tensile", m.band_tensile)
+          .add("band_shear", m.band_shear)
+          .add("slip_proxy_m", m.band_shear_length)
+          .add("hydraulic_cracks", m.hydraulic_cracks)
+          .add("cracks_before_injection", m.cracks_before_injection)
+          .add("rules", engine::kClassifyRules)
+          .add("arrival_volume_m3", m.arrival_volume)
+          .add("volume_after_arrival_m3", m.volume_after_arrival)
+          .add("dilation_time_s", m.dilation_time)
+          .add("breakout_time_s", m.breakout_time)
+          .add("arrest_time_s", m.arrest_time)
+          .add("decision_time_s", m.decision_time)
+          .add("crossed_later", m.crossed_later)
+          .add("settled", m.settled)
+          .add("front_plus_m", m.front_plus)
+          .add("front_minus_m", m.front_minus)
+          .add("away_pressure_Pa", m.away_pressure)
+          .add("band_fluid_fraction", m.band_fluid_fraction)
+          .add("band_shear_after_arrival", m.band_shear_after_arrival)
+          .add("through_strands", m.through_strands)
+          .add("tip_strands", m.tip_strands)
+          .add("front_needed_m", m.front_needed)
+          .add("band_reading", m.read_per_pore ? "pore" : "bin_mean");
+      out.add("metrics", metrics).add("decided_at_s", r.decided_at);
     }
     const engine::GutenbergRichter& gr = field.gutenberg_richter;
-    out += fmt::format(
-        ",\"field\":{{\"shear_share\":{},\"b_value\":{},\"b_sigma\":{},\"b_mc\":{},\"b_events\":{},"
-        "\"half_length_cracks_m\":{},\"half_length_events_m\":{},\"half_length_fluid_m\":{},"
-        "\"events_beyond_fault\":{},\"fault_fluid_m3\":{},\"beyond_fault_fluid_m3\":{},"
-        "\"leaked_fluid_m3\":{},\"leaked_share\":{},\"magnitudes\":[",
-        num(field.shear_share), gr.valid ? num(gr.b) : "null", gr.valid ? num(gr.b_sigma) : "null",
-        gr.events > 0 ? num(gr.mc) : "null", gr.events, num(field.half_length_cracks),
-        num(field.half_length_events), num(field.half_length_fluid), field.events_beyond_fault,
-        num(field.leakage.fault_fluid), num(field.leakage.beyond_fluid), num(field.leakage.leaked_fluid),
-        num(field.leakage.leaked_share));
-    for (std::size_t k = 0; k < field.magnitudes.size(); ++k) {
-      const engine::MagnitudeBin& b = field.magnitudes[k];
-      out += fmt::format("{}{{\"mw\":{},\"count\":{},\"cumulative\":{}}}", k ? "," : "", num(b.mw), b.count,
-                         b.cumulative);
+    std::vector<db::JsonObject> bins;
+    for (const engine::MagnitudeBin& b : field.magnitudes) {
+      bins.push_back(db::JsonObject().add("mw", b.mw).add("count", b.count).add("cumulative", b.cumulative));
     }
-    out += "]}";
+    auto when = [](bool has, double v) { return has ? std::optional<double>(v) : std::nullopt; };
+    out.add("field", db::JsonObject()
+                         .add("shear_share", field.shear_share)
+                         .add("b_value", when(gr.valid, gr.b))
+                         .add("b_sigma", when(gr.valid, gr.b_sigma))
+                         .add("b_mc", when(gr.events > 0, gr.mc))
+                         .add("b_events", gr.events)
+                         .add("half_length_cracks_m", field.half_length_cracks)
+                         .add("half_length_events_m", field.half_length_events)
+                         .add("half_length_fluid_m", field.half_length_fluid)
+                         .add("events_beyond_fault", field.events_beyond_fault)
+                         .add("fault_fluid_m3", field.leakage.fault_fluid)
+                         .add("beyond_fault_fluid_m3", field.leakage.beyond_fluid)
+                         .add("leaked_fluid_m3", field.leakage.leaked_fluid)
+                         .add("leaked_share", field.leakage.leaked_share)
+                         .add("magnitudes", bins));
     if (a.profile) {
-      out += ",\"profile_s\":{";
-      for (std::size_t k = 0; k < r.stage_seconds.size(); ++k) {
-        out += fmt::format("{}\"{}\":{}", k ? "," : "", engine::kStageNames[k], num(r.stage_seconds[k]));
-      }
-      out += "}";
+      db::JsonObject stages;
+      for (std::size_t k = 0; k < r.stage_seconds.size(); ++k) stages.add(engine::kStageNames[k], r.stage_seconds[k]);
+      out.add("profile_s", stages);
     }
-    fmt::print("{}}}\n", out);
+    fmt::print("{}\n", out.str());
   } else {
     fmt::print("scene {}: {} particles, {} bonds, {} steps, {:.4g} s simulated ({:.4g} s injected), "
                "{:.1f} s wall\n",

@@ -51,4 +51,14 @@ JsonObject& JsonObject::add(std::string_view key, const std::optional<double>& v
   return value ? add(key, *value) : add_raw(key, "null");
 }
 
+JsonObject& JsonObject::add(std::string_view key, const std::vector<JsonObject>& objects) {
+  std::string list = "[";
+  for (std::size_t k = 0; k < objects.size(); ++k) {
+    if (k > 0) list.push_back(',');
+    list += objects[k].str();
+  }
+  list.push_back(']');
+  return add_raw(key, list);
+}
+
 }  // namespace fracmap::db

@@ -1,12 +1,13 @@
 #pragma once
 // Minimal JSON text helpers for what fracmap writes itself (library
-// versions, query results, the outcome metrics). Not a parser.
+// versions, query results, the outcome metrics, `scene --json`). Not a parser.
 #include <concepts>
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <type_traits>
+#include <vector>
 
 namespace fracmap::db {
 
@@ -37,6 +38,10 @@ class JsonObject {
       return add_raw(key, std::to_string(static_cast<std::uint64_t>(value)));
     }
   }
+  // Nested: an object, an array of objects, null.
+  JsonObject& add(std::string_view key, const JsonObject& object) { return add_raw(key, object.str()); }
+  JsonObject& add(std::string_view key, const std::vector<JsonObject>& objects);
+  JsonObject& add_null(std::string_view key) { return add_raw(key, "null"); }
   // The object's text, closed: {} when nothing was added.
   std::string str() const { return text_ + "}"; }
 
