@@ -499,5 +499,21 @@ TEST(JsonObject, WritesMembersInOrderAndNullForNonFinite) {
             "\"nan_opt\":null}");
 }
 
+// Nesting, for `scene --json`: an object, an array of objects (empty too),
+// an explicit null.
+TEST(JsonObject, NestsObjectsArraysAndNull) {
+  std::vector<JsonObject> bins;
+  bins.push_back(JsonObject().add("mw", 0.1).add("count", 2));
+  bins.push_back(JsonObject().add("mw", 0.2).add("count", 1));
+  JsonObject o;
+  o.add("inner", JsonObject().add("a", 1).add("b", JsonObject()))
+      .add("bins", bins)
+      .add("none", std::vector<JsonObject>{})
+      .add_null("sub");
+  EXPECT_EQ(o.str(),
+            "{\"inner\":{\"a\":1,\"b\":{}},\"bins\":[{\"mw\":0.1,\"count\":2},{\"mw\":0.2,"
+            "\"count\":1}],\"none\":[],\"sub\":null}");
+}
+
 }  // namespace
 }  // namespace fracmap::db
