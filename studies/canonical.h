@@ -6,8 +6,11 @@
 // [...], ...), SI values, keys sorted, doubles in shortest round-trip form
 // (so 30, 30.0 and "30 deg" vs theta_deg = 30 give the same text), plus the
 // fidelity name. Scene::name and numerics.threads are left out: they never
-// change results, so runs stay shared between studies. This is the JSON the
-// database stores as the resolved scene.
+// change results, so runs stay shared between studies. A field with a
+// `present` predicate (the grading keys, confinement.absorbing_walls,
+// prefracture.tensile_factor) is in it only when that holds, so the runs
+// stored before it keep their ids.
+// This is the JSON the database stores as the resolved scene.
 //
 // run_id: 16 hex digits of FNV-1a 64 over the model version, a newline and
 // the canonical JSON.

@@ -97,9 +97,9 @@ struct Row {
 };
 
 template <auto... Ms>
-FieldSpec scene_field(Row r, bool identity = true) {
+FieldSpec scene_field(Row r, bool identity = true, bool (*present)(const Scene&, std::size_t) = nullptr) {
   return FieldSpec{r.key, r.path, r.kind, r.unit, r.range, r.description, {}, identity,
-                   FieldScope::scene, &get_scene<Ms...>, &set_scene<Ms...>, nullptr};
+                   FieldScope::scene, &get_scene<Ms...>, &set_scene<Ms...>, present};
 }
 template <auto M>
 FieldSpec pf_field(Row r, bool (*present)(const Scene&, std::size_t) = nullptr) {
@@ -110,6 +110,8 @@ FieldSpec pf_field(Row r, bool (*present)(const Scene&, std::size_t) = nullptr) 
 bool graded(const Scene& s, std::size_t) { return s.specimen.grading.graded(); }
 // Decision 0035's lever, added after runs were stored: only when not 1.
 bool tensile_factor_set(const Scene& s, std::size_t i) { return s.prefractures.at(i).tensile_factor != 1.0; }
+// Decision 0037's walls, added after runs were stored: only when on.
+bool absorbing_set(const Scene& s, std::size_t) { return s.absorbing_walls; }
 
 // A graded specimen's key: in the canonical form only when it is graded.
 FieldSpec grading_field(FieldSpec f) {
@@ -217,6 +219,10 @@ std::vector<FieldSpec> build_fields() {
   f.push_back(scene_field<&Scene::sigma_h>(
       {"confinement.sigma_h", "sigma_h", K::number, U::stress, closed(0, 1e10),
        "effective stress on the walls normal to y"}));
+  f.push_back(scene_field<&Scene::absorbing_walls>(
+      {"confinement.absorbing_walls", "absorbing_walls", K::boolean, U::none, closed(0, 0),
+       "the walls absorb the waves that reach them (viscous dashpots) from the injection's start; false: they reflect"},
+      true, &absorbing_set));
   // borehole
   f.push_back(scene_field<&Scene::borehole_radius>(
       {"borehole.radius", "borehole_radius", K::number, U::length, closed(0, 1e3),
