@@ -36,15 +36,43 @@ double strength_sample(const CounterRng& rng, std::uint64_t k, double mean, doub
   return 0.1 * mean;
 }
 
+// The placement's cell grid (cells of the largest diameter): whether a disk
+// fits at a spot without overlap, and the disks placed so far.
+struct PlacementGrid {
+  double cell;
+  std::int64_t nx, ny;
+  std::vector<std::vector<std::uint32_t>> cells;
+  PlacementGrid(double width, double height, double cell_size)
+      : cell(cell_size),
+        nx(static_cast<std::int64_t>(width / cell_size) + 1),
+        ny(static_cast<std::int64_t>(height / cell_size) + 1),
+        cells(static_cast<std::size_t>(nx * ny)) {}
+  std::int64_t ix(double x) const { return std::min(static_cast<std::int64_t>(x / cell), nx - 1); }
+  std::int64_t iy(double y) const { return std::min(static_cast<std::int64_t>(y / cell), ny - 1); }
+  bool free(const Particles& p, double px, double py, double r) const {
+    const std::int64_t cx = ix(px), cy = iy(py);
+    for (std::int64_t gy = std::max<std::int64_t>(0, cy - 1); gy <= std::min(ny - 1, cy + 1); ++gy) {
+      for (std::int64_t gx = std::max<std::int64_t>(0, cx - 1); gx <= std::min(nx - 1, cx + 1); ++gx) {
+        for (std::uint32_t j : cells[static_cast<std::size_t>(gy * nx + gx)]) {
+          double dx = p.x[j] - px, dy = p.y[j] - py, reach = p.radius[j] + r;
+          if (dx * dx + dy * dy < reach * reach) return false;
+        }
+      }
+    }
+    return true;
+  }
+  void add(Particles& p, double px, double py, double r) {
+    std::size_t id = p.add(px, py, r);
+    cells[static_cast<std::size_t>(iy(py) * nx + ix(px))].push_back(static_cast<std::uint32_t>(id));
+  }
+};
+
 // Random sequential addition of disks without overlap on a cell grid.
 void place_without_overlap(World& w, const std::vector<double>& radius, double width,
                            double height, const CounterRng& rng) {
   double rmax = 0.0;
   for (double r : radius) rmax = std::max(rmax, r);
-  double cell = 2.0 * rmax;
-  auto nx = static_cast<std::int64_t>(width / cell) + 1;
-  auto ny = static_cast<std::int64_t>(height / cell) + 1;
-  std::vector<std::vector<std::uint32_t>> grid(static_cast<std::size_t>(nx * ny));
+  PlacementGrid grid(width, height, 2.0 * rmax);
   Particles& p = w.particles;
   for (std::size_t i = 0; i < radius.size(); ++i) {
     double r = radius[i];
@@ -53,26 +81,9 @@ void place_without_overlap(World& w, const std::vector<double>& radius, double w
       std::uint64_t c = (static_cast<std::uint64_t>(i) << 10) + 2 * k;
       px = r + (width - 2.0 * r) * rng.uniform(c);
       py = r + (height - 2.0 * r) * rng.uniform(c + 1);
-      auto cx = std::min(static_cast<std::int64_t>(px / cell), nx - 1);
-      auto cy = std::min(static_cast<std::int64_t>(py / cell), ny - 1);
-      bool free = true;
-      for (std::int64_t gy = std::max<std::int64_t>(0, cy - 1); free && gy <= std::min(ny - 1, cy + 1); ++gy) {
-        for (std::int64_t gx = std::max<std::int64_t>(0, cx - 1); free && gx <= std::min(nx - 1, cx + 1); ++gx) {
-          for (std::uint32_t j : grid[static_cast<std::size_t>(gy * nx + gx)]) {
-            double dx = p.x[j] - px, dy = p.y[j] - py, reach = p.radius[j] + r;
-            if (dx * dx + dy * dy < reach * reach) {
-              free = false;
-              break;
-            }
-          }
-        }
-      }
-      if (free) break;
+      if (grid.free(p, px, py, r)) break;
     }
-    std::size_t id = p.add(px, py, r);
-    auto cx = std::min(static_cast<std::int64_t>(px / cell), nx - 1);
-    auto cy = std::min(static_cast<std::int64_t>(py / cell), ny - 1);
-    grid[static_cast<std::size_t>(cy * nx + cx)].push_back(static_cast<std::uint32_t>(id));
+    grid.add(p, px, py, r);
   }
 }
 
@@ -85,10 +96,7 @@ void place_graded(World& w, const std::vector<double>& unit, double s0, const Gr
                   double width, double height, const CounterRng& rng) {
   double umax = 0.0;
   for (double u : unit) umax = std::max(umax, u);
-  const double cell = 2.0 * umax * s0 * g.ratio;
-  auto nx = static_cast<std::int64_t>(width / cell) + 1;
-  auto ny = static_cast<std::int64_t>(height / cell) + 1;
-  std::vector<std::vector<std::uint32_t>> grid(static_cast<std::size_t>(nx * ny));
+  PlacementGrid grid(width, height, 2.0 * umax * s0 * g.ratio);
   Particles& p = w.particles;
   for (std::size_t i = 0; i < unit.size(); ++i) {
     double px = 0.5 * width, py = 0.5 * height, r = unit[i] * s0;
@@ -108,26 +116,9 @@ void place_graded(World& w, const std::vector<double>& unit, double s0, const Gr
       }
       px = std::clamp(px, r, width - r);
       py = std::clamp(py, r, height - r);
-      auto cx = std::min(static_cast<std::int64_t>(px / cell), nx - 1);
-      auto cy = std::min(static_cast<std::int64_t>(py / cell), ny - 1);
-      bool free = true;
-      for (std::int64_t gy = std::max<std::int64_t>(0, cy - 1); free && gy <= std::min(ny - 1, cy + 1); ++gy) {
-        for (std::int64_t gx = std::max<std::int64_t>(0, cx - 1); free && gx <= std::min(nx - 1, cx + 1); ++gx) {
-          for (std::uint32_t j : grid[static_cast<std::size_t>(gy * nx + gx)]) {
-            double dx = p.x[j] - px, dy = p.y[j] - py, reach = p.radius[j] + r;
-            if (dx * dx + dy * dy < reach * reach) {
-              free = false;
-              break;
-            }
-          }
-        }
-      }
-      if (free) break;
+      if (grid.free(p, px, py, r)) break;
     }
-    std::size_t id = p.add(px, py, r);
-    auto cx = std::min(static_cast<std::int64_t>(px / cell), nx - 1);
-    auto cy = std::min(static_cast<std::int64_t>(py / cell), ny - 1);
-    grid[static_cast<std::size_t>(cy * nx + cx)].push_back(static_cast<std::uint32_t>(id));
+    grid.add(p, px, py, r);
   }
 }
 
