@@ -23,6 +23,7 @@
 #include "engine/grading.h"
 #include "engine/simulation.h"
 #include "studies/estimate.h"
+#include "studies/run_record.h"
 #include "studies/scene_file.h"
 #include "studies/specimen_cache.h"
 
@@ -181,16 +182,8 @@ int run_scene(const SceneArgs& a) {
           .add("cracks_before_injection", m.cracks_before_injection)
           .add("rules", engine::kClassifyRules)
           .add("arrival_volume_m3", m.arrival_volume)
-          .add("volume_after_arrival_m3", m.volume_after_arrival)
-          .add("dilation_time_s", m.dilation_time)
-          .add("breakout_time_s", m.breakout_time)
-          .add("arrest_time_s", m.arrest_time)
-          .add("decision_time_s", m.decision_time)
-          .add("crossed_later", m.crossed_later)
-          .add("settled", m.settled)
-          .add("front_plus_m", m.front_plus)
-          .add("front_minus_m", m.front_minus)
-          .add("away_pressure_Pa", m.away_pressure)
+          .add("volume_after_arrival_m3", m.volume_after_arrival);
+      study::add_decision_metrics(metrics, m)
           .add("band_fluid_fraction", m.band_fluid_fraction)
           .add("band_shear_after_arrival", m.band_shear_after_arrival)
           .add("through_strands", m.through_strands)

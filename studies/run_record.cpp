@@ -27,6 +27,22 @@ std::string axes_json(const StudyPoint& p) {
   return out + "}";
 }
 
+}  // namespace
+
+db::JsonObject& add_decision_metrics(db::JsonObject& j, const engine::PrefractureMetrics& m) {
+  return j.add("dilation_time_s", m.dilation_time)
+      .add("breakout_time_s", m.breakout_time)
+      .add("arrest_time_s", m.arrest_time)
+      .add("decision_time_s", m.decision_time)
+      .add("crossed_later", m.crossed_later)
+      .add("settled", m.settled)
+      .add("front_plus_m", m.front_plus)
+      .add("front_minus_m", m.front_minus)
+      .add("away_pressure_Pa", m.away_pressure);
+}
+
+namespace {
+
 // Every metric behind an outcome that has no column of its own, and the
 // rules that made it (docs/decisions/0016). The keys and their order are
 // the stored format: readers and `fracmap query` name them.
@@ -54,16 +70,8 @@ std::string outcome_metrics_json(const engine::PrefractureOutcome& o, const engi
       .add("arrival_along_m", m.arrival_along)
       .add("arrival_volume_m3", m.arrival_volume)
       .add("time_after_arrival_s", m.time_after_arrival)
-      .add("volume_after_arrival_m3", m.volume_after_arrival)
-      .add("dilation_time_s", m.dilation_time)
-      .add("breakout_time_s", m.breakout_time)
-      .add("arrest_time_s", m.arrest_time)
-      .add("decision_time_s", m.decision_time)
-      .add("crossed_later", m.crossed_later)
-      .add("settled", m.settled)
-      .add("front_plus_m", m.front_plus)
-      .add("front_minus_m", m.front_minus)
-      .add("away_pressure_Pa", m.away_pressure)
+      .add("volume_after_arrival_m3", m.volume_after_arrival);
+  add_decision_metrics(j, m)
       .add("borehole_pressure_end_Pa", m.borehole_pressure)
       .add("band_fluid_fraction", m.band_fluid_fraction)
       .add("band_shear_after_arrival", m.band_shear_after_arrival)

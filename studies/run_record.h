@@ -6,6 +6,7 @@
 // The runner (runner.cpp) schedules; this file only translates.
 #include <string>
 
+#include "db/json_text.h"
 #include "db/records.h"
 #include "db/snapshot_payload.h"
 #include "engine/simulation.h"
@@ -24,5 +25,10 @@ db::RunRecord make_run_record(const StudyPoint& point, const engine::SimulationR
 // cells, run ids), as the runner registers it once number_study
 // (studies/cells.h) has given it the database's numbers.
 db::StudyRecord study_record(const Study& study);
+
+// The decision's times and fronts (dilation_time_s ... away_pressure_Pa), in
+// the stored order: the outcome metrics JSON and `scene --json` both write
+// them.
+db::JsonObject& add_decision_metrics(db::JsonObject& j, const engine::PrefractureMetrics& m);
 
 }  // namespace fracmap::study
