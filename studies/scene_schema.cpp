@@ -107,17 +107,12 @@ FieldSpec pf_field(Row r, bool (*present)(const Scene&, std::size_t) = nullptr) 
                    FieldScope::prefracture, &get_pf<M>, &set_pf<M>, present};
 }
 
+// A graded specimen's keys: in the canonical form only when it is graded.
 bool graded(const Scene& s, std::size_t) { return s.specimen.grading.graded(); }
 // Decision 0035's lever, added after runs were stored: only when not 1.
 bool tensile_factor_set(const Scene& s, std::size_t i) { return s.prefractures.at(i).tensile_factor != 1.0; }
 // Decision 0037's walls, added after runs were stored: only when on.
 bool absorbing_set(const Scene& s, std::size_t) { return s.absorbing_walls; }
-
-// A graded specimen's key: in the canonical form only when it is graded.
-FieldSpec grading_field(FieldSpec f) {
-  f.present = &graded;
-  return f;
-}
 
 using K = ValueKind;
 using U = UnitKind;
@@ -197,21 +192,26 @@ std::vector<FieldSpec> build_fields() {
        "genesis seed; [study] seeds sets it per run"}));
   // specimen: grading (docs/decisions/0036)
   using engine::Grading;
-  f.push_back(grading_field(scene_field<&Scene::specimen, &SpecimenSpec::grading, &Grading::ratio>(
+  f.push_back(scene_field<&Scene::specimen, &SpecimenSpec::grading, &Grading::ratio>(
       {"specimen.grading", "specimen.grading", K::number, U::none, closed(1, 4),
-       "graded specimen: R = r_min far from the fine region over r_min in it; 1 = uniform (at most 4: genesis draws a spot by rejection at 1/R^2)"})));
-  f.push_back(grading_field(scene_field<&Scene::specimen, &SpecimenSpec::grading, &Grading::transition>(
+       "graded specimen: R = r_min far from the fine region over r_min in it; 1 = uniform (at most 4: genesis draws a spot by rejection at 1/R^2)"},
+      true, &graded));
+  f.push_back(scene_field<&Scene::specimen, &SpecimenSpec::grading, &Grading::transition>(
       {"specimen.grading_transition", "specimen.grading_transition", K::number, U::length,
-       open_min(0, 1e5), "distance from the fine region over which r_min grows smoothly to R*r_min"})));
-  f.push_back(grading_field(scene_field<&Scene::specimen, &SpecimenSpec::grading, &Grading::margin>(
+       open_min(0, 1e5), "distance from the fine region over which r_min grows smoothly to R*r_min"},
+      true, &graded));
+  f.push_back(scene_field<&Scene::specimen, &SpecimenSpec::grading, &Grading::margin>(
       {"specimen.grading_margin", "specimen.grading_margin", K::number, U::none, closed(0, 1e3),
-       "default fine region: borehole, pre-fractures and the path between, widened by this times the largest L_h"})));
-  f.push_back(grading_field(scene_field<&Scene::specimen, &SpecimenSpec::grading, &Grading::box_x>(
+       "default fine region: borehole, pre-fractures and the path between, widened by this times the largest L_h"},
+      true, &graded));
+  f.push_back(scene_field<&Scene::specimen, &SpecimenSpec::grading, &Grading::box_x>(
       {"specimen.grading_box_x", "specimen.grading_box_x", K::number_array, U::length,
-       closed(-1e5, 1e5), "fine region as a rectangle instead: [min, max] along x from the box centre (with grading_box_y)"})));
-  f.push_back(grading_field(scene_field<&Scene::specimen, &SpecimenSpec::grading, &Grading::box_y>(
+       closed(-1e5, 1e5), "fine region as a rectangle instead: [min, max] along x from the box centre (with grading_box_y)"},
+      true, &graded));
+  f.push_back(scene_field<&Scene::specimen, &SpecimenSpec::grading, &Grading::box_y>(
       {"specimen.grading_box_y", "specimen.grading_box_y", K::number_array, U::length,
-       closed(-1e5, 1e5), "fine region as a rectangle: [min, max] along y from the box centre (with grading_box_x)"})));
+       closed(-1e5, 1e5), "fine region as a rectangle: [min, max] along y from the box centre (with grading_box_x)"},
+      true, &graded));
   // confinement
   f.push_back(scene_field<&Scene::sigma_H>(
       {"confinement.sigma_H", "sigma_H", K::number, U::stress, closed(0, 1e10),

@@ -16,6 +16,7 @@
 #include "engine/grading.h"
 #include "engine/labtest.h"
 #include "engine/materials.h"
+#include "tests/engine/wave_rig.h"
 
 namespace fe = fracmap::engine;
 
@@ -286,15 +287,7 @@ Echo column_echo(const fe::Specimen& s) {
   const fe::CalibratedMaterial& cal = *fe::find_calibrated("lab", "fast");
   const double modulus = cal.E / (1.0 - cal.nu * cal.nu);
   const double c = std::sqrt(modulus / (s.material.density * (1.0 - s.porosity)));
-  fe::WorldSettings ws;
-  ws.damping = 0.7;
-  auto w = fe::make_world(s, ws);
-  fe::run_to_equilibrium(*w, 1e-4, 1.0, 40000, 100);
-  w->freeze();
-  w->settings.damping = 0.0;
-  for (std::size_t k = 0; k < w->bonds.size(); ++k) {
-    w->bonds.tensile_strength[k] = w->bonds.shear_strength[k] = std::numeric_limits<double>::infinity();
-  }
+  auto w = fe::test::elastic_world_at_rest(s);
   const double y0 = s.walls[fe::kBottom], height = s.walls[fe::kTop] - y0;
   const double sensor = y0 + 0.03;
   const double band = 2.0 * 2.0 * s.spec.radius_min;  // two fine r_max

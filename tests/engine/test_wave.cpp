@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/labtest.h"
+#include "tests/engine/wave_rig.h"
 
 namespace fe = fracmap::engine;
 
@@ -34,15 +35,7 @@ TEST(Wave, PWaveSpeedMatchesMeasuredModulus) {
   // rest with damping, then the bottom platen gives a smooth velocity pulse
   // without damping; arrival = first crossing of half its peak by the mean
   // velocity of a sensor band.
-  fe::WorldSettings ws;
-  ws.damping = 0.7;
-  auto w = fe::make_world(s, ws);
-  fe::run_to_equilibrium(*w, 1e-4, 1.0, 40000, 100);
-  w->freeze();
-  w->settings.damping = 0.0;
-  for (std::size_t k = 0; k < w->bonds.size(); ++k) {
-    w->bonds.tensile_strength[k] = w->bonds.shear_strength[k] = std::numeric_limits<double>::infinity();
-  }
+  auto w = fe::test::elastic_world_at_rest(s);
   const double y0 = s.walls[fe::kBottom], height = s.walls[fe::kTop] - y0;
   const double sensors[2] = {y0 + 0.3 * height, y0 + 0.7 * height};
   const double band = 2.0 * w->max_radius();
