@@ -82,6 +82,13 @@ void World::bond_forces() {
   for (std::uint32_t k : bonds_outside_pairs_) {
     if (!bd.intact[k]) continue;
     std::uint32_t i = bd.a[k], j = bd.b[k];
+    // A joint bond carries no moment and its forces are in the joint's
+    // frame: stretched past the skin, it is taken as broken.
+    if (!joints_.empty() && joint_code(joints_, p.x[i], p.y[i], p.x[j], p.y[j]) >= 0) {
+      bd.at_strength[k] = 1;
+      at = true;
+      continue;
+    }
     double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
     double d = std::sqrt(dx * dx + dy * dy);
     if (!(d > 0.0)) d = 1e-300;
@@ -119,6 +126,14 @@ void World::break_bonds() {
     cr.x = p.x[i] + frac * dx;
     cr.y = p.y[i] + frac * dy;
     cr.angle = std::atan2(dy, dx) + 0.5 * kPi;
+    // A joint bond breaks along its joint.
+    if (const std::int8_t code = joints_.empty() ? std::int8_t{-1}
+                                                 : joint_code(joints_, p.x[i], p.y[i], p.x[j], p.y[j]);
+        code >= 0) {
+      const Joint& J = joints_[static_cast<std::size_t>(code >> 1)];
+      cr.angle = std::atan2(J.ty, J.tx);
+      if (cr.angle < -0.5 * kPi) cr.angle += kPi;
+    }
     if (cr.angle > 0.5 * kPi) cr.angle -= kPi;
     cr.size = 2.0 * r;
     cr.energy = strain;

@@ -24,6 +24,10 @@ struct Contacts {
   std::vector<double> slip_work;     // J, friction dissipated this step
   std::vector<std::uint8_t> touching;// 1 while overlapping (carried across rebuilds)
   std::vector<std::int32_t> bond;    // index of the pair's bond in Bonds, -1 if none
+  // Smooth joints (joints.h), only when the world has any (else empty):
+  std::vector<std::int8_t> joint;    // joint_code of the pair, -1 if it straddles none
+  std::vector<double> un;            // m, a joint pair's overlap along the joint normal
+                                     // (history, carried across rebuilds)
 
   // Per-particle incidence (CSR, rebuilt with the list): contacts where the
   // particle is `a` are the contiguous range [first_a[i], first_a[i+1]);

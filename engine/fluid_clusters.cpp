@@ -24,6 +24,16 @@ struct PairState {
   bool bonded = false;   // the pair's bond is intact
 };
 
+// The slot of pair (a, b) in the contact list when it is a joint pair, else -1.
+std::int64_t joint_slot(const Contacts& c, std::uint32_t a, std::uint32_t b) {
+  if (a > b) std::swap(a, b);
+  if (c.joint.empty() || a + 1 >= c.first_a.size()) return -1;
+  for (std::uint32_t k = c.first_a[a]; k < c.first_a[a + 1]; ++k) {
+    if (c.b[k] == b) return c.joint[k] >= 0 ? static_cast<std::int64_t>(k) : -1;
+  }
+  return -1;
+}
+
 // The pair's state as the aperture law reads it. The opening of an intact
 // bond is its extension since it formed, -fn/k_n (bonds may form across a
 // small gap, so the surface gap itself would make the aperture jump by
@@ -37,6 +47,16 @@ PairState pair_state(const World& w, std::uint32_t a, std::uint32_t b, std::int6
   // The contact law's normal force (contacts.h) where the disks overlap.
   double kn = contact_stiffness(ra, rb, w.settings.thickness, w.material.contact_modulus);
   s.force = select(s.gap < 0.0, contact_normal_force(kn, -s.gap), 0.0);
+  // A smooth-joint pair (joints.h) is pressed and opened along the joint's
+  // normal: its contact force and its opening are the joint's, not the
+  // disks' overlap (a pair sliding along the joint overlaps more or less
+  // without being pressed more or less).
+  const std::int64_t slot = w.joints().empty() ? -1 : joint_slot(w.contacts, a, b);
+  if (slot >= 0) {
+    const auto k = static_cast<std::size_t>(slot);
+    s.force = w.contacts.fn[k];
+    if (w.contacts.touching[k]) s.gap = -w.contacts.un[k];
+  }
   if (bond >= 0 && w.bonds.intact[static_cast<std::size_t>(bond)]) {
     auto k = static_cast<std::size_t>(bond);
     s.bonded = true;

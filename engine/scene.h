@@ -83,6 +83,9 @@ struct PreFracture {
   // "strengths times alpha"; decision 0035's diagnostic lever)
   double tensile_factor = 1.0;
   double aperture_ratio = 2.0;          // -, beta: residual aperture times beta
+  // The band's centre line as a smooth joint (joints.h, decision 0043): the
+  // pairs straddling it slide along it. Off: the reference's band only.
+  bool smooth_joint = false;
 };
 
 struct Fluid {

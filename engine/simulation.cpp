@@ -136,6 +136,15 @@ std::size_t mark_prefracture_bonds(World& w, const Scene& scene, double cx, doub
   return marked;
 }
 
+void install_smooth_joints(World& w, const Scene& scene, double cx, double cy) {
+  std::vector<Joint> joints;
+  for (const PreFracture& pf : scene.prefractures) {
+    if (!pf.smooth_joint) continue;
+    joints.push_back({cx + pf.distance, cy, std::cos(pf.theta), std::sin(pf.theta), pf.half_length});
+  }
+  if (!joints.empty()) w.set_joints(std::move(joints));
+}
+
 std::vector<PrefractureOutcome> classify_run(const Scene& scene, const SimulationResult& r,
                                              double borehole_x, double borehole_y) {
   std::vector<PrefractureOutcome> out;
@@ -166,6 +175,7 @@ SimulationResult simulate(const Scene& scene, const Specimen& specimen,
   const double cy = 0.5 * (specimen.walls[kBottom] + specimen.walls[kTop]);
   if (scene.borehole_radius > 0.0) cut_borehole(*w, cx, cy, scene.borehole_radius);
   mark_prefracture_bonds(*w, scene, cx, cy);
+  install_smooth_joints(*w, scene, cx, cy);
 
   // Confinement: servo walls to (sigma_H, sigma_h) until equilibrium.
   for (std::size_t k = 0; k < 4; ++k) {

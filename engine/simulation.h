@@ -116,6 +116,10 @@ std::vector<PrefractureOutcome> classify_run(const Scene& scene, const Simulatio
 // scales their strengths by alpha. Returns the number marked.
 std::size_t mark_prefracture_bonds(World& w, const Scene& scene, double cx, double cy);
 
+// Gives each pre-fracture with smooth_joint its centre line as a smooth
+// joint (joints.h, decision 0043).
+void install_smooth_joints(World& w, const Scene& scene, double cx, double cy);
+
 // Runs the scene on the specimen. Never throws for numerical trouble: the
 // result's status names it.
 SimulationResult simulate(const Scene& scene, const Specimen& specimen,

@@ -153,8 +153,10 @@ void World::refresh_neighbors() {
   std::vector<std::uint32_t> old_a = std::move(contacts.a), old_b = std::move(contacts.b);
   std::vector<double> old_fs = std::move(contacts.fs);
   std::vector<std::uint8_t> old_touching = std::move(contacts.touching);
+  std::vector<std::int8_t> old_joint = std::move(contacts.joint);
+  std::vector<double> old_un = std::move(contacts.un);
   find_pairs(particles, skin_, settings.threads, contacts.a, contacts.b);
-  update_contacts(old_a, old_b, old_fs, old_touching);
+  update_contacts(old_a, old_b, old_fs, old_touching, old_joint, old_un);
   bonds.build_incidence(n);
   build_gather_list();
 
@@ -208,6 +210,7 @@ std::uint64_t World::state_hash() const {
   hash_vector(h, bonds.m);
   hash_vector(h, bonds.intact);
   hash_vector(h, contacts.fs);
+  if (!joints_.empty()) hash_vector(h, contacts.un);  // none without joints: same hashes as before
   hash_bytes(h, walls.pos.data(), sizeof(double) * 4);
   hash_bytes(h, &time, sizeof time);
   std::uint64_t nc = cracks.size();

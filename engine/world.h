@@ -13,6 +13,7 @@
 #include "engine/contacts.h"
 #include "engine/energy.h"
 #include "engine/health.h"
+#include "engine/joints.h"
 #include "engine/particles.h"
 #include "engine/profile.h"
 #include "engine/scene.h"
@@ -84,6 +85,10 @@ class World {
   void set_absorbing_walls(const std::array<std::uint8_t, 4>& which);
   // Adds an intact bond between a < b with the given strengths (zero force).
   void add_bond(std::uint32_t a, std::uint32_t b, double tensile_strength, double shear_strength);
+  // Gives the pairs that straddle these lines the smooth-joint contact
+  // (joints.h) from the next neighbour rebuild on; their forces carry over.
+  void set_joints(std::vector<Joint> joints);
+  const std::vector<Joint>& joints() const { return joints_; }
   // Removes particles with keep[i] == 0 together with their bonds and contacts.
   void remove_particles(const std::vector<std::uint8_t>& keep);
 
@@ -117,7 +122,9 @@ class World {
   void refresh_neighbors();
   void find_near_walls();
   void update_contacts(std::vector<std::uint32_t>& old_a, std::vector<std::uint32_t>& old_b,
-                       std::vector<double>& old_fs, std::vector<std::uint8_t>& old_touching);
+                       std::vector<double>& old_fs, std::vector<std::uint8_t>& old_touching,
+                       std::vector<std::int8_t>& old_joint, std::vector<double>& old_un);
+  void start_joint_pairs(const std::vector<std::int8_t>& old_joint);
   void contact_forces();
   void bond_forces();
   void break_bonds();
@@ -133,6 +140,7 @@ class World {
   std::vector<double> stiffness_mech_;   // N/m per particle, contacts+bonds+walls+margin
   std::vector<double> stiffness_scratch_;// N/m per particle, with pore fluid
   std::vector<std::uint32_t> bonds_outside_pairs_;  // bonds whose pair is not in the pair list
+  std::vector<Joint> joints_;            // smooth joints (joints.h); empty: none
   // Gather list (CSR, rebuilt with the pair list): particle i's slots are
   // gather_slot_[gather_first_[i] .. gather_first_[i+1]), each a slot index
   // shifted left by 2 with the flags below.

@@ -111,6 +111,8 @@ FieldSpec pf_field(Row r, bool (*present)(const Scene&, std::size_t) = nullptr) 
 bool graded(const Scene& s, std::size_t) { return s.specimen.grading.graded(); }
 // Decision 0035's lever, added after runs were stored: only when not 1.
 bool tensile_factor_set(const Scene& s, std::size_t i) { return s.prefractures.at(i).tensile_factor != 1.0; }
+// Decision 0043's smooth joint, added after runs were stored: only when on.
+bool smooth_joint_set(const Scene& s, std::size_t i) { return s.prefractures.at(i).smooth_joint; }
 // Decision 0037's walls, added after runs were stored: only when on.
 bool absorbing_set(const Scene& s, std::size_t) { return s.absorbing_walls; }
 
@@ -251,6 +253,11 @@ std::vector<FieldSpec> build_fields() {
   f.push_back(pf_field<&PreFracture::aperture_ratio>(
       {"prefracture.aperture_ratio", "aperture_ratio", K::number, U::none, open_min(0, 1e3),
        "beta: residual aperture in the band times beta"}));
+  f.push_back(pf_field<&PreFracture::smooth_joint>(
+      {"prefracture.smooth_joint", "smooth_joint", K::boolean, U::none, closed(0, 0),
+       "the band's centre line is a smooth joint: pairs straddling it are loaded along its "
+       "normal and slide along it (decision 0043; off: the reference's band of weakened bonds)"},
+      &smooth_joint_set));
   // fluid
   f.push_back(scene_field<&Scene::fluid, &Fluid::viscosity>(
       {"fluid.viscosity", "fluid.viscosity", K::number, U::viscosity, open_min(0, 1e6),

@@ -10,6 +10,7 @@ fracmap_test(test_magnitudes test_magnitudes.cpp LIBS fracmap::engine)
 fracmap_test(test_classify test_classify.cpp LIBS fracmap::engine)
 fracmap_test(test_band_sides test_band_sides.cpp LIBS fracmap::engine)
 fracmap_test(test_prefracture test_prefracture.cpp LIBS fracmap::engine)
+fracmap_test(test_joints test_joints.cpp LIBS fracmap::engine)
 fracmap_test(test_fluid test_fluid.cpp LIBS fracmap::engine TBB::tbb)  # includes engine/parallel.h
 fracmap_test(test_field_metrics test_field_metrics.cpp LIBS fracmap::engine)
 # Golden values (tests/engine/golden/, decision 0025): bit-exact state after
