@@ -81,6 +81,10 @@ target_compile_definitions(test_kgd PRIVATE
 fracmap_test(test_sealed_injection scenes/test_sealed_injection.cpp LIBS fracmap::engine fracmap::study TIMEOUT 900)
 target_compile_definitions(test_sealed_injection PRIVATE
   FRACMAP_SEALED_SCENE="${CMAKE_CURRENT_SOURCE_DIR}/scenes/sealed_block.toml")
+# The smooth joint in a coupled run (decision 0043): determinism and effect.
+fracmap_test(test_smooth_joint scenes/test_smooth_joint.cpp LIBS fracmap::engine fracmap::study)
+target_compile_definitions(test_smooth_joint PRIVATE
+  FRACMAP_TINY_LAB_SCENE="${CMAKE_CURRENT_SOURCE_DIR}/scenes/tiny_lab.toml")
 # Breakdown against Hubbert-Willis (issue 4): non-penetrating fluid, paper resolution.
 fracmap_test(test_breakdown scenes/test_breakdown.cpp LIBS fracmap::engine fracmap::study TIMEOUT 1800)
 target_compile_definitions(test_breakdown PRIVATE
