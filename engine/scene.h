@@ -86,6 +86,9 @@ struct PreFracture {
   // The band's centre line as a smooth joint (joints.h, decision 0043): the
   // pairs straddling it slide along it. Off: the reference's band only.
   bool smooth_joint = false;
+  // With smooth_joint: the joint's own pairs start unbonded, a cohesionless
+  // interface with the contacts' friction (decision 0043's second test).
+  bool joint_cohesionless = false;
 };
 
 struct Fluid {

@@ -138,11 +138,25 @@ std::size_t mark_prefracture_bonds(World& w, const Scene& scene, double cx, doub
 
 void install_smooth_joints(World& w, const Scene& scene, double cx, double cy) {
   std::vector<Joint> joints;
+  std::vector<std::uint8_t> cohesionless;
   for (const PreFracture& pf : scene.prefractures) {
     if (!pf.smooth_joint) continue;
     joints.push_back({cx + pf.distance, cy, std::cos(pf.theta), std::sin(pf.theta), pf.half_length});
+    cohesionless.push_back(pf.joint_cohesionless ? 1 : 0);
   }
-  if (!joints.empty()) w.set_joints(std::move(joints));
+  if (joints.empty()) return;
+  // A cohesionless joint's bonds are gone before any load: no crack, no energy.
+  const Particles& p = w.particles;
+  for (std::size_t k = 0; k < w.bonds.size(); ++k) {
+    if (!w.bonds.intact[k]) continue;
+    const std::uint32_t i = w.bonds.a[k], j = w.bonds.b[k];
+    const std::int8_t code = joint_code(joints, p.x[i], p.y[i], p.x[j], p.y[j]);
+    if (code < 0 || !cohesionless[static_cast<std::size_t>(code >> 1)]) continue;
+    w.bonds.intact[k] = 0;
+    w.bonds.fn[k] = w.bonds.fs[k] = w.bonds.m[k] = 0.0;
+    w.bonds.load[k] = SlotLoad{};
+  }
+  w.set_joints(std::move(joints));
 }
 
 std::vector<PrefractureOutcome> classify_run(const Scene& scene, const SimulationResult& r,

@@ -117,7 +117,8 @@ std::vector<PrefractureOutcome> classify_run(const Scene& scene, const Simulatio
 std::size_t mark_prefracture_bonds(World& w, const Scene& scene, double cx, double cy);
 
 // Gives each pre-fracture with smooth_joint its centre line as a smooth
-// joint (joints.h, decision 0043).
+// joint (joints.h, decision 0043); a joint_cohesionless one loses its own
+// pairs' bonds first (no crack: before any load).
 void install_smooth_joints(World& w, const Scene& scene, double cx, double cy);
 
 // Runs the scene on the specimen. Never throws for numerical trouble: the

@@ -113,6 +113,7 @@ bool graded(const Scene& s, std::size_t) { return s.specimen.grading.graded(); }
 bool tensile_factor_set(const Scene& s, std::size_t i) { return s.prefractures.at(i).tensile_factor != 1.0; }
 // Decision 0043's smooth joint, added after runs were stored: only when on.
 bool smooth_joint_set(const Scene& s, std::size_t i) { return s.prefractures.at(i).smooth_joint; }
+bool joint_cohesionless_set(const Scene& s, std::size_t i) { return s.prefractures.at(i).joint_cohesionless; }
 // Decision 0037's walls, added after runs were stored: only when on.
 bool absorbing_set(const Scene& s, std::size_t) { return s.absorbing_walls; }
 
@@ -258,6 +259,11 @@ std::vector<FieldSpec> build_fields() {
        "the band's centre line is a smooth joint: pairs straddling it are loaded along its "
        "normal and slide along it (decision 0043; off: the reference's band of weakened bonds)"},
       &smooth_joint_set));
+  f.push_back(pf_field<&PreFracture::joint_cohesionless>(
+      {"prefracture.joint_cohesionless", "joint_cohesionless", K::boolean, U::none, closed(0, 0),
+       "with smooth_joint: the joint's own pairs start unbonded, a cohesionless interface with "
+       "the contacts' friction (decision 0043)"},
+      &joint_cohesionless_set));
   // fluid
   f.push_back(scene_field<&Scene::fluid, &Fluid::viscosity>(
       {"fluid.viscosity", "fluid.viscosity", K::number, U::viscosity, open_min(0, 1e6),

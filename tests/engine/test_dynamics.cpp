@@ -6,20 +6,14 @@
 
 #include "engine/genesis.h"
 #include "engine/world.h"
+#include "tests/engine/pair_material.h"
 
 namespace fe = fracmap::engine;
 
 namespace {
 
-fe::Material unbreakable() {
-  fe::Material m;
-  m.density = 2000.0;
-  m.contact_modulus = 1.0e9;
-  m.bond_modulus = 2.0e9;
-  m.stiffness_ratio = 2.0;
-  m.bond_stiffness_ratio = 2.5;
-  return m;
-}
+// Bonds here are given infinite strengths.
+fe::Material unbreakable() { return fe::testing::pair_material(); }
 
 // Two disks 1% of a radius apart, glued by a bond, walls removed.
 void bonded_pair(fe::World& w, double r) {

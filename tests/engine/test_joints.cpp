@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 
 #include "engine/joints.h"
+#include "engine/simulation.h"
 #include "engine/world.h"
+#include "tests/engine/pair_material.h"
 
 namespace fe = fracmap::engine;
 
@@ -14,16 +16,7 @@ namespace {
 
 constexpr double kR = 1e-3;
 
-fe::Material material() {
-  fe::Material m;
-  m.density = 2000.0;
-  m.contact_modulus = 1.0e9;
-  m.bond_modulus = 2.0e9;
-  m.stiffness_ratio = 2.0;
-  m.bond_stiffness_ratio = 2.5;
-  m.friction = 0.5;
-  return m;
-}
+fe::Material material() { return fe::testing::pair_material(); }
 
 // Two disks across the line y = 0, their line of centres `tilt` from the
 // joint's normal, overlapping by 1 % of a radius; both move as prescribed.
@@ -142,4 +135,38 @@ TEST(SmoothJoint, AWorldWithoutJointsKeepsNoJointState) {
   w.step();
   EXPECT_TRUE(w.contacts.joint.empty());
   EXPECT_TRUE(w.contacts.un.empty());
+}
+
+// The scene's joint is the band's centre line; a cohesionless one starts
+// without its own pairs' bonds, and the band's other bonds keep theirs.
+TEST(SmoothJoint, TheSceneInstallsTheBandsCentreLine) {
+  for (bool cohesionless : {false, true}) {
+    fe::World w(material(), fe::WorldSettings{});
+    // A band at theta 90 through x = 40 mm: one pair across its centre
+    // line, one inside the band on one side of it.
+    w.particles.add(39e-3, 0.0, kR);
+    w.particles.add(41e-3, 0.0, kR);
+    w.particles.add(38.5e-3, 5e-3, kR);
+    w.particles.add(38.5e-3, 7e-3, kR);
+    w.update_masses();
+    w.add_bond(0, 1, 1e6, 1e6);
+    w.add_bond(2, 3, 1e6, 1e6);
+    fe::Scene scene;
+    fe::PreFracture pf;
+    pf.theta = 1.5707963267948966;
+    pf.distance = 40e-3;
+    pf.half_length = 20e-3;
+    pf.smooth_joint = true;
+    pf.joint_cohesionless = cohesionless;
+    scene.prefractures = {pf};
+    fe::install_smooth_joints(w, scene, 0.0, 0.0);
+    ASSERT_EQ(w.joints().size(), 1u);
+    EXPECT_NEAR(w.joints()[0].ox, 40e-3, 1e-15);
+    EXPECT_EQ(w.bonds.intact[0], cohesionless ? 0 : 1) << cohesionless;
+    EXPECT_EQ(w.bonds.intact[1], 1) << cohesionless;
+    EXPECT_TRUE(w.cracks.empty());
+    w.step();
+    ASSERT_FALSE(w.contacts.joint.empty());
+    EXPECT_GE(w.contacts.joint[0], 0);  // pair (0, 1)
+  }
 }
