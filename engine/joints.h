@@ -3,9 +3,10 @@
 // a line along which a pair that straddles it is loaded in the line's own
 // frame, not along its line of centres, so the two sides slide past each
 // other without riding over the grains. Decision 0043: an option of a
-// pre-fracture (`prefracture.joint = "smooth"`), outside PHYSICS.md, which
-// gives the band's centre line this contact; the default band is the
-// reference's strip of weakened bonds.
+// pre-fracture (`prefracture.smooth_joint`, with `joint_cohesionless` for
+// a joint without bonds), outside PHYSICS.md, which gives the band's
+// centre line this contact; the default band is the reference's strip of
+// weakened bonds.
 //
 // A joint pair keeps two springs in the joint frame (n_j its normal from
 // the pair's a side to its b side, t_j = (-n_j.y, n_j.x)):
@@ -19,8 +20,10 @@
 // Approximations, named: the pair's contact point stays on its line of
 // centres (the moments about the centres follow from it), and a pair that
 // stops overlapping drops its contact force at once, as a PFC contact that
-// is deleted does.
+// is deleted does. A slip of a grain or more would fold the pores'
+// polygons (particle centres); the runs of 0043 slip at most 0.11 mm.
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
