@@ -32,6 +32,14 @@ struct BondArrays {
         load(bd.load.data()) {}
 };
 
+// The break test of bond k: sigma >= sigma_c or tau >= tau_c at its edge,
+// with the stresses as bond_stress() computes them. afs = |F_s|, am = |M|.
+inline bool at_bond_strength(const BondArrays& b, std::size_t k, double fn, double afs, double am) {
+  const double sigma = -fn / b.area[k] + am * b.radius[k] / b.inertia[k];
+  const double tau = afs / b.area[k];
+  return sigma >= b.tensile[k] || tau >= b.shear[k];
+}
+
 // Force update of intact bond k between i < j: d the distance from i to j
 // (floored above 0), (nx, ny) = (dx, dy)/d. Shared by the contact loop
 // (bonded pairs in the pair list, whose contact reuses the normal) and
@@ -62,12 +70,7 @@ inline bool update_bond(const BondArrays& b, std::size_t k, std::uint32_t i, std
   const double s_n = -fn * b.inv_area[k], s_m = am * b.r_over_inertia[k];
   const bool near = s_n + s_m + kBoundMargin * (std::fabs(s_n) + s_m) >= b.tensile[k] ||
                     afs * b.inv_area[k] * (1.0 + kBoundMargin) >= b.shear[k];
-  std::uint8_t at = 0;
-  if (near) {
-    double sigma = -fn / b.area[k] + am * b.radius[k] / b.inertia[k];
-    double tau = afs / b.area[k];
-    at = sigma >= b.tensile[k] || tau >= b.shear[k];
-  }
+  const bool at = near && at_bond_strength(b, k, fn, afs, am);
   b.at_strength[k] = at;
   return at;
 }

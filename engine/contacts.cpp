@@ -94,7 +94,8 @@ void World::set_joints(std::vector<Joint> joints) {
 
 namespace {
 
-// A force in one frame, (normal, shear) along (n, t = (-n_y, n_x)), seen in another.
+// A vector in one frame, (normal, shear) along (n, t = (-n_y, n_x)), seen
+// in another: forces and relative velocities.
 void change_frame(double& fn, double& fs, double nx0, double ny0, double nx1, double ny1) {
   const double fx = fn * nx0 - fs * ny0, fy = fn * ny0 + fs * nx0;
   fn = fx * nx1 + fy * ny1;
@@ -184,9 +185,10 @@ JointPairResult joint_pair_forces(std::size_t k, const Particles& p, Contacts& c
   const double overlap = ri + rj - d;
   const double la = ri - 0.5 * overlap, lb = rj - 0.5 * overlap;
   const JointFrame f = joint_frame(joints, c.joint[k]);
+  // The relative motion at the contact point, in the joint's frame.
   const RelativeMotion rm = relative_motion(vel, i, j, nx, ny, la, lb);
-  const double vx = rm.vn * nx - rm.vt * ny, vy = rm.vn * ny + rm.vt * nx;
-  const double vn = vx * f.nx + vy * f.ny, vt = vx * f.tx + vy * f.ty;
+  double vn = rm.vn, vt = rm.vt;
+  change_frame(vn, vt, nx, ny, f.nx, f.ny);
   // The contact part, while the disks overlap.
   const bool touch = overlap > 0.0;
   ContactResult r{0.0, 0.0, 0.0};
@@ -219,7 +221,7 @@ JointPairResult joint_pair_forces(std::size_t k, const Particles& p, Contacts& c
     bd.fs[q] = fs;
     bd.m[q] = 0.0;
     bd.load[q] = load(fn, fs);
-    const bool at = -fn / bd.area[q] >= bd.tensile[q] || std::fabs(fs) / bd.area[q] >= bd.shear[q];
+    const bool at = at_bond_strength(bd, q, fn, std::fabs(fs), 0.0);  // no moment
     bd.at_strength[q] = at ? 1 : 0;
     out.at_strength = at;
   }
